@@ -1,0 +1,33 @@
+# ADCS firmware + SIL harness. One entry point; see README.md.
+#
+# User goals first install what is missing (tools/deps.sh), then re-enter make so that
+# flags from pkg-config and the venv are read after the install.  Each subsystem's rules
+# live in mk/<subsystem>.mk; internal goals are the user goal with a leading '_'.
+
+SHELL := /bin/bash
+.DEFAULT_GOAL := all
+
+USER_GOALS := all sil test flight pil bench report fuzz
+.PHONY: $(USER_GOALS) deps clean help
+
+$(USER_GOALS): deps
+	@$(MAKE) --no-print-directory _$@
+
+deps:
+	@tools/deps.sh
+
+clean:
+	rm -rf build out
+
+help:
+	@echo "make sil [SCENARIO=name]   build everything, run a SIL scenario (default: default)"
+	@echo "make test                  build and run every test suite"
+	@echo "make flight                cross-compile the firmware for the Cortex-M4F board"
+	@echo "make pil | bench | report | fuzz"
+
+include mk/common.mk
+include mk/firmware.mk
+include mk/sim.mk
+include mk/tests.mk
+# Subsystem fragments added by later work (sil, can, flight, pil, report, ...).
+include $(filter-out mk/common.mk mk/firmware.mk mk/sim.mk mk/tests.mk,$(sort $(wildcard mk/*.mk)))

@@ -1,0 +1,35 @@
+# Unit tests: one Check suite per tests/unit/{fw,sim}/test_*.c, each built plain and under
+# ASan+UBSan; pytest suites in tests/py.  tools/run_tests.py runs them all and prints the
+# closing "N passed, N failed" line.
+UNIT_SRC   := $(sort $(wildcard tests/unit/fw/test_*.c tests/unit/sim/test_*.c))
+UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
+
+$(BUILD)/gen/golden_%.h: tools/golden/gen_%.py
+	@mkdir -p $(@D)
+	$(VENV_PY) $< > $@.tmp && mv $@.tmp $@
+
+define UNIT_RULE
+$(BUILD)/$(1)/tests/$(2): $(BUILD)/$(1)/obj/tests/unit/$(2).o $(BUILD)/$(1)/obj/tests/unit/check_main.o \
+        $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a
+	@mkdir -p $$(@D)
+	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(CHECK_LIBS) -lm
+endef
+$(foreach v,$(VARIANTS),$(foreach t,$(UNIT_NAMES),$(eval $(call UNIT_RULE,$(v),$(t)))))
+
+UNIT_BINS := $(foreach v,$(VARIANTS),$(addprefix $(BUILD)/$(v)/tests/,$(UNIT_NAMES)))
+
+# Other fragments append runnable test commands (one shell command per entry, named
+# NAME=command) to EXTRA_TESTS and their prerequisites to EXTRA_TEST_DEPS.
+EXTRA_TESTS ?=
+EXTRA_TEST_DEPS ?=
+
+.PHONY: _all _test _unit
+_all: $(UNIT_BINS) $(ALL_TARGETS)
+
+_unit: $(UNIT_BINS)
+
+_test: $(UNIT_BINS) $(EXTRA_TEST_DEPS)
+	@$(VENV_PY) tools/run_tests.py --build $(BUILD) --variants $(VARIANTS) \
+	    --unit $(UNIT_NAMES) --pytest tests/py $(foreach e,$(EXTRA_TESTS),--extra '$(e)')
+
+.PHONY: _sil _bench _pil _report _fuzz
