@@ -1,0 +1,51 @@
+/** @file orbit.h  @brief Two-body Keplerian orbit (optional J2 secular drift), Earth rotation,
+ *  and the papers' orbital frame O.
+ *
+ *  Frames: N = Earth-centred inertial (J2000-like, z = Earth's spin axis), E = Earth-fixed
+ *  (rotates about z by the Earth rotation angle), O = the papers' orbital frame:
+ *  x_O along the velocity (for a circular orbit; in general the transverse direction),
+ *  y_O along the radius vector (up), z_O = x_O x y_O (minus the orbit normal).
+ *  Passive DCMs: v_O = dcm_ON v_N.
+ */
+#ifndef SIM_ORBIT_H
+#define SIM_ORBIT_H
+
+#include <stdbool.h>
+
+#define EARTH_MU_M3_S2   3.986004418e14  /**< [m^3/s^2] WGS-84 / EGM-96 */
+#define EARTH_R_MEAN_M   6371.0e3        /**< [m] mean radius (the paper's R_E) */
+#define EARTH_R_EQ_M     6378.137e3      /**< [m] WGS-84 equatorial radius (J2 reference) */
+#define EARTH_J2         1.08262668e-3   /**< [-] */
+#define EARTH_OMEGA_RAD_S 7.2921150e-5   /**< [rad/s] sidereal rotation rate */
+
+typedef struct {
+    double a_m;        /**< [m] semi-major axis */
+    double e;          /**< [-] eccentricity, 0 <= e < 1 */
+    double i_rad;      /**< [rad] inclination */
+    double raan_rad;   /**< [rad] right ascension of the ascending node at epoch */
+    double argp_rad;   /**< [rad] argument of perigee at epoch */
+    double m0_rad;     /**< [rad] mean anomaly at epoch */
+    bool   j2;         /**< apply J2 secular rates to raan, argp, mean anomaly */
+    double era0_rad;   /**< [rad] Earth rotation angle at epoch (t = 0) */
+} OrbitElements;
+
+typedef struct {
+    double t_s;            /**< [s] time since epoch */
+    double r_N[3];         /**< [m] position */
+    double v_N[3];         /**< [m/s] velocity */
+    double u_rad;          /**< [rad] argument of latitude (argp + true anomaly) */
+    double dcm_ON[3][3];   /**< orbital frame from inertial */
+    double omega_ON_O[3];  /**< [rad/s] rate of O relative to N, in O */
+    double domega_ON_O[3]; /**< [rad/s^2] its derivative (nonzero for e > 0) */
+    double dcm_EN[3][3];   /**< Earth-fixed from inertial */
+    double r_E[3];         /**< [m] position in Earth-fixed axes */
+} OrbitSample;
+
+/** Mean motion sqrt(mu/a^3) [rad/s] (the papers' omega_0 for a circular orbit). */
+double orbit_mean_motion(double a_m);
+/** Returns 0 on success, -1 on invalid elements (a <= R_E, e outside [0,1), non-finite). */
+int  orbit_elements_check(const OrbitElements *el);
+/** Evaluates the orbit at t (closed form: Kepler's equation, no integration drift). */
+void orbit_eval(const OrbitElements *el, double t_s, OrbitSample *out);
+
+#endif

@@ -1,0 +1,59 @@
+/** @file plant.h  @brief The whole plant the firmware flies against: orbit, field,
+ *  rigid body with three wheels, three magnetorquer coils, sensors, disturbances, or the
+ *  ground test stand.  Double precision; no dependency on firmware code.
+ *
+ *  Use: plant_config_defaults() -> (scenario file overrides) -> plant_init() -> loop of
+ *  { plant_set_coil_duty()/plant_set_wheel_voltage() ; plant_step() } with
+ *  plant_sample_sensors() at each firmware cycle.  Time is owned by the plant.
+ *
+ *  Module headers (orbit.h, geomag.h, dynamics.h, coils.h, wheels.h, sensors.h, stand.h,
+ *  scenario.h) hold the per-model parameters; PlantConfig aggregates them.
+ */
+#ifndef SIM_PLANT_H
+#define SIM_PLANT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "plant/geomag.h"
+#include "plant/orbit.h"
+
+typedef struct PlantConfig PlantConfig; /* defined in plant/plant_config.h */
+typedef struct Plant Plant;             /* defined in plant/plant_config.h */
+
+/** What the sensors report at one sampling instant (as the flight hardware would). */
+typedef struct {
+    double  t_s;              /**< [s] sample time (plant time) */
+    double  mag_B[3];         /**< [T] magnetometer (includes coil pollution, noise, faults) */
+    double  gyro_B[3];        /**< [rad/s] gyro, inertial body rate + errors */
+    double  sun_B[3];         /**< [-] coarse sun sensor unit vector */
+    double  wheel_speed[3];   /**< [rad/s] tachometers */
+    double  coil_current[3];  /**< [A] coil current sense (reported by the TCU) */
+    double  coil_temp_C[3];   /**< [degC] coil temperature (reported by the TCU) */
+    double  supply_V;         /**< [V] coil H-bridge supply */
+    bool    mag_valid, gyro_valid, sun_valid, wheel_valid;
+} PlantSensors;
+
+/** Ground truth, for logs, plots and tests (never given to the firmware). */
+typedef struct {
+    double t_s;
+    double q_BN[4];          /**< scalar-first, body from inertial */
+    double q_BO[4];          /**< body from orbital */
+    double omega_BN_B[3];    /**< [rad/s] */
+    double omega_BO_B[3];    /**< [rad/s] body rate relative to the orbital frame */
+    double euler_yzx[3];     /**< [rad] alpha, beta, gamma of dcm_BO (papers' angles) */
+    double h_wheel_B[3];     /**< [N m s] wheel momenta */
+    double wheel_speed[3];   /**< [rad/s] */
+    double wheel_voltage[3]; /**< [V] applied (after limiting) */
+    double b_B[3];           /**< [T] true geomagnetic field in body axes */
+    double dipole_B[3];      /**< [A m^2] coil dipole */
+    double coil_current[3];  /**< [A] */
+    double torque_mag_B[3];  /**< [N m] magnetic torque of the coils */
+    double torque_dist_B[3]; /**< [N m] disturbance torques (gravity gradient + residual) */
+    double u_rad;            /**< [rad] argument of latitude */
+    double h_total_N[3];     /**< [N m s] total angular momentum, inertial axes */
+    double energy_J;         /**< [J] rotational kinetic energy (body + wheels) */
+    bool   eclipse;
+} PlantTruth;
+
+#endif
