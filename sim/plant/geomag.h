@@ -41,4 +41,9 @@ void geomag_field_E(const GeomagModel *m, const double r_E[3], double b_E[3]);
 void geomag_field_ned_geocentric(const GeomagModel *m, double r_km, double colat_rad,
                                  double lon_rad, double b_ned_nT[3]);
 
+/** Field in local North-East-Down [nT] at a geodetic site (WGS-84 latitude, longitude [rad],
+ *  height [m]), rotated from geocentric to geodetic NED: used by the ground test stand. */
+void geomag_field_ned_geodetic(const GeomagModel *m, double lat_rad, double lon_rad,
+                               double alt_m, double b_ned_nT[3]);
+
 #endif

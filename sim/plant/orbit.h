@@ -26,7 +26,8 @@ typedef struct {
     double argp_rad;   /**< [rad] argument of perigee at epoch */
     double m0_rad;     /**< [rad] mean anomaly at epoch */
     bool   j2;         /**< apply J2 secular rates to raan, argp, mean anomaly */
-    double era0_rad;   /**< [rad] Earth rotation angle at epoch (t = 0) */
+    double epoch_jd;   /**< [day] Julian date (UTC ~ UT1) at t = 0; sets Earth rotation angle,
+                            IGRF epoch and sun position */
 } OrbitElements;
 
 typedef struct {
@@ -47,5 +48,9 @@ double orbit_mean_motion(double a_m);
 int  orbit_elements_check(const OrbitElements *el);
 /** Evaluates the orbit at t (closed form: Kepler's equation, no integration drift). */
 void orbit_eval(const OrbitElements *el, double t_s, OrbitSample *out);
+/** Earth rotation angle [rad] (IERS 2003 ERA, from UT1 Julian date). */
+double earth_rotation_angle(double jd_ut1);
+/** Decimal year of a Julian date (for IGRF time interpolation). */
+double jd_to_decimal_year(double jd);
 
 #endif
