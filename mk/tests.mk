@@ -29,7 +29,7 @@ _all: $(UNIT_BINS) $(ALL_TARGETS)
 _unit: $(UNIT_BINS)
 
 _test: $(UNIT_BINS) $(EXTRA_TEST_DEPS)
-	@$(VENV_PY) tools/run_tests.py --build $(BUILD) --variants $(VARIANTS) \
+	@ADCS_BUILD=$(abspath $(BUILD)) $(VENV_PY) tools/run_tests.py --build $(BUILD) --variants $(VARIANTS) \
 	    --unit $(UNIT_NAMES) --pytest tests/py $(foreach e,$(EXTRA_TESTS),--extra '$(e)')
 
 .PHONY: _sil _bench _pil _report _fuzz
