@@ -1,0 +1,175 @@
+/* Sensor validation, calibration and filtering; see sensors.h. */
+#include "core/sensors/sensors.h"
+
+AdcsStatus sens_check_vec(const SensCheckParams *p, SensCounters *c, Vec3f x, bool flag,
+                          uint64_t t_us, bool have_prev, uint64_t t_prev_us)
+{
+    if (!flag) {
+        c->invalid_flag++;
+        return ADCS_E_INVALID;
+    }
+    if (have_prev && t_us <= t_prev_us) {
+        c->stale++;
+        return ADCS_E_STALE;
+    }
+    if (!v3_is_finite(x)) {
+        c->nonfinite++;
+        return ADCS_E_NONFINITE;
+    }
+    for (int i = 0; i < 3; i++) {
+        if (adcs_fabsf(x.v[i]) > p->max_abs) {
+            c->range++;
+            return ADCS_E_RANGE;
+        }
+    }
+    if (p->min_norm > 0.0f && v3_norm(x) < p->min_norm) {
+        c->range++;
+        return ADCS_E_RANGE;
+    }
+    c->accepted++;
+    return ADCS_OK;
+}
+
+float sens_lpf_gain(float dt_s, float tau_s)
+{
+    if (!(tau_s > 0.0f) || !(dt_s > 0.0f)) {
+        return 1.0f;
+    }
+    return dt_s / (tau_s + dt_s);
+}
+
+static bool check_params_ok(const SensCheckParams *c)
+{
+    return adcs_isfinitef(c->max_abs) && c->max_abs > 0.0f && adcs_isfinitef(c->min_norm) &&
+           c->min_norm >= 0.0f && adcs_isfinitef(c->max_gap_s) && c->max_gap_s > 0.0f;
+}
+
+/* Shared: validate, decide prime vs blend, update the time stamp.  Returns true if the
+ * sample must re-prime the filter. */
+static AdcsStatus accept(const SensCheckParams *p, SensCounters *c, Vec3f x, bool flag,
+                         uint64_t t_us, bool primed, uint64_t t_prev_us, bool *reprime,
+                         float *dt_s)
+{
+    AdcsStatus st = sens_check_vec(p, c, x, flag, t_us, primed, t_prev_us);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    *dt_s = primed ? (float)(t_us - t_prev_us) * 1.0e-6f : 0.0f;
+    *reprime = !primed || *dt_s > p->max_gap_s;
+    if (primed && *reprime) {
+        c->gaps++;
+    }
+    return ADCS_OK;
+}
+
+AdcsStatus mag_proc_params_check(const MagProcParams *p)
+{
+    if (!check_params_ok(&p->check) || !v3_is_finite(p->bias_B) || !m3_is_finite(p->scale_B) ||
+        !adcs_isfinitef(p->tau_s) || p->tau_s < 0.0f) {
+        return ADCS_E_PARAM;
+    }
+    /* A calibration matrix must keep handedness and be well away from singular. */
+    if (!(m3_det(p->scale_B) > 1.0e-3f)) {
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+void mag_proc_reset(MagProcState *s)
+{
+    SensCounters keep = s->cnt; /* counters are telemetry: they survive a filter reset */
+    *s = (MagProcState){0};
+    s->cnt = keep;
+}
+
+AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B, bool flag,
+                           uint64_t t_us)
+{
+    bool reprime = false;
+    float dt = 0.0f;
+    AdcsStatus st = accept(&p->check, &s->cnt, raw_B, flag, t_us, s->primed, s->t_us, &reprime, &dt);
+    s->gap = false;
+    if (st != ADCS_OK) {
+        s->valid = false;
+        return st;
+    }
+    Vec3f cal = m3_mulv(p->scale_B, v3_sub(raw_B, p->bias_B));
+    s->b_cal_B = cal;
+    if (reprime) {
+        s->b_B = cal;
+        s->gap = true;
+    } else {
+        float a = sens_lpf_gain(dt, p->tau_s);
+        s->b_B = v3_add(s->b_B, v3_scale(v3_sub(cal, s->b_B), a));
+    }
+    s->t_us = t_us;
+    s->primed = true;
+    s->valid = true;
+    return ADCS_OK;
+}
+
+AdcsStatus gyro_proc_params_check(const GyroProcParams *p)
+{
+    if (!check_params_ok(&p->check) || !v3_is_finite(p->bias_B) || !adcs_isfinitef(p->tau_s) ||
+        p->tau_s < 0.0f) {
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+void gyro_proc_reset(GyroProcState *s)
+{
+    SensCounters keep = s->cnt;
+    *s = (GyroProcState){0};
+    s->cnt = keep;
+}
+
+AdcsStatus gyro_proc_update(GyroProcState *s, const GyroProcParams *p, Vec3f raw_B, bool flag,
+                            uint64_t t_us)
+{
+    bool reprime = false;
+    float dt = 0.0f;
+    AdcsStatus st = accept(&p->check, &s->cnt, raw_B, flag, t_us, s->primed, s->t_us, &reprime, &dt);
+    s->gap = false;
+    if (st != ADCS_OK) {
+        s->valid = false;
+        return st;
+    }
+    Vec3f w = v3_sub(raw_B, p->bias_B);
+    if (reprime) {
+        s->omega_B = w;
+        s->gap = true;
+    } else {
+        float a = sens_lpf_gain(dt, p->tau_s);
+        s->omega_B = v3_add(s->omega_B, v3_scale(v3_sub(w, s->omega_B), a));
+    }
+    s->t_us = t_us;
+    s->primed = true;
+    s->valid = true;
+    return ADCS_OK;
+}
+
+AdcsStatus coil_window_params_check(const CoilWindowParams *p)
+{
+    if (!adcs_isfinitef(p->period_s) || !(p->period_s > 0.0f) || !adcs_isfinitef(p->settle_s) ||
+        p->settle_s < 0.0f || !(p->settle_s < p->period_s) || !adcs_isfinitef(p->on_frac_max) ||
+        p->on_frac_max < 0.0f || p->on_frac_max > 1.0f) {
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+float coil_window_on_time(const CoilWindowParams *p)
+{
+    float t = p->on_frac_max * p->period_s;
+    float lim = p->period_s - p->settle_s;
+    if (t > lim) {
+        t = lim;
+    }
+    return t > 0.0f ? t : 0.0f;
+}
+
+bool coil_window_sample_clean(const CoilWindowParams *p, float on_time_s, float dt_s)
+{
+    return dt_s >= on_time_s + p->settle_s && dt_s <= p->period_s;
+}

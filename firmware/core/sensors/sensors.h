@@ -1,0 +1,114 @@
+/** @file sensors.h
+ *  @brief Sensor handling: input validation with per-reason counters, magnetometer
+ *  calibration + low-pass, gyro filtering, and the coils-off magnetometer window.
+ *
+ *  Validation order (the first failing reason is counted, the sample is rejected):
+ *  validity flag from the driver -> time stamp (must advance) -> NaN/Inf -> range.
+ *  A rejected sample leaves the filter state untouched; a time gap longer than
+ *  max_gap_s (or the first sample after reset) re-primes the filter with the sample
+ *  instead of blending it, and raises `gap` so derivative users (B-dot) re-prime too.
+ *
+ *  Magnetometer model inverted here: raw = S^-1 b_true + bias, so
+ *  b_cal_B = S (raw - bias); S is the scale/misalignment matrix from ground calibration.
+ *  Low-pass: y += a (x - y), a = dt / (tau + dt) (first-order, backward Euler; tau = 0
+ *  passes the sample through).
+ *
+ *  Coils-off window: each cycle the coils are driven for on_time_s from the start of
+ *  the period and are off for the rest; the magnetometer is sampled at the end of the
+ *  off part, at least settle_s after switch-off (coil current decay L/R plus the
+ *  sensor's own sampling time), so the coils' own field does not reach the reading.
+ */
+#ifndef ADCS_SENSORS_H
+#define ADCS_SENSORS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "core/math/adcs_math.h"
+
+/** Rejection counters, one per reason; `accepted` counts the good samples. */
+typedef struct {
+    uint32_t accepted;
+    uint32_t invalid_flag; /**< driver did not set the validity bit */
+    uint32_t stale;        /**< time stamp did not advance */
+    uint32_t nonfinite;    /**< NaN or Inf in a component */
+    uint32_t range;        /**< component or norm outside the physical range */
+    uint32_t gaps;         /**< accepted after a gap (filter re-primed) */
+} SensCounters;
+
+/** Validation limits of one vector sensor. */
+typedef struct {
+    float max_abs;   /**< [unit] largest accepted |component| */
+    float min_norm;  /**< [unit] smallest accepted norm (0 = no check) */
+    float max_gap_s; /**< [s] time between accepted samples beyond which the filter re-primes */
+} SensCheckParams;
+
+/** Validate one vector sample; counts the reason and returns ADCS_OK / ADCS_E_INVALID /
+ *  ADCS_E_STALE / ADCS_E_NONFINITE / ADCS_E_RANGE.  `have_prev` and `t_prev_us` give the
+ *  time of the last accepted sample. */
+AdcsStatus sens_check_vec(const SensCheckParams *p, SensCounters *c, Vec3f x, bool flag,
+                          uint64_t t_us, bool have_prev, uint64_t t_prev_us);
+
+/** First-order low-pass gain a = dt / (tau + dt), in [0, 1]. */
+float sens_lpf_gain(float dt_s, float tau_s);
+
+/* ---------------------------------------------------------------- magnetometer */
+typedef struct {
+    SensCheckParams check; /**< on the raw reading [T] */
+    Vec3f bias_B;          /**< [T] hard-iron / offset */
+    Mat3f scale_B;         /**< [-] scale and misalignment S: b = S (raw - bias) */
+    float tau_s;           /**< [s] low-pass time constant */
+} MagProcParams;
+
+typedef struct {
+    Vec3f    b_B;       /**< [T] calibrated, filtered field (output) */
+    Vec3f    b_cal_B;   /**< [T] calibrated, unfiltered (last accepted) */
+    uint64_t t_us;      /**< [us] time of the last accepted sample */
+    bool     primed;    /**< false until the first accepted sample after reset */
+    bool     valid;     /**< the last sample was accepted */
+    bool     gap;       /**< the last accepted sample re-primed the filter */
+    SensCounters cnt;
+} MagProcState;
+
+AdcsStatus mag_proc_params_check(const MagProcParams *p);
+void       mag_proc_reset(MagProcState *s);
+/** Process one raw reading.  On rejection `valid` is false and b_B keeps the last value. */
+AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B, bool flag,
+                           uint64_t t_us);
+
+/* ---------------------------------------------------------------- gyro */
+typedef struct {
+    SensCheckParams check; /**< on the raw rate [rad/s] */
+    Vec3f bias_B;          /**< [rad/s] ground-calibrated bias (the estimator tracks drift) */
+    float tau_s;           /**< [s] low-pass time constant */
+} GyroProcParams;
+
+typedef struct {
+    Vec3f    omega_B;  /**< [rad/s] bias-corrected, filtered body rate (output) */
+    uint64_t t_us;
+    bool     primed;
+    bool     valid;
+    bool     gap;
+    SensCounters cnt;
+} GyroProcState;
+
+AdcsStatus gyro_proc_params_check(const GyroProcParams *p);
+void       gyro_proc_reset(GyroProcState *s);
+AdcsStatus gyro_proc_update(GyroProcState *s, const GyroProcParams *p, Vec3f raw_B, bool flag,
+                            uint64_t t_us);
+
+/* ---------------------------------------------------------------- coils-off window */
+typedef struct {
+    float period_s;    /**< [s] control cycle period */
+    float settle_s;    /**< [s] coils-off time needed before the magnetometer sample */
+    float on_frac_max; /**< [-] largest fraction of the period the coils may be on */
+} CoilWindowParams;
+
+AdcsStatus coil_window_params_check(const CoilWindowParams *p);
+/** Coil on-time [s] for one period: min(on_frac_max * period, period - settle), >= 0. */
+float coil_window_on_time(const CoilWindowParams *p);
+/** True when a sample taken dt_s after the period start is in the clean (coils-off,
+ *  settled) part of the period, given the on-time used in that period. */
+bool coil_window_sample_clean(const CoilWindowParams *p, float on_time_s, float dt_s);
+
+#endif

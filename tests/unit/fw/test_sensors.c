@@ -1,0 +1,148 @@
+/* Check suite for firmware/core/sensors: validation reasons and counters, calibration
+ * against numpy truth, low-pass against the analytic first-order response, coils-off window. */
+#include <check.h>
+#include <math.h>
+
+#include "core/sensors/sensors.h"
+#include "golden_sensors.h"
+#include "test_util.h"
+
+static MagProcParams mag_params(void)
+{
+    MagProcParams p = {{1.0e-4f, 1.0e-6f, 3.0f}, v3_zero(), m3_identity(), 0.0f};
+    return p;
+}
+
+START_TEST(test_validation_reasons_counted)
+{
+    MagProcParams p = mag_params();
+    MagProcState s = {0};
+    mag_proc_reset(&s);
+    Vec3f good = v3_make(2e-5f, -1e-5f, 3e-5f);
+    ck_assert_int_eq(mag_proc_update(&s, &p, good, false, 1000000u), ADCS_E_INVALID);
+    ck_assert_int_eq(mag_proc_update(&s, &p, good, true, 1000000u), ADCS_OK);
+    ck_assert_int_eq(mag_proc_update(&s, &p, good, true, 1000000u), ADCS_E_STALE);
+    ck_assert_int_eq(mag_proc_update(&s, &p, good, true, 900000u), ADCS_E_STALE);
+    ck_assert_int_eq(mag_proc_update(&s, &p, v3_make(NAN, 0, 0), true, 2000000u), ADCS_E_NONFINITE);
+    ck_assert_int_eq(mag_proc_update(&s, &p, v3_make(0, INFINITY, 0), true, 2000000u), ADCS_E_NONFINITE);
+    ck_assert_int_eq(mag_proc_update(&s, &p, v3_make(0, 0, 2e-4f), true, 2000000u), ADCS_E_RANGE);
+    ck_assert_int_eq(mag_proc_update(&s, &p, v3_make(1e-9f, 0, 0), true, 2000000u), ADCS_E_RANGE);
+    ck_assert_uint_eq(s.cnt.invalid_flag, 1);
+    ck_assert_uint_eq(s.cnt.stale, 2);
+    ck_assert_uint_eq(s.cnt.nonfinite, 2);
+    ck_assert_uint_eq(s.cnt.range, 2);
+    ck_assert_uint_eq(s.cnt.accepted, 1);
+    /* Rejections left the output at the last good sample. */
+    ck_near(s.b_B.v[2], 3e-5, 1e-12);
+    ck_assert(!s.valid);
+    ck_assert_int_eq(mag_proc_update(&s, &p, good, true, 2000000u), ADCS_OK);
+    ck_assert(s.valid);
+}
+END_TEST
+
+START_TEST(test_mag_calibration_golden)
+{
+    MagProcParams p = mag_params();
+    for (int i = 0; i < 3; i++) {
+        p.bias_B.v[i] = (float)golden_mag_bias[i];
+        for (int j = 0; j < 3; j++) {
+            p.scale_B.m[i][j] = (float)golden_mag_scale[3 * i + j];
+        }
+    }
+    ck_assert_int_eq(mag_proc_params_check(&p), ADCS_OK);
+    MagProcState s = {0};
+    mag_proc_reset(&s);
+    for (int k = 0; k < GOLDEN_SENS_N; k++) {
+        Vec3f raw = v3_make((float)golden_mag_raw[3 * k], (float)golden_mag_raw[3 * k + 1],
+                            (float)golden_mag_raw[3 * k + 2]);
+        /* Large gaps: every sample re-primes, so the output is the calibrated sample. */
+        ck_assert_int_eq(mag_proc_update(&s, &p, raw, true, (uint64_t)(k + 1) * 10000000u), ADCS_OK);
+        for (int i = 0; i < 3; i++) {
+            ck_near(s.b_B.v[i], golden_mag_true[3 * k + i], 1e-10);
+        }
+    }
+    ck_assert_uint_eq(s.cnt.gaps, GOLDEN_SENS_N - 1);
+}
+END_TEST
+
+START_TEST(test_mag_params_rejected)
+{
+    MagProcParams p = mag_params();
+    p.scale_B.m[0][0] = -1.0f; /* reflection */
+    ck_assert_int_eq(mag_proc_params_check(&p), ADCS_E_PARAM);
+    p = mag_params();
+    p.tau_s = NAN;
+    ck_assert_int_eq(mag_proc_params_check(&p), ADCS_E_PARAM);
+    p = mag_params();
+    p.check.max_gap_s = 0.0f;
+    ck_assert_int_eq(mag_proc_params_check(&p), ADCS_E_PARAM);
+}
+END_TEST
+
+/* A first-order low-pass passes a sinusoid of angular frequency w with amplitude gain
+ * 1/sqrt(1 + (w tau)^2) when the step is much smaller than tau (analytic truth). */
+START_TEST(test_gyro_lpf_frequency_response)
+{
+    GyroProcParams p = {{1.0f, 0.0f, 1.0f}, v3_make(1e-3f, 0, 0), 5.0f};
+    ck_assert_int_eq(gyro_proc_params_check(&p), ADCS_OK);
+    GyroProcState s = {0};
+    gyro_proc_reset(&s);
+    const double w = 0.2, dt = 0.01, tau = 5.0;
+    double peak = 0.0;
+    for (int k = 0; k <= 40000; k++) {
+        double t = k * dt;
+        Vec3f raw = v3_make((float)(1e-3 + 0.01 * sin(w * t)), 0, 0);
+        ck_assert_int_eq(gyro_proc_update(&s, &p, raw, true, (uint64_t)k * 10000u + 1u), ADCS_OK);
+        if (t > 300.0 && fabs(s.omega_B.v[0]) > peak) {
+            peak = fabs(s.omega_B.v[0]);
+        }
+    }
+    ck_near(peak, 0.01 / sqrt(1.0 + (w * tau) * (w * tau)), 2e-4);
+}
+END_TEST
+
+START_TEST(test_gap_reprimes)
+{
+    GyroProcParams p = {{1.0f, 0.0f, 2.0f}, v3_zero(), 100.0f};
+    GyroProcState s = {0};
+    gyro_proc_reset(&s);
+    ck_assert_int_eq(gyro_proc_update(&s, &p, v3_make(0.1f, 0, 0), true, 1000000u), ADCS_OK);
+    ck_assert(s.gap);
+    ck_assert_int_eq(gyro_proc_update(&s, &p, v3_make(0.2f, 0, 0), true, 2000000u), ADCS_OK);
+    ck_assert(!s.gap);
+    ck_assert(s.omega_B.v[0] < 0.11f); /* heavily filtered */
+    ck_assert_int_eq(gyro_proc_update(&s, &p, v3_make(0.3f, 0, 0), true, 5000000u), ADCS_OK);
+    ck_assert(s.gap); /* 3 s > 2 s: re-primed to the sample */
+    ck_near(s.omega_B.v[0], 0.3, 1e-7);
+    ck_assert_uint_eq(s.cnt.gaps, 1);
+}
+END_TEST
+
+START_TEST(test_coil_window)
+{
+    CoilWindowParams p = {1.0f, 0.2f, 0.9f};
+    ck_assert_int_eq(coil_window_params_check(&p), ADCS_OK);
+    float on = coil_window_on_time(&p);
+    ck_near(on, 0.8, 1e-6); /* limited by settle, not by on_frac_max */
+    ck_assert(coil_window_sample_clean(&p, on, 1.0f));
+    ck_assert(!coil_window_sample_clean(&p, on, 0.9f));
+    p.on_frac_max = 0.5f;
+    ck_near(coil_window_on_time(&p), 0.5, 1e-6);
+    p.settle_s = 1.5f;
+    ck_assert_int_eq(coil_window_params_check(&p), ADCS_E_PARAM);
+}
+END_TEST
+
+Suite *adcs_test_suite(void)
+{
+    Suite *s = suite_create("sensors");
+    TCase *tc = tcase_create("core");
+    tcase_add_test(tc, test_validation_reasons_counted);
+    tcase_add_test(tc, test_mag_calibration_golden);
+    tcase_add_test(tc, test_mag_params_rejected);
+    tcase_add_test(tc, test_gyro_lpf_frequency_response);
+    tcase_add_test(tc, test_gap_reprimes);
+    tcase_add_test(tc, test_coil_window);
+    suite_add_tcase(s, tc);
+    return s;
+}
