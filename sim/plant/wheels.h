@@ -1,0 +1,51 @@
+/** @file wheels.h  @brief Reaction-wheel drive: DC motor with independent excitation (paper 001,
+ *  eq. 2.3), voltage and speed limits, viscous and Coulomb bearing friction.
+ *
+ *  Paper 001: U = (T_g dH/dt + H) / (mu I_M), i.e. T_g dH/dt = mu I_M U - H, with H = I_M Omega
+ *  (rotor speed relative to the body).  As a DC motor with winding resistance R, torque constant
+ *  k_t and back-EMF constant k_e (inductance neglected): torque = (k_t/R)(U - k_e Omega), so
+ *  mu = 1/k_e (no-load speed per volt) and T_g = I_M R / (k_t k_e) (mechanical time constant).
+ *  Here the motor torque is  tau_m = (I_M / T_g) (mu U - Omega), which reduces to (2.3) for a
+ *  body at rest; the rotor also carries bearing friction
+ *      tau_f = c_v Omega + tau_c tanh(Omega / omega_c)
+ *  (Coulomb friction smoothed over omega_c so RK4 sees a smooth right-hand side).
+ *  Both act between rotor and body: internal torques.
+ *
+ *  Defaults (wheel_params_default): the paper's I_M = 0.15 kg m^2, T_g = 3.33 s, U_max = 24 V.
+ *  0.15 kg m^2 is the rotor of a 100 N m s, 6000 rpm wheel (HR16 class: 100/628 = 0.16), so the
+ *  speed limit is 6000 rpm = 628.3 rad/s, and mu = 27.5 rad/s/V: the no-load speed at U_max,
+ *  660 rad/s (6300 rpm), is 5 % above the limit, as a real motor is wound so that it can still
+ *  produce torque at the speed limit (k_e = 36 mV s/rad).  Friction: c_v = 2e-5 N m s/rad
+ *  (12.6 mN m of drag at the limit), tau_c = 2 mN m, omega_c = 0.5 rad/s.
+ *  Drive limits: |U| <= U_max; at or beyond +-omega_max the drive holds the voltage to the
+ *  back-EMF of the limit speed (omega_max/mu) in the accelerating direction, sampled at the start
+ *  of each step (as a drive's speed loop does at its own rate); braking is always allowed.
+ */
+#ifndef SIM_WHEELS_H
+#define SIM_WHEELS_H
+
+#include "plant/dynamics.h"
+
+typedef struct {
+    double i_m_kgm2;          /**< [kg m^2] rotor axial inertia (paper I_M) */
+    double t_g_s;             /**< [s] motor mechanical time constant (paper T_g) */
+    double mu_rad_s_per_V;    /**< [rad/s/V] speed gain = 1/k_e (paper mu) */
+    double u_max_V;           /**< [V] drive voltage limit (paper U_ms) */
+    double omega_max_rad_s;   /**< [rad/s] speed limit enforced by the drive */
+    double c_visc_Nms;        /**< [N m s/rad] viscous friction */
+    double tau_coulomb_Nm;    /**< [N m] Coulomb friction */
+    double omega_coulomb_rad_s; /**< [rad/s] smoothing width of the Coulomb term */
+} WheelParams;
+
+void       wheel_params_default(WheelParams *p);
+PhysStatus wheel_params_check(const WheelParams *p);
+
+/** Voltage the drive applies [V] for command u_cmd at relative speed omega_rel (voltage and
+ *  speed limits). A non-finite command gives 0 V. */
+double wheel_limit_voltage(const WheelParams *p, double u_cmd_V, double omega_rel_rad_s);
+/** Motor torque on the rotor [N m]: (I_M/T_g)(mu U - Omega). */
+double wheel_motor_torque(const WheelParams *p, double u_V, double omega_rel_rad_s);
+/** Bearing friction torque on the rotor [N m] (opposes Omega; sign as Omega). */
+double wheel_friction_torque(const WheelParams *p, double omega_rel_rad_s);
+
+#endif
