@@ -5,7 +5,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-int32_t semihost_open(const char *path, uint32_t mode); /**< mode 0 = "rb", 4 = "wb"; -1 on error */
+int32_t semihost_open(const char *path, uint32_t mode); /**< ISO mode index: 1 = "rb", 5 = "wb"; -1 on error */
 int32_t semihost_close(int32_t fd);
 /** Returns the number of bytes NOT read (0 = all read), as the semihosting ABI does. */
 int32_t semihost_read(int32_t fd, void *buf, size_t len);

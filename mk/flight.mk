@@ -1,0 +1,53 @@
+# Flight image (STM32F405, Cortex-M4F), PIL image (QEMU mps2-an386) and the Cortex-M0
+# portability build.  Until the application layer exists (firmware/app/adcs_app.h), `make
+# flight` cross-compiles the portable core only.
+ARM_LIBC      := --specs=nano.specs -nostartfiles -Wl,--gc-sections
+ARM_APP_SRC    = $(FW_CORE_SRC) $(FW_PROTO_SRC) $(FW_APP_SRC)
+ARM_APP_OBJS   = $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(ARM_APP_SRC))
+FLIGHT_BSP_SRC := $(wildcard firmware/bsp/cortexm/*.c firmware/bsp/stm32f4/*.c)
+PIL_BSP_SRC    := $(wildcard firmware/bsp/cortexm/*.c firmware/bsp/mps2_an386/*.c firmware/pil/*.c)
+FLIGHT_ELF := $(BUILD)/arm-m4f/adcs_flight_stm32f4.elf
+PIL_ELF    := $(BUILD)/arm-m4f/adcs_pil_mps2.elf
+PIL_HOST   := $(BUILD)/host/pil_host
+
+HAVE_APP := $(wildcard firmware/app/adcs_app.h)
+
+$(FLIGHT_ELF): $(ARM_APP_OBJS) $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(FLIGHT_BSP_SRC)) \
+        firmware/bsp/stm32f4/stm32f405rg.ld firmware/bsp/cortexm/sections.ld
+	$(ARM_CC) $(ARM_M4F_FLAGS) $(ARM_LIBC) -Tfirmware/bsp/stm32f4/stm32f405rg.ld \
+	    -Lfirmware/bsp/cortexm -Wl,-Map=$(@:.elf=.map) -o $@ $(filter %.o,$^) -lm
+
+$(PIL_ELF): $(ARM_APP_OBJS) $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(PIL_BSP_SRC)) \
+        firmware/bsp/mps2_an386/mps2_an386.ld firmware/bsp/cortexm/sections.ld
+	$(ARM_CC) $(ARM_M4F_FLAGS) $(ARM_LIBC) -Tfirmware/bsp/mps2_an386/mps2_an386.ld \
+	    -Lfirmware/bsp/cortexm -Wl,-Map=$(@:.elf=.map) -o $@ $(filter %.o,$^) -lm
+
+$(PIL_HOST): $(BUILD)/host/lib/libadcs_fw.a $(patsubst %.c,$(BUILD)/host/obj/%.o,$(wildcard firmware/pil/*.c firmware/bsp/host_pil/*.c))
+	$(CC) -o $@ $(filter %.o,$^) $(BUILD)/host/lib/libadcs_fw.a -lm
+
+# Portability: the pure core (math, filters, estimation, control, protocol) for a Cortex-M0
+# without FPU (soft float).
+ARM_M0_FLAGS := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
+$(BUILD)/arm-m0/obj/firmware/%.o: firmware/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(FW_CFLAGS) $(ARM_M0_FLAGS) -Os -ffunction-sections -fdata-sections -MMD -MP -c $< -o $@
+$(BUILD)/arm-m0/adcs_core_m0.elf: $(patsubst %.c,$(BUILD)/arm-m0/obj/%.o,$(ARM_CORE_SRC))
+	$(ARM_CC) $(ARM_M0_FLAGS) -r -nostdlib -o $@ $^
+
+.PHONY: _flight-m0 _flight-board
+_flight-m0: $(BUILD)/arm-m0/adcs_core_m0.elf
+	@echo "portability: core for Cortex-M0 (soft float):"
+	@$(ARM_SIZE) $<
+
+_flight-board: $(FLIGHT_ELF)
+	@$(VENV_PY) tools/flight_budget.py --name "flight STM32F405" $<
+	@$(VENV_PY) tools/stack_usage.py $(BUILD)/arm-m4f/obj --root main --root TIM2_IRQHandler \
+	    --limit 8192 --allow-indirect
+	@echo "map file: $(FLIGHT_ELF:.elf=.map)"
+
+ifneq ($(HAVE_APP),)
+_flight: _flight-core _flight-board _flight-m0
+ALL_TARGETS += $(FLIGHT_ELF) $(PIL_ELF) $(PIL_HOST)
+else
+_flight: _flight-core _flight-m0
+endif
