@@ -56,4 +56,30 @@ typedef struct {
     bool   eclipse;
 } PlantTruth;
 
+/* ---- Plant API (types in plant/plant_config.h) ---- */
+
+/** Defaults: 550 km circular polar orbit, IGRF, paper-000 body (J = 20 kg m^2, 7 A m^2 coils),
+ *  default wheels, realistic sensors, identity attitude at rest relative to O, dt = 0.01 s. */
+void plant_config_defaults(PlantConfig *c);
+/** Checks every field; returns 0, or -1 with a message naming the field in err. */
+int  plant_config_check(const PlantConfig *c, char *err, int err_len);
+/** Validates c, loads the field model, sets the initial state and seeds the sensors.
+ *  Returns 0, or -1 with a message in err (p is then not usable). */
+int  plant_init(Plant *p, const PlantConfig *c, char *err, int err_len);
+/** Signed PWM duty per coil, clamped to [-1, 1]; a non-finite value counts as a reject and
+ *  gives 0 (coil off).  Held until changed. */
+void plant_set_coil_duty(Plant *p, const double duty[3]);
+/** Wheel motor voltages [V] (limited by the drive model); non-finite -> 0 and counted. */
+void plant_set_wheel_voltage(Plant *p, const double v[3]);
+/** Advances one fixed step dt: orbit and field evaluated once (at the step midpoint by
+ *  default), then one coupled RK4 physics step.  Returns 0, or -1 if the physics refused
+ *  the step (state unchanged, counted in step_errors). */
+int  plant_step(Plant *p);
+/** Samples every sensor at the current time (draws noise: call once per firmware cycle). */
+void plant_sample_sensors(Plant *p, PlantSensors *out);
+/** Ground truth at the current time (no side effects). */
+void plant_truth(const Plant *p, PlantTruth *out);
+/** [s] current plant time. */
+double plant_time(const Plant *p);
+
 #endif

@@ -1,0 +1,443 @@
+/* The plant aggregate: orbit, field, coupled physics (body + wheels + coils + disturbances),
+ * sensors.  See plant.h and plant_config.h.
+ *
+ * Field and position are evaluated once per step and held over the RK4 stages (physics.h
+ * rotates the held b_N into body axes at every stage with the stage attitude, so the
+ * attitude coupling stays inside the step).  Holding them at the step MIDPOINT makes the
+ * hold error second order in dt (the error of a start-of-step hold is first order); at
+ * 550 km the field direction turns ~2 omega0 = 2.2e-3 rad/s, i.e. 1e-5 rad over a 10 ms
+ * step.  Measured cost in accuracy: tests/unit/sim/test_plant.c and tools/bench/bench_plant.c.
+ */
+#include "plant/plant_config.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "plant/sun.h"
+
+#define PLANT_PI 3.14159265358979323846
+/* C99 will not pass double[3][3] to a const double[3][3] parameter without a cast. */
+#define CM(x) ((const double(*)[3])(x))
+
+/* ---------------------------------------------------------------- small helpers */
+static void m3_mul(const double a[3][3], const double b[3][3], double out[3][3])
+{
+    double r[3][3];
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            r[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+        }
+    }
+    memcpy(out, r, sizeof r);
+}
+
+static void m3_mul_bt(const double a[3][3], const double b[3][3], double out[3][3])
+{
+    double r[3][3]; /* a b^T */
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            r[i][j] = a[i][0] * b[j][0] + a[i][1] * b[j][1] + a[i][2] * b[j][2];
+        }
+    }
+    memcpy(out, r, sizeof r);
+}
+
+/* Passive DCM -> scalar-first quaternion (Shepperd: pick the largest pivot), the inverse of
+ * dq_to_dcm in dynamics.h. */
+static void dcm_to_quat(const double d[3][3], double q[4])
+{
+    double tr = d[0][0] + d[1][1] + d[2][2];
+    double c[4] = {1.0 + tr, 1.0 + 2.0 * d[0][0] - tr, 1.0 + 2.0 * d[1][1] - tr,
+                   1.0 + 2.0 * d[2][2] - tr};
+    int k = 0;
+    for (int i = 1; i < 4; i++) {
+        if (c[i] > c[k]) {
+            k = i;
+        }
+    }
+    double s = 2.0 * sqrt(c[k]);
+    /* passive: d = R^T of the active rotation, so off-diagonal differences swap sign */
+    double w_x = d[1][2] - d[2][1], w_y = d[2][0] - d[0][2], w_z = d[0][1] - d[1][0];
+    double xy = d[0][1] + d[1][0], xz = d[0][2] + d[2][0], yz = d[1][2] + d[2][1];
+    switch (k) {
+    case 0: q[0] = 0.25 * s; q[1] = w_x / s; q[2] = w_y / s; q[3] = w_z / s; break;
+    case 1: q[0] = w_x / s; q[1] = 0.25 * s; q[2] = xy / s; q[3] = xz / s; break;
+    case 2: q[0] = w_y / s; q[1] = xy / s; q[2] = 0.25 * s; q[3] = yz / s; break;
+    default: q[0] = w_z / s; q[1] = xz / s; q[2] = yz / s; q[3] = 0.25 * s; break;
+    }
+    if (q[0] < 0.0) {
+        for (int i = 0; i < 4; i++) {
+            q[i] = -q[i];
+        }
+    }
+    dq_normalize(q);
+}
+
+/* dcm_BO = R1(gamma) R3(beta) R2(alpha) (the papers' y-z-x sequence). */
+static void euler_yzx_to_dcm(const double e[3], double d[3][3])
+{
+    double ca = cos(e[0]), sa = sin(e[0]), cb = cos(e[1]), sb = sin(e[1]);
+    double cg = cos(e[2]), sg = sin(e[2]);
+    double r[3][3] = {{cb * ca, sb, -cb * sa},
+                      {-cg * sb * ca + sg * sa, cg * cb, cg * sb * sa + sg * ca},
+                      {sg * sb * ca + cg * sa, -sg * cb, -sg * sb * sa + cg * ca}};
+    memcpy(d, r, sizeof r);
+}
+
+static void dcm_to_euler_yzx(const double d[3][3], double e[3])
+{
+    double s = d[0][1] > 1.0 ? 1.0 : (d[0][1] < -1.0 ? -1.0 : d[0][1]);
+    e[1] = asin(s);
+    e[0] = atan2(-d[0][2], d[0][0]);
+    e[2] = atan2(-d[2][1], d[1][1]);
+}
+
+static bool finite_n(const double *v, int n)
+{
+    for (int k = 0; k < n; k++) {
+        if (!isfinite(v[k])) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* ---------------------------------------------------------------- config */
+void plant_config_defaults(PlantConfig *c)
+{
+    memset(c, 0, sizeof *c);
+    c->orbit.a_m = EARTH_R_MEAN_M + 550.0e3;
+    c->orbit.e = 0.0;
+    c->orbit.i_rad = 0.5 * PLANT_PI;
+    c->orbit.j2 = false;
+    c->orbit.epoch_jd = 2461041.5; /* 2026-01-01 00:00 UTC */
+    c->field_model = GEOMAG_IGRF;
+    snprintf(c->igrf_path, sizeof c->igrf_path, "%s", "sim/data/igrf14coeffs.txt");
+    c->igrf_nmax = GEOMAG_NMAX;
+    c->field_b0_T = 3.0e-5; /* textbook 30 uT: |B| = 47 uT over the pole at 550 km */
+    c->field_hold = PLANT_HOLD_MIDPOINT;
+
+    physics_params_default(&c->physics);
+    c->supply_V = 12.0;
+
+    mag_params_defaults(&c->mag);
+    /* Field of the three rods at the magnetometer: rods co-located at the centre of mass,
+     * sensor 0.7 m away in direction (0.6, 0.64, 0.48); point-dipole field
+     * B = mu0/(4 pi r^3) (3 (m.e) e - m), m_j = k_j i_j.  At full current (~0.44 A, 7 A m^2)
+     * that is ~4 uT: why the firmware samples in a coils-off window. */
+    {
+        const double r = 0.7, e[3] = {0.6, 0.64, 0.48};
+        double f = 1.0e-7 / (r * r * r);
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                c->mag.coil_coupling_T_A[i][j] =
+                    f * c->physics.coils[j].k_Am2_per_A * (3.0 * e[i] * e[j] - (i == j ? 1.0 : 0.0));
+            }
+        }
+    }
+    gyro_params_defaults(&c->gyro);
+    sun_params_defaults(&c->sun);
+    tach_params_defaults(&c->tach);
+    coil_sense_params_defaults(&c->coil_sense);
+
+    c->stand_enabled = false;
+    c->att_init = PLANT_ATT_EULER_YZX;
+    c->q_BO0[0] = 1.0;
+    c->rate_frame = PLANT_RATE_REL_ORBIT;
+    c->seed = 1;
+    c->dt_s = 0.01;
+}
+
+#define CFG_FAIL(...)                                  \
+    do {                                               \
+        snprintf(err, (size_t)err_len, __VA_ARGS__);   \
+        return -1;                                     \
+    } while (0)
+
+int plant_config_check(const PlantConfig *c, char *err, int err_len)
+{
+    if (orbit_elements_check(&c->orbit) != 0) {
+        CFG_FAIL("orbit: invalid elements (a = %g m, e = %g, i = %g rad, epoch %g JD)",
+                 c->orbit.a_m, c->orbit.e, c->orbit.i_rad, c->orbit.epoch_jd);
+    }
+    if (c->field_model != GEOMAG_PAPER_DIPOLE && c->field_model != GEOMAG_TILTED_DIPOLE &&
+        c->field_model != GEOMAG_IGRF) {
+        CFG_FAIL("field: unknown model %d", (int)c->field_model);
+    }
+    if (c->igrf_nmax < 1 || c->igrf_nmax > GEOMAG_NMAX) {
+        CFG_FAIL("field: IGRF degree %d outside 1..%d", c->igrf_nmax, GEOMAG_NMAX);
+    }
+    if (!(isfinite(c->field_b0_T) && c->field_b0_T > 0.0 && c->field_b0_T < 1e-3)) {
+        CFG_FAIL("field: paper dipole B0 = %g T outside (0, 1e-3)", c->field_b0_T);
+    }
+    if (c->field_hold != PLANT_HOLD_MIDPOINT && c->field_hold != PLANT_HOLD_START) {
+        CFG_FAIL("field: unknown hold %d", (int)c->field_hold);
+    }
+    PhysStatus ps = physics_params_check(&c->physics);
+    if (ps != PHYS_OK) {
+        CFG_FAIL("physics: %s", phys_status_str(ps));
+    }
+    if (!(isfinite(c->supply_V) && c->supply_V >= 0.0 && c->supply_V <= 100.0)) {
+        CFG_FAIL("coils: supply %g V outside [0, 100]", c->supply_V);
+    }
+    if (mag_params_check(&c->mag, err, err_len) != 0 ||
+        gyro_params_check(&c->gyro, err, err_len) != 0 ||
+        sun_params_check(&c->sun, err, err_len) != 0 ||
+        tach_params_check(&c->tach, err, err_len) != 0) {
+        return -1;
+    }
+    if (!(isfinite(c->coil_sense.noise_A) && c->coil_sense.noise_A >= 0.0 &&
+          isfinite(c->coil_sense.lsb_A) && c->coil_sense.lsb_A >= 0.0)) {
+        CFG_FAIL("coil sense: noise and lsb must be finite and >= 0");
+    }
+    if (c->att_init != PLANT_ATT_EULER_YZX && c->att_init != PLANT_ATT_QUAT_BO) {
+        CFG_FAIL("init: unknown attitude form %d", (int)c->att_init);
+    }
+    if (!finite_n(c->q_BO0, 4) || !finite_n(c->euler_yzx0, 3)) {
+        CFG_FAIL("init: non-finite initial attitude");
+    }
+    if (c->att_init == PLANT_ATT_QUAT_BO) {
+        double n = sqrt(c->q_BO0[0] * c->q_BO0[0] + c->q_BO0[1] * c->q_BO0[1] +
+                        c->q_BO0[2] * c->q_BO0[2] + c->q_BO0[3] * c->q_BO0[3]);
+        if (fabs(n - 1.0) > 1e-6) {
+            CFG_FAIL("init: q_BO has norm %.9g (must be 1 within 1e-6)", n);
+        }
+    }
+    if (c->rate_frame != PLANT_RATE_REL_ORBIT && c->rate_frame != PLANT_RATE_INERTIAL) {
+        CFG_FAIL("init: unknown rate frame %d", (int)c->rate_frame);
+    }
+    if (!finite_n(c->omega0_B, 3) || !finite_n(c->wheel_h0, 3)) {
+        CFG_FAIL("init: non-finite initial rate or wheel momentum");
+    }
+    if (!c->physics.wheels_present &&
+        (c->wheel_h0[0] != 0.0 || c->wheel_h0[1] != 0.0 || c->wheel_h0[2] != 0.0)) {
+        CFG_FAIL("init: wheel momentum given but the spacecraft has no wheels");
+    }
+    if (!(isfinite(c->dt_s) && c->dt_s > 0.0 && c->dt_s <= 1.0)) {
+        CFG_FAIL("run: plant step %g s outside (0, 1]", c->dt_s);
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- init */
+static void field_at(const Plant *p, double t_s, OrbitSample *os, double b_N[3])
+{
+    orbit_eval(&p->cfg.orbit, t_s, os);
+    geomag_field_N(&p->field, &p->cfg.orbit, os, b_N);
+}
+
+static void dcm_BN_of(const Plant *p, double d[3][3])
+{
+    dq_to_dcm(p->st.q_BN, d);
+}
+
+int plant_init(Plant *p, const PlantConfig *c, char *err, int err_len)
+{
+    if (p == NULL || c == NULL) {
+        snprintf(err, (size_t)err_len, "plant_init: NULL argument");
+        return -1;
+    }
+    if (plant_config_check(c, err, err_len) != 0) {
+        return -1;
+    }
+    memset(p, 0, sizeof *p);
+    p->cfg = *c;
+    if (c->field_model == GEOMAG_PAPER_DIPOLE) {
+        geomag_init_paper_dipole(&p->field, c->field_b0_T);
+    } else {
+        int nmax = c->field_model == GEOMAG_TILTED_DIPOLE ? 1 : c->igrf_nmax;
+        char e2[256];
+        if (geomag_load_igrf(&p->field, c->igrf_path, jd_to_decimal_year(c->orbit.epoch_jd), nmax,
+                             e2, (int)sizeof e2) != 0) {
+            snprintf(err, (size_t)err_len, "field: %s", e2);
+            return -1;
+        }
+        p->field.kind = c->field_model;
+    }
+
+    OrbitSample os;
+    double b_N[3];
+    field_at(p, 0.0, &os, b_N);
+
+    double dcm_BO[3][3], dcm_BN[3][3], q_BN[4];
+    if (c->att_init == PLANT_ATT_QUAT_BO) {
+        dq_to_dcm(c->q_BO0, dcm_BO);
+    } else {
+        euler_yzx_to_dcm(c->euler_yzx0, dcm_BO);
+    }
+    m3_mul(CM(dcm_BO), CM(os.dcm_ON), dcm_BN);
+    dcm_to_quat(CM(dcm_BN), q_BN);
+
+    double omega_BN_B[3];
+    if (c->rate_frame == PLANT_RATE_REL_ORBIT) {
+        double w_ON_B[3];
+        dm3_mulv(CM(dcm_BO), os.omega_ON_O, w_ON_B);
+        for (int k = 0; k < 3; k++) {
+            omega_BN_B[k] = c->omega0_B[k] + w_ON_B[k];
+        }
+    } else {
+        memcpy(omega_BN_B, c->omega0_B, sizeof omega_BN_B);
+    }
+    double w_rel[3] = {0.0, 0.0, 0.0};
+    if (c->physics.wheels_present) {
+        for (int k = 0; k < 3; k++) {
+            w_rel[k] = c->wheel_h0[k] / c->physics.wheels[k].i_m_kgm2;
+        }
+    }
+    physics_state_init(&p->st, &c->physics, q_BN, omega_BN_B, w_rel);
+
+    p->in.supply_V = c->supply_V;
+    memcpy(p->in.b_N, b_N, sizeof b_N);
+    memcpy(p->in.r_N, os.r_N, sizeof os.r_N);
+    physics_outputs(&p->st, &c->physics, &p->in, &p->out);
+
+    mag_reset(&p->mag, c->seed);
+    gyro_reset(&p->gyro, c->seed);
+    sun_reset(&p->sun, c->seed);
+    tach_reset(&p->tach, c->seed);
+    coil_sense_reset(&p->coil_sense, c->seed);
+    return 0;
+}
+
+/* ---------------------------------------------------------------- commands */
+void plant_set_coil_duty(Plant *p, const double duty[3])
+{
+    for (int k = 0; k < 3; k++) {
+        double d = duty[k];
+        if (!isfinite(d)) {
+            d = 0.0;
+            p->input_rejects++;
+        }
+        p->in.coil_duty[k] = d > 1.0 ? 1.0 : (d < -1.0 ? -1.0 : d);
+    }
+}
+
+void plant_set_wheel_voltage(Plant *p, const double v[3])
+{
+    for (int k = 0; k < 3; k++) {
+        double u = v[k];
+        if (!isfinite(u)) {
+            u = 0.0;
+            p->input_rejects++;
+        }
+        p->in.wheel_voltage[k] = u;
+    }
+}
+
+double plant_time(const Plant *p)
+{
+    return (double)p->step_count * p->cfg.dt_s;
+}
+
+/* ---------------------------------------------------------------- step */
+int plant_step(Plant *p)
+{
+    const double dt = p->cfg.dt_s;
+    const double t0 = plant_time(p);
+    double t_hold = p->cfg.field_hold == PLANT_HOLD_MIDPOINT ? t0 + 0.5 * dt : t0;
+    OrbitSample os;
+    field_at(p, t_hold, &os, p->in.b_N);
+    memcpy(p->in.r_N, os.r_N, sizeof os.r_N);
+
+    double w0[3];
+    memcpy(w0, p->st.omega_BN_B, sizeof w0);
+    PhysStatus s = physics_step(&p->st, &p->cfg.physics, &p->in, dt, &p->out);
+    if (s != PHYS_OK) {
+        p->step_errors++;
+        return -1;
+    }
+    /* Integrating gyro: trapezoidal angle increment (coning is far below the noise at
+     * these rates). */
+    for (int k = 0; k < 3; k++) {
+        p->gyro_angle_B[k] += 0.5 * (w0[k] + p->st.omega_BN_B[k]) * dt;
+    }
+    p->gyro_since_s += dt;
+    p->step_count++;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- sensors */
+void plant_sample_sensors(Plant *p, PlantSensors *o)
+{
+    const double t = plant_time(p);
+    memset(o, 0, sizeof *o);
+    o->t_s = t;
+
+    OrbitSample os;
+    double b_N[3], b_B[3], dcm_BN[3][3];
+    field_at(p, t, &os, b_N);
+    dcm_BN_of(p, dcm_BN);
+    dm3_mulv(CM(dcm_BN), b_N, b_B);
+    mag_sample(&p->cfg.mag, &p->mag, t, b_B, p->st.coil_current, o->mag_B, &o->mag_valid);
+
+    double w_mean[3], dt_g;
+    if (p->gyro_since_s > 0.0) {
+        dt_g = p->gyro_since_s;
+        for (int k = 0; k < 3; k++) {
+            w_mean[k] = p->gyro_angle_B[k] / dt_g;
+        }
+    } else {
+        dt_g = p->cfg.dt_s; /* first sample (or two samples at one time): instantaneous */
+        memcpy(w_mean, p->st.omega_BN_B, sizeof w_mean);
+    }
+    gyro_sample(&p->cfg.gyro, &p->gyro, t, dt_g, w_mean, o->gyro_B, &o->gyro_valid);
+    memset(p->gyro_angle_B, 0, sizeof p->gyro_angle_B);
+    p->gyro_since_s = 0.0;
+
+    double s_N[3], s_B[3];
+    sun_direction_N(p->cfg.orbit.epoch_jd + t / 86400.0, s_N);
+    dm3_mulv(CM(dcm_BN), s_N, s_B);
+    bool ecl = sun_in_eclipse(os.r_N, s_N);
+    sun_sample(&p->cfg.sun, &p->sun, t, s_B, ecl, o->sun_B, &o->sun_valid);
+
+    double w_rel[3];
+    physics_wheel_speed(&p->st, &p->cfg.physics, w_rel);
+    tach_sample(&p->cfg.tach, &p->tach, t, w_rel, o->wheel_speed, &o->wheel_valid);
+
+    coil_sense_sample(&p->cfg.coil_sense, &p->coil_sense, p->st.coil_current, o->coil_current);
+    memcpy(o->coil_temp_C, p->st.coil_temp_C, sizeof o->coil_temp_C);
+    o->supply_V = p->in.supply_V;
+    p->last_sample_t_s = t;
+    p->sampled_once = true;
+}
+
+/* ---------------------------------------------------------------- truth */
+void plant_truth(const Plant *p, PlantTruth *o)
+{
+    const double t = plant_time(p);
+    memset(o, 0, sizeof *o);
+    o->t_s = t;
+    OrbitSample os;
+    PhysicsInputs in = p->in;
+    field_at(p, t, &os, in.b_N);
+    memcpy(in.r_N, os.r_N, sizeof os.r_N);
+    PhysicsOutputs po;
+    physics_outputs(&p->st, &p->cfg.physics, &in, &po);
+
+    double dcm_BN[3][3], dcm_BO[3][3], w_ON_B[3];
+    dcm_BN_of(p, dcm_BN);
+    m3_mul_bt(CM(dcm_BN), CM(os.dcm_ON), dcm_BO); /* dcm_BO = dcm_BN dcm_NO = dcm_BN dcm_ON^T */
+    memcpy(o->q_BN, p->st.q_BN, sizeof o->q_BN);
+    dcm_to_quat(CM(dcm_BO), o->q_BO);
+    memcpy(o->omega_BN_B, p->st.omega_BN_B, sizeof o->omega_BN_B);
+    dm3_mulv(CM(dcm_BO), os.omega_ON_O, w_ON_B);
+    for (int k = 0; k < 3; k++) {
+        o->omega_BO_B[k] = p->st.omega_BN_B[k] - w_ON_B[k];
+    }
+    dcm_to_euler_yzx(CM(dcm_BO), o->euler_yzx);
+    memcpy(o->h_wheel_B, po.wheel_h_rel, sizeof o->h_wheel_B);
+    memcpy(o->wheel_speed, po.wheel_speed, sizeof o->wheel_speed);
+    memcpy(o->wheel_voltage, po.wheel_voltage, sizeof o->wheel_voltage);
+    memcpy(o->b_B, po.b_B, sizeof o->b_B);
+    memcpy(o->dipole_B, po.dipole_coil_B, sizeof o->dipole_B);
+    memcpy(o->coil_current, p->st.coil_current, sizeof o->coil_current);
+    memcpy(o->torque_mag_B, po.torque_mag_B, sizeof o->torque_mag_B);
+    memcpy(o->torque_dist_B, po.torque_dist_B, sizeof o->torque_dist_B);
+    o->u_rad = os.u_rad;
+    memcpy(o->h_total_N, po.h_total_N, sizeof o->h_total_N);
+    o->energy_J = po.energy_J;
+    double s_N[3];
+    sun_direction_N(p->cfg.orbit.epoch_jd + t / 86400.0, s_N);
+    o->eclipse = sun_in_eclipse(os.r_N, s_N);
+}

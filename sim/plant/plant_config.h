@@ -1,0 +1,87 @@
+/** @file plant_config.h  @brief PlantConfig (everything a scenario sets) and the Plant object.
+ *
+ *  Frames (see orbit.h): N inertial, O the papers' orbital frame (x_O along velocity, y_O
+ *  radial up, z_O = x_O x y_O = minus the orbit normal), B body.  dcm_BO is passive
+ *  (v_B = dcm_BO v_O); the papers' A is dcm_OB.  Euler angles y-z-x (alpha about y, beta about
+ *  z, gamma about x): dcm_BO = R1(gamma) R3(beta) R2(alpha).
+ *
+ *  Initial state: attitude relative to O (quaternion q_BO or the papers' Euler angles);
+ *  initial rate in body axes either relative to O (omega_BO_B, what the papers' Fig. 2 and
+ *  law (7) use) or inertial (omega_BN_B, what a gyro measures); initial wheel momentum as the
+ *  paper-001 H = I_M Omega (relative to the body) in N m s.
+ */
+#ifndef SIM_PLANT_CONFIG_H
+#define SIM_PLANT_CONFIG_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "plant/geomag.h"
+#include "plant/orbit.h"
+#include "plant/physics.h"
+#include "plant/plant.h"
+#include "plant/sensors.h"
+
+#define PLANT_PATH_MAX 256
+
+typedef enum { PLANT_ATT_EULER_YZX = 0, PLANT_ATT_QUAT_BO = 1 } PlantAttInit;
+typedef enum { PLANT_RATE_REL_ORBIT = 0, PLANT_RATE_INERTIAL = 1 } PlantRateFrame;
+/** When in the step the field and position are evaluated (held over the RK4 step). */
+typedef enum { PLANT_HOLD_MIDPOINT = 0, PLANT_HOLD_START = 1 } PlantFieldHold;
+
+struct PlantConfig {
+    /* orbit and environment */
+    OrbitElements   orbit;
+    GeomagModelKind field_model;
+    char            igrf_path[PLANT_PATH_MAX]; /**< coefficient file (IGRF and tilted dipole) */
+    int             igrf_nmax;                 /**< degree used by GEOMAG_IGRF (1..13) */
+    double          field_b0_T;                /**< [T] paper dipole: equatorial field at R_E */
+    PlantFieldHold  field_hold;                /**< default midpoint (see plant.c) */
+
+    /* body, wheels, coils, disturbances (plant/physics.h) */
+    PhysicsParams   physics;
+    double          supply_V;                  /**< [V] coil H-bridge supply */
+
+    /* sensors */
+    MagParams       mag;
+    GyroParams      gyro;
+    SunParams       sun;
+    TachParams      tach;
+    CoilSenseParams coil_sense;
+
+    /* ground test stand (paper 000, eq. 10-12) instead of the orbiting body */
+    bool            stand_enabled;
+
+    /* initial state */
+    PlantAttInit    att_init;
+    double          q_BO0[4];        /**< scalar-first, used when att_init = QUAT_BO */
+    double          euler_yzx0[3];   /**< [rad] alpha, beta, gamma, used when att_init = EULER */
+    PlantRateFrame  rate_frame;
+    double          omega0_B[3];     /**< [rad/s] initial body rate, frame per rate_frame */
+    double          wheel_h0[3];     /**< [N m s] initial wheel momentum H = I_M Omega */
+
+    uint64_t        seed;            /**< noise seed (each sensor its own stream) */
+    double          dt_s;            /**< [s] plant step (default 0.01 s, 100 Hz) */
+};
+
+struct Plant {
+    PlantConfig    cfg;
+    GeomagModel    field;
+    PhysicsState   st;
+    PhysicsInputs  in;             /**< inputs of the last step (duty, voltages, field...) */
+    PhysicsOutputs out;            /**< observables after the last step */
+    MagState       mag;
+    GyroState      gyro;
+    SunState       sun;
+    TachState      tach;
+    CoilSenseState coil_sense;
+    uint64_t       step_count;     /**< time = step_count * dt: no accumulated rounding */
+    double         gyro_angle_B[3];/**< [rad] integral of omega_BN_B since the last gyro sample */
+    double         gyro_since_s;   /**< [s] time that integral spans */
+    double         last_sample_t_s;
+    bool           sampled_once;
+    uint32_t       input_rejects;  /**< non-finite commands replaced by 0 */
+    uint32_t       step_errors;    /**< physics_step refusals */
+};
+
+#endif
