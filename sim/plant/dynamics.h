@@ -33,7 +33,9 @@ typedef enum {
 /** Human-readable text for a status (never NULL). */
 const char *phys_status_str(PhysStatus s);
 
-/* Small double-precision helpers (row-major 3x3). */
+/* Small double-precision helpers (row-major 3x3).  ISO C99 does not convert double (*)[3] to
+ * const double (*)[3] implicitly: wrap a non-const matrix argument in DM3_C(). */
+#define DM3_C(m) ((const double(*)[3])(m))
 void   dv3_cross(const double a[3], const double b[3], double out[3]);
 double dv3_dot(const double a[3], const double b[3]);
 double dv3_norm(const double a[3]);

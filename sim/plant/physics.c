@@ -1,0 +1,354 @@
+/* Coupled RK4 physics step of the plant (see physics.h). */
+#include "plant/physics.h"
+
+#include <math.h>
+#include <string.h>
+
+#define NX 13 /* q(4) omega(3) wheel_h(3) coil_current(3) */
+
+/* Everything held over one step, computed once at its start. */
+typedef struct {
+    const PhysicsParams *p;
+    const PhysicsInputs *in;
+    double ib[3][3];      /* body inertia without the rotors' axial spin inertia */
+    double ib_inv[3][3];
+    double u_wheel[3];    /* [V] applied wheel voltages (limits sampled at step start) */
+    double v_coil[3];     /* [V] average bridge voltages */
+    double temp_C[3];     /* coil temperatures */
+} StepCtx;
+
+void physics_params_default(PhysicsParams *p)
+{
+    memset(p, 0, sizeof *p);
+    for (int i = 0; i < 3; i++) {
+        p->inertia_B[i][i] = 20.0; /* paper 000: J = 20 kg m^2 */
+        coil_params_default(&p->coils[i]);
+        wheel_params_default(&p->wheels[i]);
+    }
+    p->wheels_present = true;
+    p->gravity_gradient = true;
+    p->mu_m3_s2 = 3.986004418e14;
+}
+
+/* I_b = I_locked - diag(I_M). */
+static void body_inertia(const PhysicsParams *p, double ib[3][3])
+{
+    memcpy(ib, p->inertia_B, sizeof(double[3][3]));
+    if (p->wheels_present) {
+        for (int i = 0; i < 3; i++) {
+            ib[i][i] -= p->wheels[i].i_m_kgm2;
+        }
+    }
+}
+
+PhysStatus physics_params_check(const PhysicsParams *p)
+{
+    PhysStatus st = dyn_inertia_check(p->inertia_B);
+    if (st != PHYS_OK) {
+        return st;
+    }
+    for (int i = 0; i < 3; i++) {
+        if ((st = coil_params_check(&p->coils[i])) != PHYS_OK) {
+            return st;
+        }
+        if (p->wheels_present && (st = wheel_params_check(&p->wheels[i])) != PHYS_OK) {
+            return st;
+        }
+        if (!isfinite(p->residual_dipole_B[i])) {
+            return PHYS_E_NONFINITE;
+        }
+    }
+    if (!isfinite(p->mu_m3_s2)) {
+        return PHYS_E_NONFINITE;
+    }
+    if (p->gravity_gradient && !(p->mu_m3_s2 > 0.0)) {
+        return PHYS_E_INPUT;
+    }
+    /* The rotors' axial inertia must leave a positive-definite rest of the body. */
+    double ib[3][3];
+    body_inertia(p, ib);
+    for (int i = 0; i < 3; i++) {
+        if (!(ib[i][i] > 0.0)) {
+            return PHYS_E_WHEEL;
+        }
+    }
+    double m2 = ib[0][0] * ib[1][1] - ib[0][1] * ib[1][0];
+    double inv[3][3];
+    if (!(m2 > 0.0) || dm3_inverse(DM3_C(ib), inv) != PHYS_OK ||
+        !(ib[0][0] * (ib[1][1] * ib[2][2] - ib[1][2] * ib[2][1]) -
+              ib[0][1] * (ib[1][0] * ib[2][2] - ib[1][2] * ib[2][0]) +
+              ib[0][2] * (ib[1][0] * ib[2][1] - ib[1][1] * ib[2][0]) >
+          0.0)) {
+        return PHYS_E_WHEEL;
+    }
+    return PHYS_OK;
+}
+
+PhysStatus physics_inputs_check(const PhysicsParams *p, const PhysicsInputs *in)
+{
+    for (int i = 0; i < 3; i++) {
+        if (!isfinite(in->coil_duty[i]) || !isfinite(in->wheel_voltage[i]) ||
+            !isfinite(in->b_N[i]) || !isfinite(in->r_N[i]) || !isfinite(in->tau_ext_B[i])) {
+            return PHYS_E_NONFINITE;
+        }
+    }
+    if (!isfinite(in->supply_V)) {
+        return PHYS_E_NONFINITE;
+    }
+    if (in->supply_V < 0.0) {
+        return PHYS_E_INPUT;
+    }
+    if (p->gravity_gradient && !(dv3_norm(in->r_N) > 0.0)) {
+        return PHYS_E_INPUT;
+    }
+    return PHYS_OK;
+}
+
+void physics_state_init(PhysicsState *s, const PhysicsParams *p, const double q_BN[4],
+                        const double omega_BN_B[3], const double wheel_speed_rel[3])
+{
+    memset(s, 0, sizeof *s);
+    memcpy(s->q_BN, q_BN, sizeof s->q_BN);
+    (void)dq_normalize(s->q_BN);
+    for (int i = 0; i < 3; i++) {
+        s->omega_BN_B[i] = omega_BN_B[i];
+        s->wheel_h[i] = p->wheels_present
+                            ? p->wheels[i].i_m_kgm2 * (wheel_speed_rel[i] + omega_BN_B[i])
+                            : 0.0;
+        s->coil_current[i] = 0.0;
+        s->coil_temp_C[i] = p->coils[i].t_amb_C;
+    }
+}
+
+static double wheel_rel_speed(const PhysicsParams *p, int i, double h, double w_axis)
+{
+    return p->wheels_present ? h / p->wheels[i].i_m_kgm2 - w_axis : 0.0;
+}
+
+/* Body-axis field and position at attitude q (q need not be exactly unit inside a step). */
+static void to_body(const double q[4], const double v_N[3], double v_B[3])
+{
+    double d[3][3];
+    dq_to_dcm(q, d);
+    double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    dm3_mulv(DM3_C(d), v_N, v_B);
+    for (int i = 0; i < 3; i++) {
+        v_B[i] /= n2;
+    }
+}
+
+/* External torques on the body at state x; parts returned for the outputs. */
+static void external_torques(const StepCtx *c, const double *x, double b_B[3], double m_coil[3],
+                             double t_mag[3], double t_res[3], double t_gg[3], double t_ext[3])
+{
+    const PhysicsParams *p = c->p;
+    to_body(x, c->in->b_N, b_B);
+    for (int i = 0; i < 3; i++) {
+        m_coil[i] = coil_dipole(&p->coils[i], x[10 + i]);
+    }
+    disturb_dipole_torque(m_coil, b_B, t_mag);
+    disturb_dipole_torque(p->residual_dipole_B, b_B, t_res);
+    if (p->gravity_gradient) {
+        double r_B[3];
+        to_body(x, c->in->r_N, r_B);
+        disturb_gravity_gradient(p->inertia_B, p->mu_m3_s2, r_B, t_gg);
+    } else {
+        t_gg[0] = t_gg[1] = t_gg[2] = 0.0;
+    }
+    for (int i = 0; i < 3; i++) {
+        t_ext[i] = t_mag[i] + t_res[i] + t_gg[i] + c->in->tau_ext_B[i];
+    }
+}
+
+static void wheel_torques(const StepCtx *c, const double *x, double omega_rel[3], double t_m[3],
+                          double t_f[3])
+{
+    const PhysicsParams *p = c->p;
+    for (int i = 0; i < 3; i++) {
+        if (!p->wheels_present) {
+            omega_rel[i] = t_m[i] = t_f[i] = 0.0;
+            continue;
+        }
+        omega_rel[i] = wheel_rel_speed(p, i, x[7 + i], x[4 + i]);
+        t_m[i] = c->in->wheel_coast[i] ? 0.0
+                                       : wheel_motor_torque(&p->wheels[i], c->u_wheel[i], omega_rel[i]);
+        t_f[i] = wheel_friction_torque(&p->wheels[i], omega_rel[i]);
+    }
+}
+
+static void deriv(const StepCtx *c, const double *x, double *dx)
+{
+    double b_B[3], m_coil[3], t_mag[3], t_res[3], t_gg[3], t_ext[3];
+    external_torques(c, x, b_B, m_coil, t_mag, t_res, t_gg, t_ext);
+    double omega_rel[3], t_m[3], t_f[3], hdot[3];
+    wheel_torques(c, x, omega_rel, t_m, t_f);
+    for (int i = 0; i < 3; i++) {
+        hdot[i] = t_m[i] - t_f[i];
+    }
+    dq_derivative(x, x + 4, dx);
+    dyn_omega_dot(c->ib, c->ib_inv, x + 4, x + 7, hdot, t_ext, dx + 4);
+    for (int i = 0; i < 3; i++) {
+        dx[7 + i] = hdot[i];
+        dx[10 + i] = coil_current_rate(&c->p->coils[i], x[10 + i], c->temp_C[i], c->v_coil[i]);
+    }
+}
+
+static void pack(const PhysicsState *s, double *x)
+{
+    memcpy(x, s->q_BN, 4 * sizeof(double));
+    memcpy(x + 4, s->omega_BN_B, 3 * sizeof(double));
+    memcpy(x + 7, s->wheel_h, 3 * sizeof(double));
+    memcpy(x + 10, s->coil_current, 3 * sizeof(double));
+}
+
+static void unpack(const double *x, PhysicsState *s)
+{
+    memcpy(s->q_BN, x, 4 * sizeof(double));
+    memcpy(s->omega_BN_B, x + 4, 3 * sizeof(double));
+    memcpy(s->wheel_h, x + 7, 3 * sizeof(double));
+    memcpy(s->coil_current, x + 10, 3 * sizeof(double));
+}
+
+static PhysStatus ctx_init(StepCtx *c, const PhysicsState *s, const PhysicsParams *p,
+                           const PhysicsInputs *in)
+{
+    c->p = p;
+    c->in = in;
+    body_inertia(p, c->ib);
+    PhysStatus st = dm3_inverse(DM3_C(c->ib), c->ib_inv);
+    if (st != PHYS_OK) {
+        return st;
+    }
+    for (int i = 0; i < 3; i++) {
+        double w_rel = wheel_rel_speed(p, i, s->wheel_h[i], s->omega_BN_B[i]);
+        c->u_wheel[i] = (p->wheels_present && !in->wheel_coast[i])
+                            ? wheel_limit_voltage(&p->wheels[i], in->wheel_voltage[i], w_rel)
+                            : 0.0;
+        c->v_coil[i] = coil_bridge_voltage(in->coil_duty[i], in->supply_V);
+        c->temp_C[i] = s->coil_temp_C[i];
+    }
+    return PHYS_OK;
+}
+
+static void outputs_from_ctx(const StepCtx *c, const PhysicsState *s, PhysicsOutputs *o)
+{
+    const PhysicsParams *p = c->p;
+    double x[NX];
+    pack(s, x);
+    double t_ext[3];
+    external_torques(c, x, o->b_B, o->dipole_coil_B, o->torque_mag_B, o->torque_res_B,
+                     o->torque_gg_B, t_ext);
+    wheel_torques(c, x, o->wheel_speed, o->wheel_motor_torque, o->wheel_friction_torque);
+    for (int i = 0; i < 3; i++) {
+        o->torque_dist_B[i] = o->torque_res_B[i] + o->torque_gg_B[i];
+        o->coil_voltage[i] = c->v_coil[i];
+        o->coil_resistance[i] = coil_resistance(&p->coils[i], s->coil_temp_C[i]);
+        o->coil_power_W[i] = s->coil_current[i] * s->coil_current[i] * o->coil_resistance[i];
+        o->wheel_voltage[i] = c->u_wheel[i];
+        o->wheel_h_rel[i] = p->wheels_present ? p->wheels[i].i_m_kgm2 * o->wheel_speed[i] : 0.0;
+    }
+    dm3_mulv(c->ib, s->omega_BN_B, o->h_total_B);
+    for (int i = 0; i < 3; i++) {
+        o->h_total_B[i] += s->wheel_h[i];
+    }
+    double d[3][3];
+    dq_to_dcm(s->q_BN, d);
+    dm3_tmulv(DM3_C(d), o->h_total_B, o->h_total_N);
+    o->energy_J = physics_energy(s, p);
+}
+
+void physics_outputs(const PhysicsState *s, const PhysicsParams *p, const PhysicsInputs *in,
+                     PhysicsOutputs *out)
+{
+    StepCtx c;
+    if (ctx_init(&c, s, p, in) != PHYS_OK) {
+        memset(out, 0, sizeof *out);
+        return;
+    }
+    outputs_from_ctx(&c, s, out);
+}
+
+PhysStatus physics_step(PhysicsState *s, const PhysicsParams *p, const PhysicsInputs *in,
+                        double dt, PhysicsOutputs *out)
+{
+    PhysStatus st = physics_inputs_check(p, in);
+    if (st == PHYS_OK && !(isfinite(dt) && dt > 0.0)) {
+        st = isfinite(dt) ? PHYS_E_INPUT : PHYS_E_NONFINITE;
+    }
+    StepCtx c;
+    if (st == PHYS_OK) {
+        st = ctx_init(&c, s, p, in);
+    }
+    if (st != PHYS_OK) {
+        if (out != NULL) {
+            memset(out, 0, sizeof *out);
+        }
+        return st;
+    }
+
+    double x0[NX], k1[NX], k2[NX], k3[NX], k4[NX], xt[NX];
+    pack(s, x0);
+    deriv(&c, x0, k1);
+    for (int k = 0; k < NX; k++) {
+        xt[k] = x0[k] + 0.5 * dt * k1[k];
+    }
+    deriv(&c, xt, k2);
+    for (int k = 0; k < NX; k++) {
+        xt[k] = x0[k] + 0.5 * dt * k2[k];
+    }
+    deriv(&c, xt, k3);
+    for (int k = 0; k < NX; k++) {
+        xt[k] = x0[k] + dt * k3[k];
+    }
+    deriv(&c, xt, k4);
+    for (int k = 0; k < NX; k++) {
+        xt[k] = x0[k] + dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]);
+    }
+
+    double i0[3];
+    memcpy(i0, s->coil_current, sizeof i0);
+    unpack(xt, s);
+    (void)dq_normalize(s->q_BN);
+    /* Thermal model: once per step with the step's rms current (trapezoid of i^2). */
+    for (int i = 0; i < 3; i++) {
+        double i_rms = sqrt(0.5 * (i0[i] * i0[i] + s->coil_current[i] * s->coil_current[i]));
+        s->coil_temp_C[i] = coil_temp_step(&p->coils[i], s->coil_temp_C[i], i_rms, dt);
+    }
+    if (out != NULL) {
+        outputs_from_ctx(&c, s, out);
+    }
+    return PHYS_OK;
+}
+
+void physics_angular_momentum_N(const PhysicsState *s, const PhysicsParams *p, double h_N[3])
+{
+    double ib[3][3], h_B[3], d[3][3];
+    body_inertia(p, ib);
+    dm3_mulv(DM3_C(ib), s->omega_BN_B, h_B);
+    for (int i = 0; i < 3; i++) {
+        h_B[i] += s->wheel_h[i];
+    }
+    dq_to_dcm(s->q_BN, d);
+    dm3_tmulv(DM3_C(d), h_B, h_N);
+}
+
+double physics_energy(const PhysicsState *s, const PhysicsParams *p)
+{
+    double ib[3][3], iw[3];
+    body_inertia(p, ib);
+    dm3_mulv(DM3_C(ib), s->omega_BN_B, iw);
+    double e = 0.5 * dv3_dot(s->omega_BN_B, iw);
+    if (p->wheels_present) {
+        for (int i = 0; i < 3; i++) {
+            e += 0.5 * s->wheel_h[i] * s->wheel_h[i] / p->wheels[i].i_m_kgm2;
+        }
+    }
+    return e;
+}
+
+void physics_wheel_speed(const PhysicsState *s, const PhysicsParams *p, double omega_rel[3])
+{
+    for (int i = 0; i < 3; i++) {
+        omega_rel[i] = wheel_rel_speed(p, i, s->wheel_h[i], s->omega_BN_B[i]);
+    }
+}

@@ -1,0 +1,61 @@
+/* Reaction-wheel DC-motor drive with limits and friction (see wheels.h). */
+#include "plant/wheels.h"
+
+#include <math.h>
+
+void wheel_params_default(WheelParams *p)
+{
+    p->i_m_kgm2 = 0.15;
+    p->t_g_s = 3.33;
+    p->mu_rad_s_per_V = 27.5;
+    p->u_max_V = 24.0;
+    p->omega_max_rad_s = 6000.0 * 2.0 * 3.14159265358979323846 / 60.0;
+    p->c_visc_Nms = 2e-5;
+    p->tau_coulomb_Nm = 2e-3;
+    p->omega_coulomb_rad_s = 0.5;
+}
+
+PhysStatus wheel_params_check(const WheelParams *p)
+{
+    const double v[] = {p->i_m_kgm2, p->t_g_s, p->mu_rad_s_per_V, p->u_max_V,
+                        p->omega_max_rad_s, p->c_visc_Nms, p->tau_coulomb_Nm,
+                        p->omega_coulomb_rad_s};
+    for (unsigned k = 0; k < sizeof v / sizeof v[0]; k++) {
+        if (!isfinite(v[k])) {
+            return PHYS_E_NONFINITE;
+        }
+    }
+    if (!(p->i_m_kgm2 > 0.0) || !(p->t_g_s > 0.0) || !(p->mu_rad_s_per_V > 0.0) ||
+        !(p->u_max_V > 0.0) || !(p->omega_max_rad_s > 0.0) || p->c_visc_Nms < 0.0 ||
+        p->tau_coulomb_Nm < 0.0 || !(p->omega_coulomb_rad_s > 0.0)) {
+        return PHYS_E_WHEEL;
+    }
+    return PHYS_OK;
+}
+
+double wheel_limit_voltage(const WheelParams *p, double u_cmd_V, double omega_rel)
+{
+    if (!isfinite(u_cmd_V)) {
+        return 0.0;
+    }
+    double u = fmax(-p->u_max_V, fmin(p->u_max_V, u_cmd_V));
+    /* At the speed limit the drive holds the voltage to the limit speed's back-EMF in the
+     * accelerating direction: the rotor then settles at omega_max, and braking stays free. */
+    double u_hold = p->omega_max_rad_s / p->mu_rad_s_per_V;
+    if (omega_rel >= p->omega_max_rad_s && u > u_hold) {
+        u = u_hold;
+    } else if (omega_rel <= -p->omega_max_rad_s && u < -u_hold) {
+        u = -u_hold;
+    }
+    return u;
+}
+
+double wheel_motor_torque(const WheelParams *p, double u_V, double omega_rel)
+{
+    return p->i_m_kgm2 / p->t_g_s * (p->mu_rad_s_per_V * u_V - omega_rel);
+}
+
+double wheel_friction_torque(const WheelParams *p, double omega_rel)
+{
+    return p->c_visc_Nms * omega_rel + p->tau_coulomb_Nm * tanh(omega_rel / p->omega_coulomb_rad_s);
+}
