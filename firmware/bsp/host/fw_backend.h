@@ -1,0 +1,28 @@
+/** @file fw_backend.h  @brief What the host firmware process runs each cycle.  One
+ *  implementation is linked per executable: fw_backend_app.c (the real firmware/app) or a
+ *  test-only stand-in (tests/e2e/standin_fw.c, never used by `make sil`).
+ */
+#ifndef FW_BACKEND_H
+#define FW_BACKEND_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "app/adcs_io.h"
+
+#define FW_HEALTH_N 16
+
+/** Loads the firmware defaults, then the scenario's fw.* parameters (validated as a set).
+ *  scenario_path may be NULL (defaults only).  Returns 0, or -1 with a message naming the
+ *  file, line and parameter in err. */
+int  fwb_open(const char *scenario_path, char *err, size_t errlen);
+/** Runs exactly one firmware cycle.  Time comes only from in->t_us. */
+void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out);
+/** Health counters for telemetry (slot meaning: fwb_health_name) and the reason code of the
+ *  last mode transition. */
+void fwb_health(int32_t counters[FW_HEALTH_N], int32_t *last_mode_reason);
+const char *fwb_health_name(int slot);  /**< NULL for a spare slot */
+const char *fwb_name(void);              /**< "app" or "standin" */
+void fwb_close(void);
+
+#endif

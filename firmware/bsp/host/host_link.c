@@ -1,0 +1,155 @@
+/* Firmware side of the SIL lockstep; see host_link.h. */
+#include "bsp/host/host_link.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "adcs_event_t.h"
+#include "adcs_telemetry_t.h"
+#include "bsp/host/fw_backend.h"
+
+static const char *mode_name(unsigned m)
+{
+    static const char *const names[] = {"SAFE", "DETUMBLE", "STABILIZE", "SLEW", "POINT"};
+    return m < sizeof names / sizeof names[0] ? names[m] : "?";
+}
+
+static void copy3f(float *dst, const float *src)
+{
+    dst[0] = src[0];
+    dst[1] = src[1];
+    dst[2] = src[2];
+}
+
+static void publish_event(HostLink *hl, const AdcsSensorInput *in, uint8_t from, uint8_t to)
+{
+    static uint8_t buf[HOST_MSG_MAX];
+    char text[96];
+    int32_t counters[FW_HEALTH_N], reason = 0;
+    adcs_event_t ev;
+    fwb_health(counters, &reason);
+    snprintf(text, sizeof text, "mode %s -> %s (reason %d)", mode_name(from), mode_name(to),
+             (int)reason);
+    memset(&ev, 0, sizeof ev);
+    ev.t_us = (int64_t)in->t_us;
+    ev.seq = (int32_t)in->seq;
+    ev.source = ADCS_EVENT_T_SOURCE_FIRMWARE;
+    ev.code = ADCS_EVENT_T_CODE_MODE;
+    ev.arg0 = from;
+    ev.arg1 = to;
+    ev.arg2 = reason;
+    ev.text = text;
+    int n = adcs_event_t_encode(buf, 0, (int)sizeof buf, &ev);
+    if (n > 0) lcm_publish(hl->lcm, HOST_CH_EVENT, buf, (unsigned)n);
+}
+
+static void publish_tlm(HostLink *hl, const AdcsSensorInput *in, const AdcsCycleOutput *out)
+{
+    static uint8_t buf[HOST_MSG_MAX];
+    adcs_telemetry_t t;
+    int32_t reason = 0;
+    memset(&t, 0, sizeof t);
+    t.t_us = (int64_t)in->t_us;
+    t.seq = (int32_t)in->seq;
+    t.mode = (int8_t)out->mode;
+    t.faults = (int32_t)out->faults;
+    t.n_cycles = hl->n_cycles;
+    t.n_repeat = hl->n_repeat;
+    t.n_stale = hl->n_stale;
+    t.n_gap = hl->n_gap;
+    fwb_health(t.counters, &reason);
+    int n = adcs_telemetry_t_encode(buf, 0, (int)sizeof buf, &t);
+    if (n > 0) lcm_publish(hl->lcm, HOST_CH_TLM, buf, (unsigned)n);
+}
+
+static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
+{
+    AdcsSensorInput *in = &hl->in;
+    AdcsCycleOutput *out = &hl->out;
+    adcs_cycle_output_t msg;
+
+    in->seq = (uint32_t)s->seq;
+    in->t_us = (uint64_t)s->t_us;
+    copy3f(in->mag_B.v, s->mag_B);
+    copy3f(in->gyro_B.v, s->gyro_B);
+    copy3f(in->sun_B.v, s->sun_B);
+    copy3f(in->wheel_speed.v, s->wheel_speed);
+    copy3f(in->coil_current.v, s->coil_current);
+    in->valid = (uint32_t)s->valid;
+
+    memset(out, 0, sizeof *out);
+    fwb_cycle(in, out);
+    out->seq = in->seq; /* the answer always names the sample it belongs to */
+    hl->n_cycles++;
+
+    if (!hl->have_mode || out->mode != hl->last_mode) {
+        publish_event(hl, in, hl->have_mode ? hl->last_mode : out->mode, out->mode);
+        hl->last_mode = out->mode;
+        hl->have_mode = 1;
+    }
+    if (hl->tlm_every > 0 && s->seq % hl->tlm_every == 0) publish_tlm(hl, in, out);
+
+    memset(&msg, 0, sizeof msg);
+    msg.seq = s->seq;
+    msg.mode = (int8_t)out->mode;
+    msg.valid = (int8_t)out->valid;
+    msg.att_valid = (int8_t)out->att_valid;
+    msg.cmd_counter = (int16_t)out->cmd_counter;
+    msg.n_can_frames = 0; /* the CAN backend adds the frames it sent this cycle */
+    copy3f(msg.dipole_B, out->dipole_B.v);
+    copy3f(msg.pwm_duty, out->pwm_duty);
+    msg.coil_on_time_s = out->coil_on_time_s;
+    copy3f(msg.wheel_voltage, out->wheel_voltage);
+    memcpy(msg.q_BO_est, out->q_BO_est.q, sizeof msg.q_BO_est);
+    copy3f(msg.omega_BO_est, out->omega_BO_est.v);
+    copy3f(msg.gyro_bias_est, out->gyro_bias_est.v);
+    msg.faults = (int32_t)out->faults;
+    hl->answer_len = adcs_cycle_output_t_encode(hl->answer_raw, 0, (int)sizeof hl->answer_raw, &msg);
+}
+
+static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel,
+                      const adcs_sensor_sample_t *s, void *user)
+{
+    HostLink *hl = user;
+    (void)rbuf;
+    (void)channel;
+    hl->cycles_since_poll++;
+    if (s->flags & ADCS_SENSOR_SAMPLE_T_FLAG_END) {
+        hl->ended = 1;
+        return;
+    }
+    if (s->seq < 0) {
+        hl->n_bad++;
+        return;
+    }
+    if (hl->last_seq >= 0 && s->seq == hl->last_seq) {
+        hl->n_repeat++; /* our answer was lost or late: send the same bytes again */
+    } else if (hl->last_seq >= 0 && s->seq < hl->last_seq) {
+        hl->n_stale++;
+        return;
+    } else {
+        if (s->seq != hl->last_seq + 1) hl->n_gap++;
+        hl->last_seq = s->seq;
+        run_cycle(hl, s);
+    }
+    if (hl->answer_len > 0)
+        lcm_publish(hl->lcm, HOST_CH_CYCLE, hl->answer_raw, (unsigned)hl->answer_len);
+}
+
+int host_link_init(HostLink *hl, lcm_t *lcm, int32_t tlm_every)
+{
+    memset(hl, 0, sizeof *hl);
+    hl->lcm = lcm;
+    hl->tlm_every = tlm_every;
+    hl->last_seq = -1;
+    hl->sub = (lcm_subscription_t *)adcs_sensor_sample_t_subscribe(lcm, HOST_CH_SENSORS,
+                                                                    on_sample, hl);
+    return hl->sub ? 0 : -1;
+}
+
+void host_link_fini(HostLink *hl)
+{
+    if (hl->sub)
+        adcs_sensor_sample_t_unsubscribe(hl->lcm, (adcs_sensor_sample_t_subscription_t *)hl->sub);
+    hl->sub = NULL;
+}

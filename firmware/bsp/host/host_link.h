@@ -1,0 +1,51 @@
+/** @file host_link.h  @brief Firmware side of the SIL lockstep over LCM: the host
+ *  implementation of the firmware's sensor, time and actuator boundary.
+ *
+ *  The firmware's only clock is the plant's sample (t_us); nothing here reads the host clock
+ *  except the silence watchdog of the process main.  On each sample with a new seq it runs
+ *  exactly one cycle (fwb_cycle) and answers on ADCS_CYCLE; a repeated seq (the plant
+ *  re-published because our answer was lost or late) is answered from the cache without
+ *  running the cycle again; an older seq is ignored.  All counted.
+ *  Telemetry counters[] slots: fwb_health_name(i) (the firmware's own counters).
+ *  Works over any LCM provider: udpm:// between processes, memq:// inside one process.
+ */
+#ifndef HOST_LINK_H
+#define HOST_LINK_H
+
+#include <stdint.h>
+
+#include <lcm/lcm.h>
+
+#include "adcs_cycle_output_t.h"
+#include "adcs_sensor_sample_t.h"
+#include "app/adcs_io.h"
+
+/* Same values as sim/sil/sil_proto.h (checked by the single-process runner). */
+#define HOST_CH_SENSORS "ADCS_SENSORS"
+#define HOST_CH_CYCLE   "ADCS_CYCLE"
+#define HOST_CH_EVENT   "ADCS_EVENT"
+#define HOST_CH_TLM     "ADCS_TLM"
+
+#define HOST_MSG_MAX 4096
+
+typedef struct {
+    lcm_t   *lcm;
+    int32_t  tlm_every;        /**< telemetry every N cycles (by seq); 0 = never */
+    int32_t  last_seq;         /**< -1 before the first sample */
+    int      ended;            /**< FLAG_END received */
+    int      cycles_since_poll;/**< for the process main's watchdog */
+    uint8_t  last_mode;
+    int      have_mode;
+    uint8_t  answer_raw[HOST_MSG_MAX];
+    int      answer_len;
+    AdcsSensorInput in;
+    AdcsCycleOutput out;
+    /* counters */
+    int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad;
+    lcm_subscription_t *sub;
+} HostLink;
+
+int  host_link_init(HostLink *hl, lcm_t *lcm, int32_t tlm_every);
+void host_link_fini(HostLink *hl);
+
+#endif

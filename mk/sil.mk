@@ -1,0 +1,117 @@
+# Host SIL (issue 5): LCM types, the plant process, the firmware host process, the
+# single-process (memq://) runner, and `make sil` / `make bench` / end-to-end tests.
+#
+#   make BUILD=... _sil-bins      real binaries  $(BUILD)/host/sil/{adcs_plant,adcs_fw,adcs_sil1}
+#   make BUILD=... _sil-standin   test-only stand-in binaries $(BUILD)/host/sil-standin/...
+#   make sil [SCENARIO=name]      run a scenario end to end (tools/sil_run.py), outputs in out/
+#   make bench                    bench-sil: real-time factors, LCM round trip, cycle cost
+#
+# LCM types: sim/lcmtypes/<package>_<name>.lcm -> lcm-gen -> $(BUILD)/gen/lcm/c (C, one
+# object per type in libsil_lcmtypes.a) and $(BUILD)/gen/lcm/py (Python package "adcs").
+# Sources under sim/sil, firmware/bsp/host and tests/e2e get the LCM include paths here
+# (firmware/bsp/host also keeps the firmware warning set, minus -ffreestanding).
+
+SCENARIO ?= default
+
+SIL_LCM_SRC   := $(sort $(wildcard sim/lcmtypes/*.lcm))
+SIL_GEN       := $(BUILD)/gen/lcm
+SIL_GEN_STAMP := $(SIL_GEN)/.stamp
+SIL_LCM_INC   := -isystem $(LCM_SITE)/include -I$(SIL_GEN)/c
+SIL_CFLAGS     = $(CSTD) -D_POSIX_C_SOURCE=200809L -Ifirmware -Isim $(SIL_LCM_INC)
+SIL_BSP_CFLAGS = $(CSTD) $(FW_WARN) -D_POSIX_C_SOURCE=200809L -Ifirmware -Isim $(SIL_LCM_INC)
+
+$(SIL_GEN_STAMP): $(SIL_LCM_SRC)
+	@rm -rf $(SIL_GEN).tmp && mkdir -p $(SIL_GEN).tmp/c $(SIL_GEN).tmp/py
+	$(LCM_GEN) -c --c-cpath $(SIL_GEN).tmp/c --c-hpath $(SIL_GEN).tmp/c \
+	    -p --ppath $(SIL_GEN).tmp/py $(SIL_LCM_SRC)
+	@rm -rf $(SIL_GEN) && mv $(SIL_GEN).tmp $(SIL_GEN) && touch $@
+
+SIL_SIM_COMMON := sil_lockstep sil_record sil_plant_run sil_args
+SIL_FW_COMMON  := host_link
+# The real backends exist once the plant (sim/plant) and firmware app (firmware/app) APIs do.
+SIL_REAL := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard firmware/bsp/host/fw_backend_app.c))
+
+define SIL_RULES
+# $(1) = variant
+$(BUILD)/$(1)/obj/sim/sil/%.o: sim/sil/%.c $(SIL_GEN_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(SIL_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
+$(BUILD)/$(1)/obj/firmware/bsp/host/%.o: firmware/bsp/host/%.c $(SIL_GEN_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(SIL_BSP_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
+$(BUILD)/$(1)/obj/tests/e2e/%.o: tests/e2e/%.c $(SIL_GEN_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(SIL_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
+
+$(BUILD)/$(1)/lib/libsil_lcmtypes.a: $(SIL_GEN_STAMP)
+	@mkdir -p $$(@D) $(BUILD)/$(1)/obj/gen/lcm
+	rm -f $$@; set -e; for f in $(SIL_GEN)/c/*.c; do \
+	    $$(CC) $$(CSTD) $$(VFLAGS_$(1)) $(SIL_LCM_INC) -c $$$$f \
+	        -o $(BUILD)/$(1)/obj/gen/lcm/$$$$(basename $$$$f .c).o; done; \
+	ar rcs $$@ $(BUILD)/$(1)/obj/gen/lcm/*.o
+
+SIL_SIM_OBJS_$(1) := $(patsubst %,$(BUILD)/$(1)/obj/sim/sil/%.o,$(SIL_SIM_COMMON))
+SIL_FW_OBJS_$(1)  := $(patsubst %,$(BUILD)/$(1)/obj/firmware/bsp/host/%.o,$(SIL_FW_COMMON))
+SIL_LIBS_$(1)     := $(BUILD)/$(1)/lib/libsil_lcmtypes.a
+
+# Test-only stand-ins (tests/e2e/standin_*.c) behind the same mains.
+$(BUILD)/$(1)/sil-standin/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
+        $$(SIL_SIM_OBJS_$(1)) $(BUILD)/$(1)/obj/tests/e2e/standin_plant.o $$(SIL_LIBS_$(1))
+	@mkdir -p $$(@D)
+	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
+$(BUILD)/$(1)/sil-standin/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
+        $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/tests/e2e/standin_fw.o \
+        $(BUILD)/$(1)/lib/libadcs_fw.a $$(SIL_LIBS_$(1))
+	@mkdir -p $$(@D)
+	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
+$(BUILD)/$(1)/sil-standin/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
+        $$(SIL_SIM_OBJS_$(1)) $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/tests/e2e/standin_plant.o \
+        $(BUILD)/$(1)/obj/tests/e2e/standin_fw.o $(BUILD)/$(1)/lib/libadcs_fw.a $$(SIL_LIBS_$(1))
+	@mkdir -p $$(@D)
+	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
+
+# The real thing: sim/plant + firmware/app.
+$(BUILD)/$(1)/sil/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
+        $$(SIL_SIM_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
+        $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+	@mkdir -p $$(@D)
+	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
+$(BUILD)/$(1)/sil/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
+        $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o \
+        $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+	@mkdir -p $$(@D)
+	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
+$(BUILD)/$(1)/sil/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
+        $$(SIL_SIM_OBJS_$(1)) $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
+        $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o \
+        $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+	@mkdir -p $$(@D)
+	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
+endef
+$(foreach v,$(VARIANTS),$(eval $(call SIL_RULES,$(v))))
+
+SIL_STANDIN_BINS := $(addprefix $(BUILD)/host/sil-standin/,adcs_plant adcs_fw adcs_sil1)
+SIL_REAL_BINS    := $(addprefix $(BUILD)/host/sil/,adcs_plant adcs_fw adcs_sil1)
+SIL_BINS         := $(SIL_STANDIN_BINS) $(if $(SIL_REAL),$(SIL_REAL_BINS))
+
+.PHONY: _sil-bins _sil-standin bench-sil
+_sil-standin: $(SIL_STANDIN_BINS) $(SIL_GEN_STAMP)
+_sil-bins: $(SIL_BINS) $(SIL_GEN_STAMP)
+
+ALL_TARGETS     += $(SIL_BINS)
+EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP)
+
+ifneq ($(SIL_REAL),)
+_sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP)
+	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SCENARIO)
+else
+_sil: $(SIL_STANDIN_BINS)
+	@echo "make sil: the SIL harness is built, but the real plant backend" >&2
+	@echo "          (sim/sil/sil_plant_backend.c) or firmware backend" >&2
+	@echo "          (firmware/bsp/host/fw_backend_app.c) is not there yet; ran nothing." >&2
+	@exit 1
+endif
+
+bench-sil: $(SIL_BINS) $(SIL_GEN_STAMP)
+	@$(VENV_PY) tools/bench_sil.py --build $(BUILD) $(if $(SIL_REAL),,--standin)
+_bench: bench-sil

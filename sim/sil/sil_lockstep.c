@@ -1,0 +1,155 @@
+/* Plant side of the SIL lockstep; protocol in sil_proto.h. */
+#include "sil/sil_lockstep.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "sil/sil_proto.h"
+
+double sil_wall_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void sil_lockstep_params_default(SilLockstepParams *p)
+{
+    p->retry_ms = 50;
+    p->timeout_s = 5.0;
+    p->first_timeout_s = 20.0;
+}
+
+static void on_answer(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    SilLockstep *ls = user;
+    adcs_cycle_output_t msg;
+    (void)channel;
+    if (adcs_cycle_output_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
+        ls->n_bad++;
+        return;
+    }
+    if (msg.seq == ls->want_seq && !ls->have_answer) {
+        ls->answer = msg;
+        ls->have_answer = 1;
+        if (rbuf->data_size <= sizeof ls->answer_raw) {
+            memcpy(ls->answer_raw, rbuf->data, rbuf->data_size);
+            ls->answer_len = (int)rbuf->data_size;
+        } else {
+            ls->answer_len = 0;
+        }
+    } else if (msg.seq > ls->want_seq) {
+        ls->protocol_error_seq = msg.seq; /* the firmware cannot be ahead of the plant */
+    } else {
+        ls->n_duplicate++; /* answer to a re-published sample, or an older one */
+    }
+}
+
+int sil_lockstep_init(SilLockstep *ls, lcm_t *lcm, const SilLockstepParams *p, char *err,
+                      size_t errlen)
+{
+    memset(ls, 0, sizeof *ls);
+    ls->lcm = lcm;
+    ls->p = *p;
+    ls->want_seq = -1;
+    ls->protocol_error_seq = -1;
+    if (p->retry_ms < 1 || !(p->timeout_s > 0.0) || !(p->first_timeout_s > 0.0)) {
+        snprintf(err, errlen, "lockstep: retry_ms must be >= 1 and timeouts > 0");
+        return -1;
+    }
+    ls->sub = lcm_subscribe(lcm, SIL_CH_CYCLE, on_answer, ls);
+    if (!ls->sub) {
+        snprintf(err, errlen, "lockstep: cannot subscribe to %s", SIL_CH_CYCLE);
+        return -1;
+    }
+    return 0;
+}
+
+void sil_lockstep_fini(SilLockstep *ls)
+{
+    if (ls->sub) lcm_unsubscribe(ls->lcm, ls->sub);
+    ls->sub = NULL;
+}
+
+void sil_lockstep_note_frame(SilLockstep *ls, int32_t seq)
+{
+    if (seq == ls->want_seq) ls->aux_seen++;
+}
+
+static int answer_complete(const SilLockstep *ls)
+{
+    return ls->have_answer && ls->aux_seen >= ls->answer.n_can_frames;
+}
+
+int sil_lockstep_exchange(SilLockstep *ls, const adcs_sensor_sample_t *s,
+                          adcs_cycle_output_t *out, char *err, size_t errlen)
+{
+    ls->sample_len = adcs_sensor_sample_t_encode(ls->sample_raw, 0, (int)sizeof ls->sample_raw, s);
+    if (ls->sample_len < 0) {
+        snprintf(err, errlen, "lockstep: cannot encode sample seq %d", (int)s->seq);
+        return SIL_EXIT_FAIL;
+    }
+    ls->want_seq = s->seq;
+    ls->have_answer = 0;
+    ls->aux_seen = 0;
+    const double bound_s = s->seq == 0 ? ls->p.first_timeout_s : ls->p.timeout_s;
+    const double retry_s = 1e-3 * ls->p.retry_ms;
+    double t_start = -1.0, t_pub = 0.0; /* wall clock read only when an answer is late */
+    unsigned tries = 0;
+
+    lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)ls->sample_len);
+    for (;;) {
+        /* Fast path: the answer usually arrives within one handle call, and no clock is read. */
+        int rc = lcm_handle_timeout(ls->lcm, ls->p.retry_ms);
+        if (rc < 0) {
+            snprintf(err, errlen, "lockstep: LCM receive failed waiting for seq %d",
+                     (int)s->seq);
+            return SIL_EXIT_FAIL;
+        }
+        if (ls->protocol_error_seq >= 0) {
+            snprintf(err, errlen,
+                     "lockstep: answer for seq %d arrived while the plant is at seq %d "
+                     "(is a second firmware or plant on this LCM network?)",
+                     (int)ls->protocol_error_seq, (int)s->seq);
+            return SIL_EXIT_PROTOCOL;
+        }
+        if (answer_complete(ls)) break;
+        double now = sil_wall_s();
+        if (t_start < 0.0) {
+            t_start = now;
+            t_pub = now;
+            if (rc == 0) t_start -= retry_s; /* that call already waited retry_ms */
+        }
+        if (now - t_start >= bound_s) {
+            snprintf(err, errlen,
+                     "lockstep: no answer from the firmware for seq %d (t = %.3f s) within "
+                     "%.1f s (%u re-publishes%s); the firmware process stopped or hangs",
+                     (int)s->seq, 1e-6 * (double)s->t_us, bound_s, tries,
+                     ls->have_answer ? ", answer came without all its CAN frames" : "");
+            return SIL_EXIT_TIMEOUT;
+        }
+        if (rc == 0 || now - t_pub >= retry_s) {
+            lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)ls->sample_len);
+            t_pub = now;
+            tries++;
+            ls->n_republish++;
+        }
+    }
+    ls->n_exchanges++;
+    *out = ls->answer;
+    return SIL_EXIT_OK;
+}
+
+void sil_lockstep_send_end(SilLockstep *ls, int64_t t_us, int32_t seq)
+{
+    adcs_sensor_sample_t s;
+    memset(&s, 0, sizeof s);
+    s.t_us = t_us;
+    s.seq = seq;
+    s.flags = ADCS_SENSOR_SAMPLE_T_FLAG_END;
+    int n = adcs_sensor_sample_t_encode(ls->sample_raw, 0, (int)sizeof ls->sample_raw, &s);
+    /* UDP may drop one; the firmware also has its own silence watchdog. */
+    for (int i = 0; i < 3 && n > 0; i++)
+        lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)n);
+}

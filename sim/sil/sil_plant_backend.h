@@ -1,0 +1,45 @@
+/** @file sil_plant_backend.h  @brief What the SIL plant process integrates.  One
+ *  implementation is linked per executable: sil_plant_backend.c (the real plant, sim/plant)
+ *  or a test-only stand-in (tests/e2e/standin_plant.c, never used by `make sil`).
+ */
+#ifndef SIL_PLANT_BACKEND_H
+#define SIL_PLANT_BACKEND_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "adcs_cycle_output_t.h"
+#include "adcs_sensor_sample_t.h"
+#include "adcs_truth_t.h"
+
+typedef struct {
+    double   duration_s;   /**< [s] simulated run length */
+    double   fw_period_s;  /**< [s] firmware cycle (lockstep exchange) period, default 0.1 */
+    double   plant_dt_s;   /**< [s] plant integration step, default 0.01 */
+    uint64_t seed;         /**< noise seed */
+    double   detumble_threshold_rad_s; /**< [rad/s] |omega_BO| switch threshold, for summaries */
+} SilRunParams;
+
+/** Overrides from the command line; a negative value (or has_seed = 0) keeps the scenario's. */
+typedef struct {
+    double   duration_s;
+    int      has_seed;
+    uint64_t seed;
+} SilRunOverrides;
+
+/** Parse the scenario, apply the overrides, initialise the plant at t = 0.  Returns 0, or -1
+ *  with a message naming file, line and key in err.  Nothing is left half-configured. */
+int  silp_open(const char *scenario_path, const SilRunOverrides *ov, SilRunParams *run,
+               char *err, size_t errlen);
+/** Sensor sample at the current plant time (fills everything except seq and flags). */
+void silp_sample(adcs_sensor_sample_t *s);
+/** Apply one firmware cycle's commands (coil duties, wheel voltages). */
+void silp_apply(const adcs_cycle_output_t *o);
+/** Integrate one plant step (plant_dt_s). */
+void silp_step(void);
+/** Ground truth at the current plant time. */
+void silp_truth(adcs_truth_t *t);
+const char *silp_name(void);  /**< "plant" or "standin" */
+void silp_close(void);
+
+#endif

@@ -1,0 +1,189 @@
+/* The plant's lockstep run loop; see sil_plant_run.h. */
+#include "sil/sil_plant_run.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "sil/sil_proto.h"
+#include "sil/sil_record.h"
+
+typedef struct {
+    SilLog  *log;
+    int64_t *t_us;
+} RecordCtx;
+
+/* Firmware events, telemetry and CAN frames: into the sim-time log, stamped with the
+ * simulated time of the cycle they belong to. */
+static void on_record(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    RecordCtx *rc = user;
+    sil_log_write(rc->log, *rc->t_us, channel, rbuf->data, (int)rbuf->data_size);
+}
+
+static int write_stats(const char *dir, const SilRunOptions *o, const SilRunParams *run,
+                       const SilRunStats *st, int status, const char *err)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/run_stats.json", dir);
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    fprintf(f,
+            "{\n  \"scenario\": \"%s\",\n  \"backend\": \"%s\",\n  \"transport\": \"%s\",\n"
+            "  \"seed\": %llu,\n  \"status\": %d,\n  \"error\": \"",
+            o->scenario ? o->scenario : "", silp_name(), o->transport ? o->transport : "",
+            (unsigned long long)run->seed, status);
+    for (const char *p = err; p && *p; p++) {
+        if (*p == '"' || *p == '\\') fputc('\\', f);
+        fputc(*p >= 0x20 ? *p : ' ', f);
+    }
+    fprintf(f,
+            "\",\n  \"fw_period_s\": %.9g,\n  \"plant_dt_s\": %.9g,\n  \"duration_s\": %.9g,\n"
+            "  \"detumble_threshold_rad_s\": %.9g,\n"
+            "  \"sim_time_s\": %.6f,\n  \"wall_time_s\": %.6f,\n  \"real_time_factor\": %.3f,\n"
+            "  \"cycles\": %llu,\n  \"plant_steps\": %llu,\n  \"republish\": %llu,\n"
+            "  \"duplicate_answers\": %llu,\n  \"wall_exchange_s\": %.6f,\n"
+            "  \"wall_plant_s\": %.6f\n}\n",
+            run->fw_period_s, run->plant_dt_s, run->duration_s, run->detumble_threshold_rad_s,
+            st->sim_time_s, st->wall_time_s, st->real_time_factor,
+            (unsigned long long)st->cycles, (unsigned long long)st->plant_steps,
+            (unsigned long long)st->republish, (unsigned long long)st->duplicate,
+            st->wall_exchange_s, st->wall_plant_s);
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *lp,
+                  const SilRunOptions *opt, volatile int *stop, SilRunStats *st, char *err,
+                  size_t errlen)
+{
+    static SilLockstep ls;
+    static uint8_t truth_raw[SIL_MSG_MAX];
+    SilLog log;
+    SilCsv csv;
+    int64_t t_now_us = 0;
+    RecordCtx rctx = {&log, &t_now_us};
+    char path[4096];
+    int status = SIL_EXIT_OK;
+
+    memset(st, 0, sizeof *st);
+    memset(&log, 0, sizeof log);
+    memset(&csv, 0, sizeof csv);
+    err[0] = '\0';
+
+    const double n_sub_d = run->fw_period_s / run->plant_dt_s;
+    const long n_sub = lround(n_sub_d);
+    const long n_cycles = lround(run->duration_s / run->fw_period_s);
+    const int64_t period_us = llround(run->fw_period_s * 1e6);
+    if (n_sub < 1 || fabs(n_sub_d - (double)n_sub) > 1e-9 || n_cycles < 1 || period_us < 1) {
+        snprintf(err, errlen,
+                 "run: fw_period_s (%g) must be a whole number (>= 1) of plant_dt_s (%g), and "
+                 "duration_s (%g) at least one firmware period",
+                 run->fw_period_s, run->plant_dt_s, run->duration_s);
+        return SIL_EXIT_USAGE;
+    }
+    const int csv_every = opt->csv_every > 0 ? opt->csv_every : 10;
+
+    if (opt->out_dir) {
+        snprintf(path, sizeof path, "%s/sil.csv", opt->out_dir);
+        if (sil_csv_open(&csv, path) != 0) {
+            snprintf(err, errlen, "cannot write %s", path);
+            return SIL_EXIT_IO;
+        }
+        if (opt->sim_log) {
+            snprintf(path, sizeof path, "%s/sil_sim.lcmlog", opt->out_dir);
+            if (sil_log_open(&log, path) != 0) {
+                sil_csv_close(&csv);
+                snprintf(err, errlen, "cannot write %s", path);
+                return SIL_EXIT_IO;
+            }
+        }
+    }
+    if (sil_lockstep_init(&ls, lcm, lp, err, errlen) != 0) {
+        sil_csv_close(&csv);
+        sil_log_close(&log);
+        return SIL_EXIT_FAIL;
+    }
+    lcm_subscription_t *rsub = log.f ? lcm_subscribe(lcm, SIL_CH_RECORD_RE, on_record, &rctx)
+                                     : NULL;
+
+    const double t0 = sil_wall_s();
+    double t_next_progress = t0 + 1.0;
+    adcs_sensor_sample_t s;
+    adcs_cycle_output_t out;
+    adcs_truth_t truth;
+    long k;
+    for (k = 0; k < n_cycles; k++) {
+        if (stop && *stop) {
+            snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)t_now_us);
+            status = SIL_EXIT_SIGNAL;
+            break;
+        }
+        silp_sample(&s);
+        s.seq = (int32_t)k;
+        s.flags = 0;
+        s.t_us = k * period_us; /* exact: the firmware's clock has no float drift */
+        t_now_us = s.t_us;
+
+        const double w0 = sil_wall_s();
+        status = sil_lockstep_exchange(&ls, &s, &out, err, errlen);
+        const double w1 = sil_wall_s();
+        st->wall_exchange_s += w1 - w0;
+        if (status != SIL_EXIT_OK) break;
+        if (log.f) {
+            sil_log_write(&log, s.t_us, SIL_CH_SENSORS, ls.sample_raw, ls.sample_len);
+            sil_log_write(&log, s.t_us, SIL_CH_CYCLE, ls.answer_raw, ls.answer_len);
+        }
+        silp_apply(&out);
+        if (k % csv_every == 0) {
+            silp_truth(&truth);
+            truth.seq = (int32_t)k;
+            truth.t_us = s.t_us;
+            int n = adcs_truth_t_encode(truth_raw, 0, (int)sizeof truth_raw, &truth);
+            if (n > 0) {
+                if (opt->transport && strcmp(opt->transport, "memq") != 0)
+                    lcm_publish(lcm, SIL_CH_TRUTH, truth_raw, (unsigned)n); /* live view */
+                sil_log_write(&log, s.t_us, SIL_CH_TRUTH, truth_raw, n);
+            }
+            sil_csv_row(&csv, &truth, &out);
+        }
+        const double w2 = sil_wall_s();
+        for (long i = 0; i < n_sub; i++) silp_step();
+        st->wall_plant_s += sil_wall_s() - w2;
+        st->plant_steps += (uint64_t)n_sub;
+
+        if (opt->progress && (k & 1023) == 0) {
+            double now = sil_wall_s();
+            if (now >= t_next_progress) {
+                double sim = 1e-6 * (double)(s.t_us + period_us);
+                fprintf(stderr, "[sil] t = %9.1f / %.1f s  (%5.1f %%)  %8.0fx real time\n", sim,
+                        run->duration_s, 100.0 * sim / run->duration_s, sim / (now - t0));
+                t_next_progress = now + 1.0;
+            }
+        }
+    }
+    st->cycles = (uint64_t)k;
+    st->sim_time_s = 1e-6 * (double)(k * period_us);
+    st->wall_time_s = sil_wall_s() - t0;
+    st->real_time_factor = st->wall_time_s > 0 ? st->sim_time_s / st->wall_time_s : 0.0;
+    st->republish = ls.n_republish;
+    st->duplicate = ls.n_duplicate;
+    if (status == SIL_EXIT_OK || status == SIL_EXIT_SIGNAL)
+        sil_lockstep_send_end(&ls, k * period_us, (int32_t)k);
+    if (rsub) lcm_unsubscribe(lcm, rsub);
+    sil_lockstep_fini(&ls);
+
+    int io = 0;
+    if (csv.f && sil_csv_close(&csv) != 0) io = 1;
+    if (log.f && sil_log_close(&log) != 0) io = 1;
+    if (io && status == SIL_EXIT_OK) {
+        snprintf(err, errlen, "writing the outputs in %s failed (disk full?)", opt->out_dir);
+        status = SIL_EXIT_IO;
+    }
+    if (opt->out_dir && write_stats(opt->out_dir, opt, run, st, status, err) != 0 &&
+        status == SIL_EXIT_OK) {
+        snprintf(err, errlen, "cannot write %s/run_stats.json", opt->out_dir);
+        status = SIL_EXIT_IO;
+    }
+    return status;
+}

@@ -1,0 +1,38 @@
+/** @file sil_plant_run.h  @brief The plant's run loop (the time authority): shared by the
+ *  plant process (udpm, firmware in another process) and the single-process runner (memq,
+ *  firmware's host link on the same LCM instance).
+ */
+#ifndef SIL_PLANT_RUN_H
+#define SIL_PLANT_RUN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <lcm/lcm.h>
+
+#include "sil/sil_lockstep.h"
+#include "sil/sil_plant_backend.h"
+
+typedef struct {
+    const char *out_dir;     /**< sil_sim.lcmlog, sil.csv, run_stats.json go here; NULL = none */
+    const char *scenario;    /**< name for the stats file */
+    const char *transport;   /**< "udpm" or "memq" */
+    int         csv_every;   /**< CSV row (and truth message) every N cycles */
+    int         progress;    /**< progress lines on stderr */
+    int         sim_log;     /**< write the sim-time LCM log */
+} SilRunOptions;
+
+typedef struct {
+    double   sim_time_s, wall_time_s, real_time_factor;
+    uint64_t cycles, plant_steps, republish, duplicate;
+    double   wall_exchange_s;  /**< wall time inside lockstep exchanges (publish .. answer) */
+    double   wall_plant_s;     /**< wall time integrating the plant */
+} SilRunStats;
+
+/** Runs the whole scenario.  Returns SIL_EXIT_* with a message in err on failure; what was
+ *  recorded until then is flushed and kept.  *stop is polled (signal handlers set it). */
+int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *lp,
+                  const SilRunOptions *opt, volatile int *stop, SilRunStats *st, char *err,
+                  size_t errlen);
+
+#endif

@@ -1,0 +1,39 @@
+/** @file sil_record.h  @brief The plant's own records of a run, written with large buffers:
+ *  - a sim-time LCM log (standard LCM log file format, replayable with lcm-logplayer), with
+ *    event timestamps = simulated time [us] and exactly one copy of every exchanged message
+ *    in lockstep order, so the same scenario and seed give the same bytes;
+ *  - a CSV of the main signals, one row every csv_every firmware cycles.
+ */
+#ifndef SIL_RECORD_H
+#define SIL_RECORD_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "adcs_cycle_output_t.h"
+#include "adcs_truth_t.h"
+
+typedef struct {
+    FILE    *f;
+    int64_t  eventnum;
+    int      failed;
+    char    *buf;
+} SilLog;
+
+int  sil_log_open(SilLog *lg, const char *path);
+void sil_log_write(SilLog *lg, int64_t t_us, const char *channel, const void *data, int len);
+int  sil_log_close(SilLog *lg);   /**< 0, or -1 if any write failed */
+
+typedef struct {
+    FILE *f;
+    int   failed;
+    char *buf;
+} SilCsv;
+
+int  sil_csv_open(SilCsv *c, const char *path);
+void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o);
+int  sil_csv_close(SilCsv *c);
+/** The header line (column names, SI units in the name). */
+const char *sil_csv_header(void);
+
+#endif

@@ -1,0 +1,57 @@
+/* adcs_sil1: plant and firmware in one process, lockstep over LCM's memq:// provider.
+ * Same plant loop (sil_plant_run.c) and same firmware link (firmware/bsp/host/host_link.c)
+ * as the two-process run: the firmware's handler runs inside the plant's lcm_handle call. */
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "bsp/host/fw_backend.h"
+#include "bsp/host/host_link.h"
+#include "sil/sil_args.h"
+#include "sil/sil_proto.h"
+
+static volatile int g_stop;
+static void on_signal(int sig) { g_stop = sig; }
+
+int main(int argc, char **argv)
+{
+    SilArgs a;
+    int rc = sil_args_parse(&a, argc, argv, "adcs_sil1", 1);
+    if (rc >= 0) return rc;
+    if (strcmp(SIL_CH_SENSORS, HOST_CH_SENSORS) || strcmp(SIL_CH_CYCLE, HOST_CH_CYCLE) ||
+        strcmp(SIL_CH_EVENT, HOST_CH_EVENT) || strcmp(SIL_CH_TLM, HOST_CH_TLM)) {
+        fprintf(stderr, "adcs_sil1: channel names of sim/sil and firmware/bsp/host differ\n");
+        return SIL_EXIT_FAIL;
+    }
+    SilRunParams run;
+    char err[1024];
+    if (silp_open(a.scenario_path, &a.ov, &run, err, sizeof err) != 0) {
+        fprintf(stderr, "adcs_sil1: %s\n", err);
+        return SIL_EXIT_USAGE;
+    }
+    if (fwb_open(a.scenario_path, err, sizeof err) != 0) {
+        fprintf(stderr, "adcs_sil1: %s\n", err);
+        silp_close();
+        return SIL_EXIT_USAGE;
+    }
+    lcm_t *lcm = lcm_create("memq://");
+    static HostLink hl;
+    if (!lcm || host_link_init(&hl, lcm, a.tlm_every) != 0) {
+        fprintf(stderr, "adcs_sil1: cannot create the memq:// LCM instance\n");
+        return SIL_EXIT_FAIL;
+    }
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    SilRunStats st;
+    rc = sil_plant_run(lcm, &run, &a.lp, &a.opt, &g_stop, &st, err, sizeof err);
+    fprintf(stderr,
+            "adcs_sil1[%s+%s]: %s: %.1f s simulated in %.2f s (%.0fx real time), %llu cycles\n",
+            silp_name(), fwb_name(), rc == SIL_EXIT_OK ? "done" : "FAILED", st.sim_time_s,
+            st.wall_time_s, st.real_time_factor, (unsigned long long)st.cycles);
+    if (rc != SIL_EXIT_OK) fprintf(stderr, "adcs_sil1: %s\n", err);
+    host_link_fini(&hl);
+    lcm_destroy(lcm);
+    fwb_close();
+    silp_close();
+    return rc;
+}
