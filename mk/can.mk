@@ -30,3 +30,6 @@ _can-gen-check: $(BUILD)/can/gen/tcu_dbc.c
 
 EXTRA_TEST_DEPS += $(BUILD)/can/gen/tcu_dbc.c
 EXTRA_TESTS += can_codegen_reproducible=diff\ -q\ firmware/proto/tcu_dbc.c\ $(BUILD)/can/gen/tcu_dbc.c\ &&\ diff\ -q\ firmware/proto/tcu_dbc.h\ $(BUILD)/can/gen/tcu_dbc.h
+
+# The C golden header follows the shared JSON, not only its generator.
+$(BUILD)/gen/golden_can.h: tests/golden/can_vectors.json

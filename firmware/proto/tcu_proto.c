@@ -35,10 +35,12 @@ static int32_t to_raw(float x, float scale, int32_t lo, int32_t hi, int32_t safe
         return safe;
     }
     float q = x / scale;
-    if (q > (float)hi || q < (float)lo) {
+    /* Values that round onto the limit are in range (3.2767 A / 0.0001 is 32767.0002f). */
+    if (q >= (float)hi + 0.5f || q <= (float)lo - 0.5f) {
         *st = merge(*st, ADCS_E_RANGE);
-        return q > (float)hi ? hi : lo;
+        return q > 0.0f ? hi : lo;
     }
+    q = q > (float)hi ? (float)hi : (q < (float)lo ? (float)lo : q);
     return q >= 0.0f ? (int32_t)(q + 0.5f) : -(int32_t)(-q + 0.5f);
 }
 
