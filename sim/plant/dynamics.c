@@ -75,14 +75,13 @@ PhysStatus dm3_inverse(const double m[3][3], double out[3][3])
     c[2][1] = m[0][1] * m[2][0] - m[0][0] * m[2][1];
     c[2][2] = m[0][0] * m[1][1] - m[0][1] * m[1][0];
     double det = m[0][0] * c[0][0] + m[0][1] * c[1][0] + m[0][2] * c[2][0];
-    double scale = 0.0;
+    /* Singular relative to Hadamard's bound |det| <= product of the row norms, so that a
+     * well-conditioned matrix of any size (1e-3 or 1e12 kg m^2) passes. */
+    double bound = 1.0;
     for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) {
-            scale = fmax(scale, fabs(m[i][j]));
-        }
+        bound *= sqrt(m[i][0] * m[i][0] + m[i][1] * m[i][1] + m[i][2] * m[i][2]);
     }
-    /* Singular relative to the matrix's own size (det scales as size^3). */
-    if (!isfinite(det) || fabs(det) <= 1e-14 * scale * scale * scale) {
+    if (!isfinite(det) || fabs(det) <= 1e-14 * bound) {
         return PHYS_E_INERTIA_NOT_PD;
     }
     for (int i = 0; i < 3; i++) {
