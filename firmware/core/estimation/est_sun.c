@@ -1,0 +1,40 @@
+/* Low-precision sun ephemeris and cylindrical shadow (see est_sun.h). */
+#include "core/estimation/est_sun.h"
+
+#include <math.h>
+
+#include "core/estimation/est_orbit.h"
+
+#define DEG_F (ADCS_PI_F / 180.0f)
+
+/* x mod 360 in [0, 360). */
+static float wrap360(float x)
+{
+    return x - 360.0f * floorf(x * (1.0f / 360.0f));
+}
+
+Vec3f est_sun_dir_N(int64_t t_j2000_us)
+{
+    /* Days since J2000 split into whole days (exact in int64) and a fraction so that the
+     * ~1 deg/day rates are reduced before the float sum loses resolution. */
+    int64_t d_int = t_j2000_us / EST_US_PER_DAY;
+    float d_frac = (float)(t_j2000_us - d_int * EST_US_PER_DAY) * (1.0f / 8.64e10f);
+    float d = (float)d_int + d_frac;
+    float l_deg = wrap360(280.460f + wrap360(0.9856474f * (float)d_int) + 0.9856474f * d_frac);
+    float g_deg = wrap360(357.528f + wrap360(0.9856003f * (float)d_int) + 0.9856003f * d_frac);
+    float g = g_deg * DEG_F;
+    float lam = (l_deg + 1.915f * sinf(g) + 0.020f * sinf(2.0f * g)) * DEG_F;
+    float eps = (23.439f - 4.0e-7f * d) * DEG_F;
+    float cl = cosf(lam), sl = sinf(lam);
+    return v3_make(cl, cosf(eps) * sl, sinf(eps) * sl);
+}
+
+bool est_sun_eclipse(Vec3f r_N_m, Vec3f s_N_unit)
+{
+    float along = v3_dot(r_N_m, s_N_unit);
+    if (along >= 0.0f) {
+        return false; /* sunlit hemisphere */
+    }
+    Vec3f perp = v3_sub(r_N_m, v3_scale(s_N_unit, along));
+    return v3_dot(perp, perp) < EST_R_E_M * EST_R_E_M;
+}

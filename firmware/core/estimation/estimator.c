@@ -1,0 +1,481 @@
+/* Attitude determination: models + TRIAD + MEKF (see estimator.h).
+ *
+ * Cost per 10 Hz cycle is kept small by exploiting structure: the transition matrix is
+ * [[F, -dt I], [0, I]] so the covariance is propagated by 3x3 blocks; each vector
+ * measurement is processed as three sequential scalar updates (no matrix inverse at all
+ * in the update; only the 3x3 innovation covariance of the gate is inverted). */
+#include "core/estimation/estimator.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "core/estimation/est_sun.h"
+#include "core/estimation/est_triad.h"
+
+#define EST_P_FLOOR 1.0e-14f  /* [rad^2] keeps the diagonal positive in float */
+#define EST_GYRO_MAX 1.0f     /* [rad/s] above this the gyro sample is not trusted (57 deg/s) */
+
+void est_params_default(EstParams *p)
+{
+    if (p == NULL) {
+        return;
+    }
+    memset(p, 0, sizeof *p);
+    /* 550 km circular polar orbit (paper 000), epoch 2026-01-01 00:00 UTC. */
+    p->orbit.a_m = EST_R_E_M + 550.0e3f;
+    p->orbit.e = 0.0f;
+    p->orbit.i_rad = 0.5f * ADCS_PI_F;
+    p->orbit.j2 = true;
+    p->orbit.epoch_j2000_us = 9496LL * EST_US_PER_DAY + EST_US_PER_DAY / 2; /* JD 2461041.5 */
+    p->orbit.epoch_t_us = 0u;
+    est_field_params_default(&p->field);
+    /* Sensor figures of a typical CubeSat/microsat suite: AMR magnetometer 100 nT per axis
+     * after calibration; coarse-fine sun sensor 0.5 deg; MEMS gyro ARW 0.15 deg/sqrt(h)
+     * (4.4e-5 rad/sqrt(s)) and bias instability drift ~ 3e-7 rad/s^1.5. */
+    p->sigma_mag_T = 100.0e-9f;
+    p->sigma_mag_model_T = 150.0e-9f;
+    p->sigma_sun_rad = 0.5f * ADCS_PI_F / 180.0f;
+    p->sigma_gyro_arw = 4.4e-5f;
+    p->sigma_gyro_rrw = 3.0e-7f;
+    p->sigma_att0_rad = 5.0f * ADCS_PI_F / 180.0f;
+    p->sigma_bias0_rad_s = 0.2f * ADCS_PI_F / 180.0f;
+    p->gate_chi2 = 16.3f; /* chi^2, 3 dof, 99.9 % */
+    p->mag_min_T = 5.0e-6f;
+    p->dt_max_s = 5.0f;
+    p->triad_min_sin = 0.17f; /* ~10 deg between sun and field */
+    p->valid_sigma_att_rad = 2.0f * ADCS_PI_F / 180.0f;
+    p->diverge_sigma_att_rad = 45.0f * ADCS_PI_F / 180.0f;
+    p->diverge_rejects = 100u;
+}
+
+static bool pos_finite(float x)
+{
+    return adcs_isfinitef(x) && x > 0.0f;
+}
+
+AdcsStatus est_params_check(const EstParams *p)
+{
+    if (p == NULL) {
+        return ADCS_E_PARAM;
+    }
+    AdcsStatus st = est_orbit_params_check(&p->orbit);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    st = est_field_params_check(&p->field);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    if (!pos_finite(p->sigma_mag_T) || !adcs_isfinitef(p->sigma_mag_model_T) ||
+        p->sigma_mag_model_T < 0.0f || !pos_finite(p->sigma_sun_rad) ||
+        !pos_finite(p->sigma_gyro_arw) || !adcs_isfinitef(p->sigma_gyro_rrw) ||
+        p->sigma_gyro_rrw < 0.0f || !pos_finite(p->sigma_att0_rad) ||
+        !pos_finite(p->sigma_bias0_rad_s) || !pos_finite(p->gate_chi2) ||
+        !pos_finite(p->mag_min_T) || !pos_finite(p->dt_max_s) ||
+        !pos_finite(p->triad_min_sin) || p->triad_min_sin >= 1.0f ||
+        !pos_finite(p->valid_sigma_att_rad) ||
+        !(p->diverge_sigma_att_rad > p->valid_sigma_att_rad) ||
+        !adcs_isfinitef(p->diverge_sigma_att_rad) || p->diverge_rejects == 0u) {
+        return ADCS_E_PARAM;
+    }
+    if (p->sigma_att0_rad > 1.0f || p->sigma_bias0_rad_s > 0.1f || p->dt_max_s > 60.0f) {
+        return ADCS_E_RANGE;
+    }
+    return ADCS_OK;
+}
+
+static void set_cov(EstState *s, float sig_att, float sig_bias)
+{
+    memset(s->P, 0, sizeof s->P);
+    for (int k = 0; k < 3; k++) {
+        s->P[k][k] = sig_att * sig_att;
+        s->P[k + 3][k + 3] = sig_bias * sig_bias;
+    }
+}
+
+AdcsStatus estimator_reset(EstState *s, const EstParams *p)
+{
+    if (s == NULL) {
+        return ADCS_E_PARAM;
+    }
+    memset(s, 0, sizeof *s);
+    s->q_BN = q_identity();
+    if (p == NULL) {
+        s->faults |= EST_FAULT_ORBIT;
+        return ADCS_E_PARAM;
+    }
+    set_cov(s, p->sigma_att0_rad, p->sigma_bias0_rad_s);
+    AdcsStatus st = est_orbit_reset(&s->orbit, &p->orbit);
+    if (st != ADCS_OK) {
+        s->faults |= EST_FAULT_ORBIT;
+    }
+    return st;
+}
+
+AdcsStatus estimator_set_attitude(EstState *s, const EstParams *p, Quatf q_BN, float sigma_att_rad)
+{
+    if (s == NULL || p == NULL) {
+        return ADCS_E_PARAM;
+    }
+    if (!pos_finite(sigma_att_rad) || sigma_att_rad > 1.0f) {
+        return ADCS_E_RANGE;
+    }
+    Quatf qn;
+    if (q_normalize(q_BN, &qn) != ADCS_OK) {
+        return ADCS_E_NONFINITE;
+    }
+    s->q_BN = qn;
+    memset(s->P, 0, sizeof s->P);
+    for (int k = 0; k < 3; k++) {
+        s->P[k][k] = sigma_att_rad * sigma_att_rad;
+        s->P[k + 3][k + 3] = p->sigma_bias0_rad_s * p->sigma_bias0_rad_s;
+    }
+    s->initialized = true;
+    s->cnt.inits++;
+    s->cnt.consec_rejects = 0u;
+    return ADCS_OK;
+}
+
+/* Covariance propagation with Phi = [[F, -dt I], [0, I]] by 3x3 blocks:
+ * A' = F A F^T - dt (F C + (F C)^T) + dt^2 D + Q11, C' = F C - dt D + Q12, D' = D + Q22. */
+static void propagate_cov(float P[EST_NX][EST_NX], Mat3f F, float dt, float q11, float q12,
+                          float q22)
+{
+    Mat3f A, C, D;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            A.m[i][j] = P[i][j];
+            C.m[i][j] = P[i][j + 3];
+            D.m[i][j] = P[i + 3][j + 3];
+        }
+    }
+    Mat3f FC = m3_mul(F, C);
+    Mat3f FAFt = m3_mul(m3_mul(F, A), m3_transpose(F));
+    for (int i = 0; i < 3; i++) {
+        for (int j = i; j < 3; j++) {
+            float a = FAFt.m[i][j] - dt * (FC.m[i][j] + FC.m[j][i]) + dt * dt * D.m[i][j];
+            float d = D.m[i][j];
+            if (i == j) {
+                a += q11;
+                d += q22;
+            }
+            P[i][j] = P[j][i] = a;
+            P[i + 3][j + 3] = P[j + 3][i + 3] = d;
+        }
+    }
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            float c = FC.m[i][j] - dt * D.m[i][j] + ((i == j) ? q12 : 0.0f);
+            P[i][j + 3] = c;
+            P[j + 3][i] = c;
+        }
+    }
+}
+
+/* Vector update with unit measurement m_B of unit reference ref_N, isotropic sigma [rad].
+ * Returns true when applied, false when gated out.  dx is accumulated (6). */
+static bool vector_update(EstState *s, const EstParams *p, Vec3f m_B, Vec3f ref_N, float sigma,
+                          float dx[EST_NX])
+{
+    Mat3f dcm_BN = q_to_dcm(s->q_BN);
+    Vec3f pred = m3_mulv(dcm_BN, ref_N);
+    /* Innovation relative to the current accumulated correction (linearized). */
+    Mat3f H = m3_skew(pred); /* d m_B / d dtheta */
+    Vec3f dth = v3_make(dx[0], dx[1], dx[2]);
+    Vec3f r = v3_sub(v3_sub(m_B, pred), m3_mulv(H, dth));
+    float var = sigma * sigma;
+
+    /* Gate: d^2 = r^T (H A H^T + var I)^-1 r, A = attitude block. */
+    Mat3f A;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            A.m[i][j] = s->P[i][j];
+        }
+    }
+    Mat3f S = m3_mul(m3_mul(H, A), m3_transpose(H));
+    for (int k = 0; k < 3; k++) {
+        S.m[k][k] += var;
+    }
+    Mat3f Si;
+    if (m3_inverse(S, &Si) != ADCS_OK) {
+        return false;
+    }
+    float d2 = v3_dot(r, m3_mulv(Si, r));
+    if (!(d2 <= p->gate_chi2)) {
+        return false;
+    }
+    /* Three sequential scalar updates; P downdated by the symmetric rank-1 form
+     * P -= (P h)(P h)^T / s, written to both triangles so P stays exactly symmetric. */
+    for (int k = 0; k < 3; k++) {
+        float h[3] = {H.m[k][0], H.m[k][1], H.m[k][2]};
+        float ph[EST_NX];
+        for (int i = 0; i < EST_NX; i++) {
+            ph[i] = s->P[i][0] * h[0] + s->P[i][1] * h[1] + s->P[i][2] * h[2];
+        }
+        float sk = h[0] * ph[0] + h[1] * ph[1] + h[2] * ph[2] + var;
+        float innov = m_B.v[k] - pred.v[k] - (h[0] * dx[0] + h[1] * dx[1] + h[2] * dx[2]);
+        float inv_s = 1.0f / sk;
+        for (int i = 0; i < EST_NX; i++) {
+            dx[i] += ph[i] * inv_s * innov;
+        }
+        for (int i = 0; i < EST_NX; i++) {
+            for (int j = i; j < EST_NX; j++) {
+                float v = s->P[i][j] - ph[i] * ph[j] * inv_s;
+                s->P[i][j] = v;
+                s->P[j][i] = v;
+            }
+        }
+    }
+    return true;
+}
+
+static void apply_correction(EstState *s, const float dx[EST_NX])
+{
+    Quatf dq = {{1.0f, 0.5f * dx[0], 0.5f * dx[1], 0.5f * dx[2]}};
+    Quatf q = q_mul(s->q_BN, dq);
+    (void)q_normalize(q, &s->q_BN);
+    s->bias_B = v3_add(s->bias_B, v3_make(dx[3], dx[4], dx[5]));
+}
+
+static bool state_finite(const EstState *s)
+{
+    for (int k = 0; k < 4; k++) {
+        if (!adcs_isfinitef(s->q_BN.q[k])) {
+            return false;
+        }
+    }
+    if (!v3_is_finite(s->bias_B)) {
+        return false;
+    }
+    for (int i = 0; i < EST_NX; i++) {
+        for (int j = 0; j < EST_NX; j++) {
+            if (!adcs_isfinitef(s->P[i][j])) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+static float max_att_var(const EstState *s)
+{
+    float v = s->P[0][0];
+    v = (s->P[1][1] > v) ? s->P[1][1] : v;
+    return (s->P[2][2] > v) ? s->P[2][2] : v;
+}
+
+AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in, EstOutput *out)
+{
+    if (out == NULL) {
+        return ADCS_E_PARAM;
+    }
+    memset(out, 0, sizeof *out);
+    out->q_BO = out->q_BN = q_identity();
+    out->dcm_BO = m3_identity();
+    if (s == NULL || p == NULL || in == NULL) {
+        return ADCS_E_PARAM;
+    }
+    s->cnt.cycles++;
+    AdcsStatus result = ADCS_OK;
+
+    /* Models: orbit -> field and sun in N and O. */
+    EstOrbitOutput orb;
+    bool orbit_ok = est_orbit_update(&s->orbit, &p->orbit, in->t_us, &orb) == ADCS_OK;
+    Vec3f b_N = v3_zero(), s_N = v3_zero();
+    bool eclipse = false;
+    if (orbit_ok) {
+        Vec3f b_E;
+        orbit_ok = est_field_eval_E(&p->field, est_decimal_year(orb.t_j2000_us), orb.r_E, &b_E) ==
+                   ADCS_OK;
+        b_N = m3_tmulv(orb.dcm_EN, b_E);
+        s_N = est_sun_dir_N(orb.t_j2000_us);
+        eclipse = est_sun_eclipse(orb.r_N, s_N);
+    }
+    if (!orbit_ok) {
+        s->faults |= EST_FAULT_ORBIT;
+        result = ADCS_E_STATE;
+    }
+    if (eclipse) {
+        s->cnt.eclipse_cycles++;
+    }
+
+    /* Inputs: validity bit, finiteness, usable norm. */
+    bool mag_ok = false, sun_ok = false, gyro_ok = false;
+    Vec3f m_B = v3_zero(), su_B = v3_zero();
+    if (in->valid & EST_IN_MAG) {
+        float n = v3_norm(in->mag_B);
+        if (v3_is_finite(in->mag_B) && n >= p->mag_min_T && n < 1.0e-3f) {
+            mag_ok = v3_normalize(in->mag_B, &m_B) == ADCS_OK;
+        } else {
+            s->cnt.input_bad++;
+        }
+    }
+    if (in->valid & EST_IN_SUN) {
+        if (v3_is_finite(in->sun_B) && v3_norm(in->sun_B) > 1.0e-3f) {
+            sun_ok = !eclipse && v3_normalize(in->sun_B, &su_B) == ADCS_OK;
+        } else {
+            s->cnt.input_bad++;
+        }
+    }
+    if (in->valid & EST_IN_GYRO) {
+        if (v3_is_finite(in->gyro_B) && v3_norm(in->gyro_B) < EST_GYRO_MAX) {
+            gyro_ok = true;
+            s->gyro_last_B = in->gyro_B;
+            s->have_gyro = true;
+        } else {
+            s->cnt.input_bad++;
+        }
+    }
+
+    /* Time: only from the input. */
+    float dt = 0.0f;
+    if (!s->primed) {
+        s->primed = true;
+        s->t_prev_us = in->t_us;
+    } else if (in->t_us <= s->t_prev_us) {
+        s->cnt.time_bad++;
+        result = ADCS_E_STALE;
+    } else {
+        uint64_t dt_us = in->t_us - s->t_prev_us;
+        s->t_prev_us = in->t_us;
+        dt = (float)dt_us * 1.0e-6f;
+        if (dt > p->dt_max_s) {
+            /* Too long to trust the propagation: start again from TRIAD. */
+            s->cnt.time_bad++;
+            s->faults |= EST_FAULT_TIME_GAP;
+            s->initialized = false;
+            dt = 0.0f;
+        }
+    }
+
+    /* Roll-back copy: a numerical accident must not corrupt the state. */
+    Quatf q_save = s->q_BN;
+    Vec3f b_save = s->bias_B;
+    float P_save[EST_NX][EST_NX];
+    memcpy(P_save, s->P, sizeof P_save);
+
+    if (!s->initialized) {
+        if (mag_ok && sun_ok && orbit_ok) {
+            /* Sun first: it is the more accurate direction (0.5 deg vs field model). */
+            Mat3f dcm_BN;
+            Vec3f bN_u;
+            (void)v3_normalize(b_N, &bN_u);
+            if (est_triad(su_B, m_B, s_N, bN_u, p->triad_min_sin, &dcm_BN) == ADCS_OK &&
+                q_from_dcm(dcm_BN, &s->q_BN) == ADCS_OK) {
+                set_cov(s, p->sigma_att0_rad, p->sigma_bias0_rad_s);
+                s->initialized = true;
+                s->cnt.inits++;
+                s->cnt.consec_rejects = 0u;
+            } else {
+                s->q_BN = q_save;
+                s->cnt.triad_fail++;
+            }
+        }
+    } else {
+        if (!gyro_ok) {
+            s->cnt.gyro_missing++;
+        }
+        if (dt > 0.0f) {
+            Vec3f w = s->have_gyro ? v3_sub(s->gyro_last_B, s->bias_B) : v3_zero();
+            float wn = v3_norm(w);
+            float half = 0.5f * wn * dt;
+            Quatf dq;
+            if (wn * dt > 1.0e-6f) {
+                float k = sinf(half) / wn;
+                dq = (Quatf){{cosf(half), k * w.v[0], k * w.v[1], k * w.v[2]}};
+            } else {
+                dq = (Quatf){{1.0f, 0.5f * dt * w.v[0], 0.5f * dt * w.v[1], 0.5f * dt * w.v[2]}};
+            }
+            (void)q_normalize(q_mul(s->q_BN, dq), &s->q_BN);
+            Mat3f F = q_to_dcm(dq); /* exact error-state rotation over the step */
+            float v2 = p->sigma_gyro_arw * p->sigma_gyro_arw;
+            float u2 = p->sigma_gyro_rrw * p->sigma_gyro_rrw;
+            /* Without a gyro sample the rate is held: treat the hold as extra rate noise. */
+            if (!gyro_ok) {
+                v2 *= 100.0f;
+            }
+            propagate_cov(s->P, F, dt, v2 * dt + u2 * dt * dt * dt / 3.0f, -0.5f * u2 * dt * dt,
+                          u2 * dt);
+        }
+        float dx[EST_NX] = {0};
+        bool any = false;
+        if (mag_ok && orbit_ok) {
+            Vec3f bN_u;
+            float bn = v3_norm(b_N);
+            (void)v3_normalize(b_N, &bN_u);
+            float sig = sqrtf(p->sigma_mag_T * p->sigma_mag_T +
+                              p->sigma_mag_model_T * p->sigma_mag_model_T) / bn;
+            if (vector_update(s, p, m_B, bN_u, sig, dx)) {
+                s->cnt.mag_used++;
+                s->cnt.consec_rejects = 0u;
+                any = true;
+            } else {
+                s->cnt.mag_gated++;
+                s->cnt.consec_rejects++;
+            }
+        }
+        if (sun_ok && orbit_ok) {
+            if (vector_update(s, p, su_B, s_N, p->sigma_sun_rad, dx)) {
+                s->cnt.sun_used++;
+                s->cnt.consec_rejects = 0u;
+                any = true;
+            } else {
+                s->cnt.sun_gated++;
+                s->cnt.consec_rejects++;
+            }
+        }
+        if (any) {
+            apply_correction(s, dx);
+        }
+        for (int k = 0; k < EST_NX; k++) {
+            if (s->P[k][k] < EST_P_FLOOR) {
+                s->P[k][k] = EST_P_FLOOR;
+            }
+        }
+    }
+
+    if (!state_finite(s)) {
+        s->q_BN = q_save;
+        s->bias_B = b_save;
+        memcpy(s->P, P_save, sizeof P_save);
+        s->faults |= EST_FAULT_NUMERIC;
+        result = ADCS_E_NONFINITE;
+    }
+    if (s->initialized &&
+        (max_att_var(s) > p->diverge_sigma_att_rad * p->diverge_sigma_att_rad ||
+         s->cnt.consec_rejects >= p->diverge_rejects)) {
+        s->faults |= EST_FAULT_DIVERGED;
+    }
+
+    /* Outputs. */
+    Mat3f dcm_BN = q_to_dcm(s->q_BN);
+    Mat3f dcm_BO = m3_mul(dcm_BN, m3_transpose(orb.dcm_ON));
+    out->q_BN = s->q_BN;
+    out->dcm_BO = dcm_BO;
+    if (q_from_dcm(dcm_BO, &out->q_BO) != ADCS_OK) {
+        out->q_BO = q_identity();
+    }
+    Vec3f w_BN = s->have_gyro ? v3_sub(s->gyro_last_B, s->bias_B) : v3_zero();
+    out->omega_BN_B = w_BN;
+    out->omega_BO_B = v3_sub(w_BN, m3_mulv(dcm_BO, orb.omega_ON_O));
+    out->bias_B = s->bias_B;
+    for (int k = 0; k < EST_NX; k++) {
+        out->sigma[k] = sqrtf(s->P[k][k]);
+    }
+    out->b_N_T = b_N;
+    out->b_O_T = m3_mulv(orb.dcm_ON, b_N);
+    out->sun_O = m3_mulv(orb.dcm_ON, s_N);
+    out->omega_ON_O = orb.omega_ON_O;
+    out->u_rad = orb.u_rad;
+    out->eclipse = eclipse;
+    out->faults = s->faults;
+    out->cnt = s->cnt;
+    out->valid = s->initialized && orbit_ok && s->have_gyro &&
+                 (s->faults & (EST_FAULT_DIVERGED | EST_FAULT_ORBIT | EST_FAULT_NUMERIC)) == 0u &&
+                 max_att_var(s) < p->valid_sigma_att_rad * p->valid_sigma_att_rad;
+    if (result == ADCS_OK && !out->valid) {
+        result = s->initialized ? ADCS_E_INVALID : ADCS_E_STATE;
+    }
+    return result;
+}
