@@ -7,8 +7,11 @@ uint8_t tcu_crc8_update(uint8_t crc, const uint8_t *data, size_t len)
         crc = (uint8_t)(crc ^ data[i]);
         for (int b = 0; b < 8; b++) {
             /* MSB-first shift register: no reflection in J1850. */
-            crc = (crc & 0x80u) != 0u ? (uint8_t)((uint8_t)(crc << 1) ^ TCU_E2E_CRC_POLY)
-                                      : (uint8_t)(crc << 1);
+            uint8_t msb = (uint8_t)(crc & 0x80u);
+            crc = (uint8_t)(crc << 1);
+            if (msb != 0u) {
+                crc = (uint8_t)(crc ^ TCU_E2E_CRC_POLY);
+            }
         }
     }
     return crc;
