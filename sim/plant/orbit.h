@@ -46,11 +46,32 @@ typedef struct {
 double orbit_mean_motion(double a_m);
 /** Returns 0 on success, -1 on invalid elements (a <= R_E, e outside [0,1), non-finite). */
 int  orbit_elements_check(const OrbitElements *el);
-/** Evaluates the orbit at t (closed form: Kepler's equation, no integration drift). */
+/** Evaluates the orbit at t (closed form: Kepler's equation, no integration drift).
+ *  v_N is the exact time derivative of r_N (including the J2 node drift).  Invalid elements
+ *  or a non-finite t give an all-NaN sample (check orbit_elements_check first). */
 void orbit_eval(const OrbitElements *el, double t_s, OrbitSample *out);
 /** Earth rotation angle [rad] (IERS 2003 ERA, from UT1 Julian date). */
 double earth_rotation_angle(double jd_ut1);
-/** Decimal year of a Julian date (for IGRF time interpolation). */
+/** Decimal year of a Julian date (for IGRF time interpolation): year + days elapsed since
+ *  1 January 0h / days in that year (the IGRF tables' and ppigrf's convention). */
 double jd_to_decimal_year(double jd);
+
+/* ---- Additions (plantenv) ---- */
+#define ORBIT_DEFAULT_ALT_M    550.0e3     /**< [m] papers' altitude above R_E (mean radius) */
+#define ORBIT_DEFAULT_EPOCH_JD 2461041.5   /**< [day] 2026-01-01 00:00 UTC */
+
+/** Papers' default scenario: circular, i = 90 deg, 550 km above R_E = 6371 km, RAAN = argp =
+ *  M0 = 0, no J2, epoch ORBIT_DEFAULT_EPOCH_JD. */
+void orbit_elements_default(OrbitElements *el);
+/** Secular rates [rad/s] the model applies (J2 first order if el->j2; else 0, 0, n).
+ *  Any output pointer may be NULL. */
+void orbit_secular_rates(const OrbitElements *el, double *raan_dot, double *argp_dot,
+                         double *m_dot);
+/** Eccentric anomaly [rad] in [0, 2 pi) for mean anomaly m_rad (Newton, <= 30 iterations). */
+double orbit_solve_kepler(double m_rad, double e);
+/** Earth-fixed from inertial for Earth rotation angle era_rad: rotation about z. */
+void earth_dcm_EN(double era_rad, double dcm_EN[3][3]);
+/** Julian date of a Gregorian calendar date, hour_utc in [0, 24). */
+double jd_from_calendar(int year, int month, int day, double hour_utc);
 
 #endif
