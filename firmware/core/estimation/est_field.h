@@ -1,5 +1,5 @@
 /** @file est_field.h
- *  @brief On-board geomagnetic field model in float: low-degree IGRF (nmax <= 4) or, with
+ *  @brief On-board geomagnetic field model in float: low-degree IGRF (nmax <= 8, default 8) or, with
  *  nmax = 1, the tilted (centred) dipole.  Spherical-harmonic synthesis in geocentric
  *  spherical coordinates, Schmidt semi-normalized Gauss coefficients [nT] at an epoch
  *  plus linear secular variation [nT/yr].
@@ -16,11 +16,11 @@
 
 #include "core/math/adcs_math.h"
 
-#define EST_FIELD_NMAX   4
+#define EST_FIELD_NMAX   8
 #define EST_FIELD_REF_KM 6371.2f /**< [km] IGRF reference radius */
 
 typedef struct {
-    uint8_t nmax;                                        /**< 1 (tilted dipole) .. 4 */
+    uint8_t nmax;                                        /**< 1 (tilted dipole) .. EST_FIELD_NMAX */
     float   epoch_year;                                  /**< [yr] epoch of g, h */
     float   g[EST_FIELD_NMAX + 1][EST_FIELD_NMAX + 1];   /**< [nT] g[n][m] */
     float   h[EST_FIELD_NMAX + 1][EST_FIELD_NMAX + 1];   /**< [nT] h[n][m] (h[n][0] = 0) */
@@ -28,7 +28,8 @@ typedef struct {
     float   hdot[EST_FIELD_NMAX + 1][EST_FIELD_NMAX + 1]; /**< [nT/yr] */
 } EstFieldParams;
 
-/** IGRF-14 2025.0 with secular variation, nmax = EST_FIELD_NMAX. */
+/** IGRF-14 2025.0 with secular variation, nmax = EST_FIELD_NMAX (truncation error at 550 km
+ *  vs degree 13: n = 8 RMS 56 nT / 0.09 deg; n = 4 RMS 0.9 uT / 1.3 deg; see test_fieldmodel). */
 void est_field_params_default(EstFieldParams *p);
 AdcsStatus est_field_params_check(const EstFieldParams *p);
 
