@@ -241,6 +241,10 @@ int plant_init(Plant *p, const PlantConfig *c, char *err, int err_len)
     if (plant_config_check(c, err, err_len) != 0) {
         return -1;
     }
+    if (c->stand_enabled) {
+        snprintf(err, (size_t)err_len, "stand: the test-stand plant is not wired in yet");
+        return -1;
+    }
     memset(p, 0, sizeof *p);
     p->cfg = *c;
     if (c->field_model == GEOMAG_PAPER_DIPOLE) {

@@ -1,0 +1,71 @@
+/** @file scenario.h  @brief Scenario files: a plain text format that sets PlantConfig and
+ *  RunConfig, with units on every number.
+ *
+ *  Format (one setting per line, '#' starts a comment):
+ *      key = value [value ...] unit
+ *      orbit.altitude   = 550 km
+ *      body.omega0      = 2 2 2 deg/s
+ *      field.model      = igrf
+ *      run.duration     = 4 orbit
+ *      include          = common.scn        # path relative to this file
+ *      fw.bdot_gain     = 2e5 A*m^2*s/T     # passed through to the firmware
+ *  - Numbers are decimal (no hex, nan or inf); vectors are space-separated numbers; the unit
+ *    is the last token and is required on every numeric key (dimensionless: '-').  Words
+ *    (enumerations, booleans true/false, paths) take no unit.
+ *  - Every key is in a table (scenario.c: name, type, unit class, min, max, count); a unit
+ *    not in the key's class, a value out of range, a wrong count of numbers, an unknown key
+ *    or a key given twice in one file is an error naming file, line and key.  A file may
+ *    override (once) a key that one of its includes set.
+ *  - `fw.<name> = <text>` lines are not interpreted: they are kept, with file and line, for
+ *    the SIL harness to hand to the firmware's parameter table, which validates them.
+ *  Parsing fills temporaries and copies to the caller only when everything (including
+ *  plant_config_check) succeeded: on error the outputs are untouched.
+ */
+#ifndef SIM_SCENARIO_H
+#define SIM_SCENARIO_H
+
+#include <stdint.h>
+
+#include "plant/plant_config.h"
+
+#define SCN_MAX_FW     64
+#define SCN_NAME_MAX   64
+#define SCN_VALUE_MAX  192
+#define SCN_ERR_MAX    512
+
+/** A firmware parameter override, kept verbatim. */
+typedef struct {
+    char name[SCN_NAME_MAX];          /**< without the "fw." prefix */
+    char value[SCN_VALUE_MAX];        /**< the text after '=', trimmed, comment removed */
+    char file[PLANT_PATH_MAX];
+    int  line;
+} ScnFwParam;
+
+typedef struct {
+    char     name[SCN_NAME_MAX];      /**< scenario name (file name without .scn) */
+    double   duration_s;              /**< [s] run length (from run.duration; 'orbit' unit
+                                           converted with the orbit's period) */
+    double   plant_dt_s;              /**< [s] plant step, default 0.01 (100 Hz) */
+    double   fw_cycle_s;              /**< [s] firmware cycle, default 0.1; an integer
+                                           multiple of plant_dt_s */
+    uint64_t seed;                    /**< noise seed (copied into PlantConfig.seed) */
+    int      n_fw;
+    ScnFwParam fw[SCN_MAX_FW];
+} RunConfig;
+
+void run_config_defaults(RunConfig *rc);
+
+/** Loads a scenario file over plant_config_defaults()/run_config_defaults(). Returns 0, or -1
+ *  with "file:line: key: reason" in err (pc and rc untouched on error). */
+int scenario_load(const char *path, PlantConfig *pc, RunConfig *rc, char *err, int err_len);
+/** Same, from text in memory; `fname` names it in messages and resolves includes. */
+int scenario_parse_text(const char *text, const char *fname, PlantConfig *pc, RunConfig *rc,
+                        char *err, int err_len);
+/** Looks up a firmware override by name (without "fw."); NULL if absent. */
+const ScnFwParam *scenario_fw_find(const RunConfig *rc, const char *name);
+
+/** Writes a scenario file that reproduces pc/rc (every table key, SI units): used by the
+ *  round-trip test and to record what a run really used.  Returns 0 or -1. */
+int scenario_write(const char *path, const PlantConfig *pc, const RunConfig *rc);
+
+#endif
