@@ -33,14 +33,10 @@ static double diff_norm(Vec3f a, const double *b)
 
 static double angle_deg(Vec3f a, const double *b)
 {
-    double dot = 0.0, na = 0.0, nb = 0.0;
-    for (int k = 0; k < 3; k++) {
-        dot += (double)a.v[k] * b[k];
-        na += (double)a.v[k] * (double)a.v[k];
-        nb += b[k] * b[k];
-    }
-    double c = dot / sqrt(na * nb);
-    return acos(c > 1.0 ? 1.0 : c) * RAD2DEG;
+    double x[3] = {a.v[0], a.v[1], a.v[2]};
+    double c[3] = {x[1] * b[2] - x[2] * b[1], x[2] * b[0] - x[0] * b[2], x[0] * b[1] - x[1] * b[0]};
+    double dot = x[0] * b[0] + x[1] * b[1] + x[2] * b[2];
+    return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), dot) * RAD2DEG;
 }
 
 START_TEST(test_igrf_matches_ppigrf)
