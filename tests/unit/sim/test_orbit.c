@@ -199,11 +199,21 @@ START_TEST(test_j2_node_rate)
     OrbitElements sso;
     orbit_elements_default(&sso);
     sso.a_m = EARTH_R_EQ_M + 700e3;
+    sso.e = 0.0;
     sso.i_rad = 98.19 * DEG;
     sso.j2 = true;
     double rd, wd, md;
     orbit_secular_rates(&sso, &rd, &wd, &md);
     ck_near(rd / DEG * 86400.0, 360.0 / 365.2422, 0.003);
+    /* Textbook nodal period of a circular orbit (e.g. Vallado 9-43):
+     * M-dot + argp-dot = n [1 + 1.5 J2 (Re/a)^2 (3 - 4 sin^2 i)]. */
+    for (double inc = 0.0; inc < 3.1; inc += 0.37) {
+        sso.i_rad = inc;
+        orbit_secular_rates(&sso, &rd, &wd, &md);
+        double n = orbit_mean_motion(sso.a_m), q = EARTH_R_EQ_M / sso.a_m;
+        ck_near(md + wd, n * (1.0 + 1.5 * EARTH_J2 * q * q * (3.0 - 4.0 * sin(inc) * sin(inc))),
+                1e-12 * n);
+    }
     /* Critical inclination 63.43 deg: no apsidal drift. */
     sso.i_rad = acos(sqrt(0.2));
     orbit_secular_rates(&sso, &rd, &wd, &md);
