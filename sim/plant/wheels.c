@@ -7,9 +7,9 @@ void wheel_params_default(WheelParams *p)
 {
     p->i_m_kgm2 = 0.15;
     p->t_g_s = 3.33;
-    p->mu_rad_s_per_V = 27.5;
     p->u_max_V = 24.0;
     p->omega_max_rad_s = 6000.0 * 2.0 * 3.14159265358979323846 / 60.0;
+    p->mu_rad_s_per_V = p->omega_max_rad_s / p->u_max_V; /* no-load speed = limit */
     p->c_visc_Nms = 2e-5;
     p->tau_coulomb_Nm = 2e-3;
     p->omega_coulomb_rad_s = 0.5;

@@ -13,9 +13,11 @@
  *
  *  Defaults (wheel_params_default): the paper's I_M = 0.15 kg m^2, T_g = 3.33 s, U_max = 24 V.
  *  0.15 kg m^2 is the rotor of a 100 N m s, 6000 rpm wheel (HR16 class: 100/628 = 0.16), so the
- *  speed limit is 6000 rpm = 628.3 rad/s, and mu = 27.5 rad/s/V: the no-load speed at U_max,
- *  660 rad/s (6300 rpm), is 5 % above the limit, as a real motor is wound so that it can still
- *  produce torque at the speed limit (k_e = 36 mV s/rad).  Friction: c_v = 2e-5 N m s/rad
+ *  speed limit is 6000 rpm = 628.3 rad/s and mu = 628.3 / 24 = 26.18 rad/s/V (k_e = 38 mV s/rad):
+ *  the no-load speed at U_max is the speed limit, mu I_M U_max = 94 N m s, and the paper's
+ *  H0 = 20 N m s is held by 20/(mu I_M) = 5.1 V.  The same mu is the firmware's default
+ *  (firmware/core/slew, adcs_params "wheel.mu"), so the exact inverse of (2.3) the firmware
+ *  applies matches the plant unless a scenario detunes one of them.  Friction: c_v = 2e-5 N m s/rad
  *  (12.6 mN m of drag at the limit), tau_c = 2 mN m, omega_c = 0.5 rad/s.
  *  Drive limits: |U| <= U_max; at or beyond +-omega_max the drive holds the voltage to the
  *  back-EMF of the limit speed (omega_max/mu) in the accelerating direction, sampled at the start

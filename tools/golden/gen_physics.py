@@ -15,7 +15,8 @@ from scipy.spatial.transform import Rotation
 
 # The case (tests/unit/sim/test_physics.c sets the same numbers).
 INERTIA = np.array([[22.0, -1.2, 0.8], [-1.2, 18.0, -0.6], [0.8, -0.6, 25.0]])
-I_M, T_G, MU_W, C_V, TAU_C, W_C = 0.15, 3.33, 27.5, 2e-5, 2e-3, 0.5
+I_M, T_G, C_V, TAU_C, W_C = 0.15, 3.33, 2e-5, 2e-3, 0.5
+MU_W = (6000 * 2 * np.pi / 60) / 24.0  # [rad/s/V] no-load speed at 24 V = 6000 rpm
 L_H, R20, K_A, ALPHA = 0.5, 24.0, 16.0, 0.00393
 Q0 = np.array([0.9, 0.1, -0.3, 0.2])
 W0 = np.array([0.01, -0.02, 0.015])

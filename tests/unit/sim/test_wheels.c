@@ -38,10 +38,10 @@ START_TEST(test_speed_gain_consistent_with_speed_limit)
     ck_near(w.u_max_V, 24.0, 0.0);
     double rpm_max = w.omega_max_rad_s * 60.0 / (2.0 * 3.14159265358979323846);
     ck_near(rpm_max, 6000.0, 1e-9);
-    /* No-load speed at full voltage reaches the limit, with a small margin only. */
+    /* mu is chosen so that the no-load speed at full voltage is the 6000 rpm limit. */
     double no_load = w.mu_rad_s_per_V * w.u_max_V;
-    ck_assert(no_load >= w.omega_max_rad_s);
-    ck_assert(no_load <= 1.1 * w.omega_max_rad_s);
+    ck_near(no_load, w.omega_max_rad_s, 1e-9);
+    ck_near(w.mu_rad_s_per_V, 26.18, 0.01);
     /* The paper's worked example: H0 = 20 N m s is within the wheel's capacity and is held
      * by a voltage well inside the limit. */
     ck_assert(20.0 < w.i_m_kgm2 * w.omega_max_rad_s);
@@ -147,25 +147,32 @@ START_TEST(test_speed_limit)
     PhysicsState s;
     PhysicsInputs in;
     wheel_setup(&p, &s, &in, 1e12, false);
+    p.wheels[1].omega_max_rad_s = 400.0; /* a drive set below the no-load speed: the clamp acts */
     in.wheel_voltage[1] = 24.0;
     in.wheel_voltage[2] = -24.0;
     const WheelParams *w = &p.wheels[1];
     PhysicsOutputs o;
-    double peak = 0.0;
-    for (int k = 0; k < 8000; k++) { /* 80 s: unlimited it would reach 660 rad/s */
+    double peak = 0.0, peak_z = 0.0;
+    for (int k = 0; k < 8000; k++) { /* 80 s = 24 T_g */
         ck_assert_int_eq(physics_step(&s, &p, &in, 0.01, &o), PHYS_OK);
         peak = fmax(peak, fabs(o.wheel_speed[1]));
+        peak_z = fmax(peak_z, fabs(o.wheel_speed[2]));
     }
-    /* Overshoot of one sampled step at most (~0.1 rad/s), then it settles at the limit. */
-    ck_assert_msg(peak <= w->omega_max_rad_s + 0.2, "peak %.6f", peak);
-    ck_near(o.wheel_speed[1], w->omega_max_rad_s, 1e-3);
-    ck_near(o.wheel_speed[2], -w->omega_max_rad_s, 1e-3);
-    ck_near(o.wheel_voltage[1], w->omega_max_rad_s / w->mu_rad_s_per_V, 1e-12);
+    /* The limit is sampled once per step: at most one step of full-voltage acceleration past
+     * it, (mu U_max - omega_max) dt / T_g, then the held voltage brings it back. */
+    double one_step = (w->mu_rad_s_per_V * 24.0 - 400.0) * 0.01 / w->t_g_s;
+    ck_assert_msg(peak <= 400.0 + 1.01 * one_step, "peak %.6f", peak);
+    ck_assert(peak > 400.0); /* it did reach the limit */
+    ck_near(o.wheel_speed[1], 400.0, 1e-3);
+    ck_near(o.wheel_voltage[1], 400.0 / w->mu_rad_s_per_V, 1e-12);
+    /* Default wheel: full voltage gives the limit speed as its no-load speed, never more. */
+    ck_assert(peak_z <= p.wheels[2].omega_max_rad_s);
+    ck_near(o.wheel_speed[2], -p.wheels[2].omega_max_rad_s, 1e-3);
     /* Braking from the limit is never blocked. */
     in.wheel_voltage[1] = -24.0;
     ck_assert_int_eq(physics_step(&s, &p, &in, 0.01, &o), PHYS_OK);
     ck_near(o.wheel_voltage[1], -24.0, 0.0);
-    ck_assert(o.wheel_speed[1] < w->omega_max_rad_s - 1.0);
+    ck_assert(o.wheel_speed[1] < 400.0 - 1.0);
 }
 END_TEST
 
