@@ -14,6 +14,8 @@
 #define ADCS_IN_SUN    (1u << 2)
 #define ADCS_IN_WHEELS (1u << 3)
 #define ADCS_IN_TCU    (1u << 4) /**< torquer control unit telemetry fresh */
+#define ADCS_IN_ATT_EXT (1u << 5) /**< att_q_BO from an external attitude source (star tracker
+                                       solution, or the SIL's truth for controller-only runs) */
 
 typedef struct {
     uint32_t seq;            /**< cycle sequence number from the time authority */
@@ -22,8 +24,10 @@ typedef struct {
     Vec3f    gyro_B;         /**< [rad/s] gyro, raw */
     Vec3f    sun_B;          /**< [-] coarse sun sensor direction (any norm; 0 in eclipse) */
     Vec3f    wheel_speed;    /**< [rad/s] wheel tachometers */
-    Vec3f    coil_current;   /**< [A] from TCU telemetry */
+    Vec3f    coil_current;   /**< [A] from TCU telemetry: mean current over the previous
+                                  cycle's on-time (checked against the command) */
     uint32_t valid;          /**< ADCS_IN_* bits */
+    Quatf    att_q_BO;       /**< external attitude, body from orbital (ADCS_IN_ATT_EXT) */
 } AdcsSensorInput;
 
 typedef enum {
@@ -48,6 +52,12 @@ typedef struct {
     Vec3f    gyro_bias_est;  /**< [rad/s] */
     uint32_t faults;         /**< ADCS_FAULT_* bits (firmware/app) */
     uint8_t  att_valid;      /**< attitude estimate valid */
+    uint8_t  coil_enable;    /**< 1 = drive the coils with pwm_duty for coil_on_time_s */
+    uint16_t coil_seq;       /**< coil command sequence counter */
+    uint8_t  wheel_enable;   /**< 1 = apply wheel_voltage; 0 = wheels unpowered (0 V) */
+    uint16_t wheel_seq;      /**< wheel command sequence counter */
+    uint8_t  mode_reason;    /**< AdcsModeReason of the last mode event (firmware/app/adcs_modes.h) */
+    uint32_t mode_events;    /**< mode events logged since boot */
 } AdcsCycleOutput;
 
 #endif

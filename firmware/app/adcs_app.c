@@ -1,0 +1,459 @@
+/* The ADCS application cycle; see adcs_app.h. */
+#include <math.h>
+#include <string.h>
+
+#include "app/adcs_app.h"
+
+#define US_PER_S 1000000.0f
+#define DEG 0.017453292519943295f
+
+static float secs(uint64_t a, uint64_t b) { return a > b ? (float)(a - b) * 1.0e-6f : 0.0f; }
+
+/* ------------------------------------------------------------ derive module params */
+void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
+{
+    d->magP.check = (SensCheckParams){p->mag_range_T, p->mag_min_norm_T, p->sens_max_gap_s};
+    d->magP.bias_B = v3_make(p->mag_bias_x, p->mag_bias_y, p->mag_bias_z);
+    d->magP.scale_B = (Mat3f){{{p->mag_s11, p->mag_s12, p->mag_s13}, {p->mag_s21, p->mag_s22, p->mag_s23},
+                               {p->mag_s31, p->mag_s32, p->mag_s33}}};
+    d->magP.tau_s = p->mag_tau_s;
+    d->gyroP.check = (SensCheckParams){p->gyro_range_rad_s, 0.0f, p->sens_max_gap_s};
+    d->gyroP.bias_B = v3_make(p->gyro_bias_x, p->gyro_bias_y, p->gyro_bias_z);
+    d->gyroP.tau_s = p->gyro_tau_s;
+    d->winP = (CoilWindowParams){p->cycle_period_s, p->mtq_settle_s, p->mtq_on_frac_max};
+    d->bdotP = (BdotParams){adcs_params_bdot_gain(p), p->bdot_tau_s, p->coil_m_max, p->bdot_deadband,
+                            (uint8_t)p->bdot_law, (uint8_t)p->bdot_sat_mode};
+    d->mcP = (MagCtrlParams){p->magctrl_k_s, p->magctrl_k_w, p->coil_m_max};
+    d->ilP.J_B = (Mat3f){{{p->sc_j_xx, p->sc_j_xy, p->sc_j_xz}, {p->sc_j_xy, p->sc_j_yy, p->sc_j_yz},
+                          {p->sc_j_xz, p->sc_j_yz, p->sc_j_zz}}};
+    d->ilP.k_s = p->point_k_s;
+    d->ilP.k_w = p->point_k_w;
+    d->ilP.m_max = p->point_torque_max;
+    d->ulP = (UnloadParams){p->unload_k, p->coil_m_max, v3_make(p->unload_h_x, p->unload_h_y, p->unload_h_z),
+                            p->unload_deadband};
+    d->coilP = (CoilDrvParams){{p->coil_gain_x, p->coil_gain_y, p->coil_gain_z},
+                               {p->coil_res_x, p->coil_res_y, p->coil_res_z},
+                               p->coil_v_supply, p->coil_duty_max, p->coil_deadband};
+    d->wheelP = (WheelDrvParams){p->wheel_i_m, p->wheel_t_g, p->wheel_mu, p->wheel_u_max};
+    d->modeP = (AdcsModeParams){p->mode_rate_low_deg_s * DEG, p->mode_rate_high_deg_s * DEG, p->mode_dwell_s,
+                                p->mode_safe_hold_s, p->mode_est_loss_s, p->mode_auto > 0.5f};
+    Quatf qt = {{p->slew_q0, p->slew_q1, p->slew_q2, p->slew_q3}};
+    (void)q_normalize(qt, &d->q_TO);
+
+    est_params_default(&d->estP);
+    d->estP.orbit.a_m = p->orbit_sma_m;
+    d->estP.orbit.e = p->orbit_ecc;
+    d->estP.orbit.i_rad = p->orbit_inc_deg * DEG;
+    d->estP.orbit.raan_rad = p->orbit_raan_deg * DEG;
+    d->estP.orbit.argp_rad = p->orbit_argp_deg * DEG;
+    d->estP.orbit.m0_rad = p->orbit_ma0_deg * DEG;
+    d->estP.orbit.j2 = p->orbit_j2 > 0.5f;
+    /* JD -> microseconds since J2000.0 (JD 2451545.0), whole days and fraction kept apart. */
+    int64_t days = (int64_t)p->orbit_epoch_jd_day - 2451545;
+    d->estP.orbit.epoch_j2000_us = days * 86400000000LL + (int64_t)(p->orbit_epoch_jd_frac * 86400.0f) * 1000000LL;
+    d->estP.orbit.epoch_t_us = (uint64_t)p->orbit_epoch_t_s * 1000000u;
+    d->estP.sigma_mag_T = p->est_sigma_mag_T;
+    d->estP.sigma_mag_model_T = p->est_sigma_model_T;
+    d->estP.sigma_sun_rad = p->est_sigma_sun_rad;
+    d->estP.sigma_gyro_arw = p->est_gyro_arw;
+    d->estP.sigma_gyro_rrw = p->est_gyro_rrw;
+    d->estP.gate_chi2 = p->est_gate_chi2;
+}
+
+/* Whole-set check: the table's limits and cross-checks, then each module's own check on
+ * the derived parameters (built in a local: the active set is not touched). */
+static AdcsStatus validate_set(const AdcsParams *p, AdcsParamError *err)
+{
+    AdcsStatus st = adcs_params_validate(p, err);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    AdcsDerived d;
+    adcs_app_derive(p, &d);
+    const char *who = NULL;
+    if (mag_proc_params_check(&d.magP) != ADCS_OK) who = "mag.s11";
+    else if (gyro_proc_params_check(&d.gyroP) != ADCS_OK) who = "gyro.range_rad_s";
+    else if (coil_window_params_check(&d.winP) != ADCS_OK) who = "mtq.settle_s";
+    else if (bdot_params_check(&d.bdotP) != ADCS_OK) who = "bdot.gain";
+    else if (magctrl_params_check(&d.mcP) != ADCS_OK) who = "magctrl.k_s";
+    else if (ideal_law_params_check(&d.ilP) != ADCS_OK) who = "sc.j_xx";
+    else if (unload_params_check(&d.ulP) != ADCS_OK) who = "unload.k";
+    else if (coil_drv_params_check(&d.coilP) != ADCS_OK) who = "coil.v_supply";
+    else if (wheel_drv_params_check(&d.wheelP) != ADCS_OK) who = "wheel.mu";
+    else if (est_params_check(&d.estP) != ADCS_OK) who = "orbit.sma_m";
+    if (who != NULL) {
+        if (err != NULL) {
+            err->code = ADCS_E_PARAM;
+            err->name = who;
+            (void)adcs_params_get(p, who, &err->value);
+            err->why = "refused by the module's own parameter check";
+        }
+        return ADCS_E_PARAM;
+    }
+    return ADCS_OK;
+}
+
+AdcsStatus adcs_app_init(AdcsApp *app, const AdcsParams *params)
+{
+    memset(app, 0, sizeof *app);
+    AdcsStatus st = ADCS_OK;
+    if (params == NULL || (st = validate_set(params, &app->last_param_error)) != ADCS_OK) {
+        if (params == NULL) {
+            st = ADCS_E_PARAM;
+        }
+        adcs_params_default(&app->active);
+        app->faults |= ADCS_FAULT_PARAMS;
+    } else {
+        app->active = *params;
+    }
+    adcs_app_derive(&app->active, &app->d);
+    mag_proc_reset(&app->mag);
+    gyro_proc_reset(&app->gyro);
+    bdot_reset(&app->bdot);
+    magctrl_reset(&app->mc);
+    unload_reset(&app->ul);
+    actuators_reset(&app->act);
+    adcs_modes_reset(&app->modes);
+    (void)estimator_reset(&app->est, &app->d.estP);
+    app->cmd_mode = ADCS_MODE_NONE;
+    return st;
+}
+
+AdcsStatus adcs_app_load_params(AdcsApp *app, const AdcsParams *params, AdcsParamError *err)
+{
+    AdcsStatus st = validate_set(params, err);
+    if (st != ADCS_OK) {
+        app->cnt.param_rejects++;
+        if (err != NULL) {
+            app->last_param_error = *err;
+        }
+        return st;
+    }
+    app->staged = *params;
+    app->staged_ready = true;
+    return ADCS_OK;
+}
+
+AdcsStatus adcs_app_set_param(AdcsApp *app, const char *name, float value, AdcsParamError *err)
+{
+    AdcsParamError local;
+    if (err == NULL) {
+        err = &local;
+    }
+    AdcsParams cand = app->staged_ready ? app->staged : app->active;
+    AdcsStatus st = adcs_params_set(&cand, name, value, err);
+    if (st == ADCS_OK) {
+        return adcs_app_load_params(app, &cand, err);
+    }
+    app->cnt.param_rejects++;
+    app->last_param_error = *err;
+    return st;
+}
+
+void adcs_app_command_mode(AdcsApp *app, uint8_t mode) { app->cmd_mode = mode; }
+
+void adcs_app_clear_faults(AdcsApp *app)
+{
+    app->act_fault = false;
+    app->mismatch_active = false;
+}
+
+static void swap_params(AdcsApp *a, uint64_t t_us)
+{
+    EstParams old = a->d.estP;
+    a->active = a->staged;
+    a->staged_ready = false;
+    adcs_app_derive(&a->active, &a->d);
+    if (memcmp(&old, &a->d.estP, sizeof old) != 0) {
+        (void)estimator_reset(&a->est, &a->d.estP);
+    }
+    a->cnt.param_swaps++;
+    adcs_modes_log(&a->modes, t_us, ADCS_REASON_PARAMS);
+}
+
+/* ------------------------------------------------------------ the cycle */
+static void safe_output(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
+{
+    (void)coil_command(&a->act, &a->d.coilP, v3_zero(), 0.0f, false, &a->coil);
+    (void)wheel_command(&a->act, &a->d.wheelP, v3_zero(), v3_zero(), false, &a->wheel);
+    memset(out, 0, sizeof *out);
+    out->seq = in->seq;
+    out->mode = a->modes.mode;
+    out->q_BO_est = q_identity();
+}
+
+static void sensors_step(AdcsApp *a, const AdcsSensorInput *in, Vec3f *h_B, bool *wheels_ok)
+{
+    uint64_t t = in->t_us;
+    (void)mag_proc_update(&a->mag, &a->d.magP, in->mag_B, (in->valid & ADCS_IN_MAG) != 0u, t);
+    (void)gyro_proc_update(&a->gyro, &a->d.gyroP, in->gyro_B, (in->valid & ADCS_IN_GYRO) != 0u, t);
+    if (a->mag.valid) {
+        a->t_mag_ok_us = t;
+        a->mag_seen = true;
+    }
+    if (a->gyro.valid) {
+        a->t_gyro_ok_us = t;
+        a->gyro_seen = true;
+    }
+    bool wok = (in->valid & ADCS_IN_WHEELS) != 0u && v3_is_finite(in->wheel_speed);
+    for (int i = 0; wok && i < 3; i++) {
+        wok = adcs_fabsf(in->wheel_speed.v[i]) <= 1.2f * a->active.wheel_speed_max;
+    }
+    if (wok) {
+        a->t_wheel_ok_us = t;
+        a->wheel_seen = true;
+        *h_B = v3_scale(in->wheel_speed, a->active.wheel_i_m);
+    } else {
+        if ((in->valid & ADCS_IN_WHEELS) != 0u) {
+            a->cnt.wheel_bad++;
+        }
+        *h_B = v3_zero();
+    }
+    float loss = a->active.sens_loss_s;
+    *wheels_ok = a->wheel_seen && secs(t, a->t_wheel_ok_us) < loss;
+
+    /* Actuator check: TCU-measured mean current of the last on-time vs the command. */
+    if ((in->valid & ADCS_IN_TCU) != 0u && a->coils_were_on) {
+        bool bad = !v3_is_finite(in->coil_current);
+        for (int i = 0; !bad && i < 3; i++) {
+            bad = adcs_fabsf(in->coil_current.v[i] - a->i_cmd_prev.v[i]) > a->active.coil_fault_tol_A;
+        }
+        if (!bad) {
+            a->mismatch_active = false;
+        } else if (!a->mismatch_active) {
+            a->mismatch_active = true;
+            a->t_mismatch_us = t;
+        } else if (secs(t, a->t_mismatch_us) >= a->active.coil_fault_s) {
+            a->act_fault = true; /* latched */
+        }
+    }
+}
+
+static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, Vec3f *w_BO, Quatf *q_BO,
+                          Vec3f *w0_O, bool *att_valid, bool *diverged)
+{
+    EstInput ei;
+    ei.t_us = in->t_us;
+    ei.mag_B = a->mag.b_B;
+    ei.gyro_B = v3_sub(in->gyro_B, a->d.gyroP.bias_B);
+    ei.sun_B = in->sun_B;
+    ei.valid = (a->mag.valid ? EST_IN_MAG : 0u) | (a->gyro.valid ? EST_IN_GYRO : 0u) |
+               ((in->valid & ADCS_IN_SUN) != 0u && v3_is_finite(in->sun_B) ? EST_IN_SUN : 0u);
+    (void)estimator_update(&a->est, &a->d.estP, &ei, &a->estOut);
+    *diverged = (a->estOut.faults & EST_FAULT_DIVERGED) != 0u;
+    if (*diverged) {
+        (void)estimator_reset(&a->est, &a->d.estP); /* re-initialize from TRIAD */
+    }
+    float w0 = adcs_params_orbit_rate(&a->active);
+    *w0_O = v3_is_finite(a->estOut.omega_ON_O) && a->estOut.valid ? a->estOut.omega_ON_O : v3_make(0.0f, 0.0f, -w0);
+    *att_valid = a->estOut.valid;
+    *q_BO = a->estOut.q_BO;
+    *dcm_BO = a->estOut.dcm_BO;
+    *w_BO = a->estOut.omega_BO_B;
+    if (a->estOut.valid) {
+        a->cnt.est_valid++;
+    }
+    /* External attitude (star tracker / SIL truth) overrides when present and sane. */
+    Quatf qe;
+    const float *qx = in->att_q_BO.q;
+    float qn = adcs_sqrtf(qx[0] * qx[0] + qx[1] * qx[1] + qx[2] * qx[2] + qx[3] * qx[3]);
+    if ((in->valid & ADCS_IN_ATT_EXT) != 0u && adcs_isfinitef(qn) && adcs_fabsf(qn - 1.0f) < 0.01f &&
+        q_normalize(in->att_q_BO, &qe) == ADCS_OK && a->gyro.valid) {
+        *q_BO = qe;
+        *dcm_BO = q_to_dcm(qe);
+        *w_BO = v3_sub(a->gyro.omega_B, m3_mulv(*dcm_BO, *w0_O));
+        *att_valid = true;
+        *diverged = false;
+        a->cnt.att_ext_used++;
+    }
+}
+
+void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
+{
+    uint64_t t = in->t_us;
+    a->cnt.cycles++;
+    a->faults &= ADCS_FAULT_PARAMS;
+    if (a->have_time && t <= a->t_prev_us) {
+        /* Repeated or backwards time: refuse the sample, command the safe output. */
+        a->cnt.time_stale++;
+        a->faults |= ADCS_FAULT_TIME;
+        safe_output(a, in, out);
+        out->faults = a->faults;
+        out->coil_seq = a->coil.seq;
+        out->wheel_seq = a->wheel.seq;
+        out->mode_reason = a->modes.last_reason;
+        out->mode_events = a->modes.n_events;
+        return;
+    }
+    if (!a->have_time) {
+        a->t_boot_us = t;
+    }
+    a->have_time = true;
+    a->t_prev_us = t;
+    if (a->staged_ready) {
+        swap_params(a, t);
+    }
+
+    /* 1. sensors */
+    Vec3f h_B;
+    bool wheels_ok;
+    sensors_step(a, in, &h_B, &wheels_ok);
+    float loss = a->active.sens_loss_s;
+    bool mag_ok = a->mag.valid || (a->mag_seen && secs(t, a->t_mag_ok_us) < loss) ||
+                  (!a->mag_seen && secs(t, a->t_boot_us) < loss);
+    bool gyro_ok = a->gyro_seen && secs(t, a->t_gyro_ok_us) < loss;
+    if (!mag_ok) a->faults |= ADCS_FAULT_MAG_LOST;
+    if (!gyro_ok) a->faults |= ADCS_FAULT_GYRO_LOST;
+    if (!wheels_ok) a->faults |= ADCS_FAULT_WHEELS_LOST;
+    if (a->act_fault) a->faults |= ADCS_FAULT_ACTUATOR;
+
+    /* 2. attitude */
+    Mat3f dcm_BO;
+    Vec3f w_BO, w0_O;
+    Quatf q_BO;
+    bool att_valid, diverged;
+    attitude_step(a, in, &dcm_BO, &w_BO, &q_BO, &w0_O, &att_valid, &diverged);
+    if (!att_valid || diverged) a->faults |= ADCS_FAULT_EST;
+
+    /* 3. slew completion (interim path: error angle and rate against the target) */
+    Quatf q_BT = q_mul(q_conj(a->d.q_TO), q_BO); /* q_BT = q_OT (x) q_BO, q_OT = conj(q_TO) */
+    bool slew_done = att_valid && q_angle(q_BT) < a->active.slew_done_deg * DEG &&
+                     v3_norm(w_BO) < a->active.slew_done_rate;
+
+    AdcsModeInputs mi = {t, a->gyro.valid ? v3_norm(a->gyro.omega_B) : -1.0f, mag_ok, gyro_ok, wheels_ok,
+                         att_valid, diverged, a->act_fault, slew_done, false, a->cmd_mode};
+    uint32_t nev = a->modes.n_events;
+    uint8_t mode = adcs_modes_update(&a->modes, &a->d.modeP, &mi);
+    if (a->cmd_mode != ADCS_MODE_NONE && a->modes.n_events > nev && a->modes.last_reason == ADCS_REASON_CMD_REFUSED) {
+        a->cnt.cmd_rejects++;
+    }
+    a->cmd_mode = ADCS_MODE_NONE;
+    if (a->modes.entered && mode == ADCS_MODE_POINT && a->modes.last_reason == ADCS_REASON_SLEW_DONE) {
+        a->cnt.slew_done++;
+    }
+    if (a->modes.entered) {
+        bdot_reset(&a->bdot); /* a fresh derivative in a new mode: no stale history */
+    }
+
+    /* 4. control law */
+    Vec3f m = v3_zero(), hdot = v3_zero();
+    bool coils_on = false, wheels_on = false, sat = false;
+    AdcsStatus lst = ADCS_OK;
+    switch (mode) {
+    case ADCS_MODE_DETUMBLE:
+        if (a->mag.valid) {
+            lst = bdot_update(&a->bdot, &a->d.bdotP, a->mag.b_B, t, a->mag.gap, &m, &sat);
+            if (lst == ADCS_E_STATE) {
+                lst = ADCS_OK; /* priming the derivative: zero dipole this cycle */
+            }
+        }
+        coils_on = true;
+        break;
+    case ADCS_MODE_STABILIZE:
+        lst = a->mag.valid ? magctrl_update(&a->mc, &a->d.mcP, dcm_BO, w_BO, a->mag.b_B, &m, &sat) : ADCS_OK;
+        coils_on = true;
+        break;
+    case ADCS_MODE_SLEW:
+    case ADCS_MODE_POINT: {
+        /* law (6) in the target frame T (fixed in O): dcm_BT = dcm_BO dcm_OT */
+        Mat3f dcm_BT = m3_mul(dcm_BO, m3_transpose(q_to_dcm(a->d.q_TO)));
+        Vec3f w0_T = m3_mulv(q_to_dcm(a->d.q_TO), w0_O);
+        IdealLawParams il = a->d.ilP;
+        if (mode == ADCS_MODE_SLEW && v3_norm(w_BO) > a->active.slew_rate_max) {
+            il.k_s = 0.0f; /* interim slew: above the rate limit only damp the rate */
+        }
+        Vec3f M;
+        lst = ideal_law_torque(&il, dcm_BT, w_BO, w0_T, v3_zero(), &M, &sat);
+        a->torque_wheel_B = M;
+        if (a->mag.valid) {
+            (void)unload_update(&a->ul, &a->d.ulP, h_B, a->mag.b_B, &m, &sat);
+        }
+        /* Wheels make M and absorb the unloading torque: dH/dt = -M - w x H + m x B. */
+        Vec3f w_BN = v3_add(w_BO, m3_mulv(dcm_BO, w0_O));
+        Vec3f tau_m = a->mag.valid ? v3_cross(m, a->mag.b_B) : v3_zero();
+        hdot = v3_add(v3_sub(v3_scale(M, -1.0f), v3_cross(w_BN, h_B)), tau_m);
+        coils_on = true;
+        wheels_on = true;
+        break;
+    }
+    default:
+        break;
+    }
+    if (lst != ADCS_OK) {
+        a->cnt.law_errors++;
+        a->faults |= ADCS_FAULT_LAW;
+        m = v3_zero();
+        hdot = v3_zero();
+    }
+    a->m_law_B = m;
+
+    /* 5. actuators: coils inside the window, mean-torque compensation, then the limit */
+    float on = coil_window_on_time(&a->d.winP);
+    if (a->active.mtq_avg_comp > 0.5f && on > 0.0f) {
+        m = v3_scale(m, a->d.winP.period_s / on);
+        (void)dipole_saturate(&m, a->active.coil_m_max, BDOT_SAT_SCALE);
+    }
+    (void)coil_command(&a->act, &a->d.coilP, m, on, coils_on && on > 0.0f, &a->coil);
+    (void)wheel_command(&a->act, &a->d.wheelP, h_B, hdot, wheels_on && wheels_ok, &a->wheel);
+    a->coils_were_on = a->coil.enable != 0u;
+    for (int i = 0; i < 3; i++) {
+        a->i_cmd_prev.v[i] = a->coil.enable ? a->coil.duty[i] * a->d.coilP.v_supply / a->d.coilP.res_ohm[i] : 0.0f;
+    }
+
+    /* outputs */
+    memset(out, 0, sizeof *out);
+    out->seq = in->seq;
+    out->mode = mode;
+    out->valid = (uint8_t)(lst == ADCS_OK && (mode == ADCS_MODE_SAFE || a->mag.valid || mode >= ADCS_MODE_SLEW));
+    out->cmd_counter = a->coil.seq;
+    out->dipole_B = coil_dipole_from_duty(&a->d.coilP, a->coil.duty);
+    for (int i = 0; i < 3; i++) {
+        out->pwm_duty[i] = a->coil.duty[i];
+        out->wheel_voltage[i] = a->wheel.voltage[i];
+    }
+    out->coil_on_time_s = a->coil.on_time_s;
+    out->q_BO_est = q_BO;
+    out->omega_BO_est = w_BO;
+    out->gyro_bias_est = a->estOut.bias_B;
+    out->faults = a->faults;
+    out->att_valid = (uint8_t)att_valid;
+    out->coil_enable = a->coil.enable;
+    out->coil_seq = a->coil.seq;
+    out->wheel_enable = a->wheel.enable;
+    out->wheel_seq = a->wheel.seq;
+    out->mode_reason = a->modes.last_reason;
+    out->mode_events = a->modes.n_events;
+}
+
+AdcsStatus adcs_app_step_hal(AdcsApp *app, const AdcsHal *hal)
+{
+    AdcsStatus first = ADCS_OK;
+    AdcsSensorInput in;
+    memset(&in, 0, sizeof in);
+    if (hal->read_sensors != NULL) {
+        AdcsStatus st = hal->read_sensors(hal->ctx, &in);
+        if (st != ADCS_OK) {
+            first = st;
+            in.valid = 0u; /* nothing from a failed read is trusted */
+            if (hal->time_us != NULL) {
+                in.t_us = hal->time_us(hal->ctx);
+            }
+        }
+    }
+    AdcsCycleOutput out;
+    adcs_app_cycle(app, &in, &out);
+    AdcsStatus st = ADCS_OK;
+    if (hal->write_coils != NULL && (st = hal->write_coils(hal->ctx, &app->coil)) != ADCS_OK && first == ADCS_OK) {
+        first = st;
+    }
+    if (hal->write_wheels != NULL && (st = hal->write_wheels(hal->ctx, &app->wheel)) != ADCS_OK && first == ADCS_OK) {
+        first = st;
+    }
+    if (hal->write_output != NULL && (st = hal->write_output(hal->ctx, &out)) != ADCS_OK && first == ADCS_OK) {
+        first = st;
+    }
+    if (hal->watchdog_kick != NULL) {
+        hal->watchdog_kick(hal->ctx);
+    }
+    return first;
+}

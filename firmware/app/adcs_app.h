@@ -1,0 +1,139 @@
+/** @file adcs_app.h  @brief The ADCS application: one deterministic cycle from sensor
+ *  sample to actuator commands.
+ *
+ *  Per cycle (adcs_app_cycle, pure: no HAL, no clock other than in->t_us):
+ *   0. parameter swap at the boundary (a staged set validated by adcs_app_set_param)
+ *   1. sensors: validate / calibrate / filter magnetometer and gyro; wheel and TCU checks
+ *   2. attitude: the MEKF of firmware/core/estimation (q_BO, omega_BO_B, bias, validity);
+ *      an external attitude (ADCS_IN_ATT_EXT: star tracker, or SIL truth) takes precedence
+ *      when present and finite
+ *   3. mode manager (firmware/app/adcs_modes.h)
+ *   4. control law of the mode: SAFE off; DETUMBLE B-dot; STABILIZE law (7);
+ *      SLEW/POINT law (6) on the wheels toward the slew.q* target + magnetic unloading
+ *      (the interim SLEW path: until firmware/core/slew is integrated the slew is the
+ *      same law (6) regulator, bounded by point.torque_max and slew.rate_max)
+ *   5. actuator commands (coil duty within the coils-off window, wheel voltage by the exact
+ *      inverse of the motor model), outputs and telemetry counters
+ *  Same inputs in the same order -> same outputs, bit for bit.
+ */
+#ifndef ADCS_APP_H
+#define ADCS_APP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "app/adcs_io.h"
+#include "app/adcs_modes.h"
+#include "app/adcs_params.h"
+#include "core/control/actuators.h"
+#include "core/control/bdot.h"
+#include "core/control/magctrl.h"
+#include "core/control/unload.h"
+#include "core/estimation/estimator.h"
+#include "core/sensors/sensors.h"
+#include "hal/adcs_hal.h"
+
+/* AdcsCycleOutput.faults bits */
+#define ADCS_FAULT_MAG_LOST    (1u << 0)
+#define ADCS_FAULT_GYRO_LOST   (1u << 1)
+#define ADCS_FAULT_WHEELS_LOST (1u << 2)
+#define ADCS_FAULT_ACTUATOR    (1u << 3) /**< latched: coil current mismatch; cleared by ground */
+#define ADCS_FAULT_EST         (1u << 4) /**< estimator diverged or not valid */
+#define ADCS_FAULT_TIME        (1u << 5) /**< this cycle's time stamp did not advance */
+#define ADCS_FAULT_LAW         (1u << 6) /**< the control law refused (|B| ~ 0, bad input) */
+#define ADCS_FAULT_PARAMS      (1u << 7) /**< active parameter set failed validation at init */
+
+typedef struct {
+    uint32_t cycles;
+    uint32_t time_stale;      /**< cycles refused: t_us did not advance */
+    uint32_t param_swaps;     /**< staged sets swapped in */
+    uint32_t param_rejects;   /**< set-by-name refused */
+    uint32_t cmd_rejects;     /**< mode commands refused (also in the event ring) */
+    uint32_t law_errors;      /**< control law returned an error */
+    uint32_t wheel_bad;       /**< wheel samples rejected */
+    uint32_t att_ext_used;    /**< cycles on the external attitude */
+    uint32_t est_valid;       /**< cycles with a valid MEKF estimate */
+    uint32_t slew_done;
+} AdcsAppCounters;
+
+/** Module parameters derived from one AdcsParams set. */
+typedef struct {
+    MagProcParams    magP;
+    GyroProcParams   gyroP;
+    CoilWindowParams winP;
+    BdotParams       bdotP;
+    MagCtrlParams    mcP;
+    IdealLawParams   ilP;
+    UnloadParams     ulP;
+    CoilDrvParams    coilP;
+    WheelDrvParams   wheelP;
+    AdcsModeParams   modeP;
+    EstParams        estP;
+    Quatf            q_TO;     /**< POINT/SLEW target: body-to-be from orbital */
+} AdcsDerived;
+
+/** Build the module parameters from a set (no validation). */
+void adcs_app_derive(const AdcsParams *p, AdcsDerived *d);
+
+typedef struct {
+    AdcsParams active;        /**< in use this cycle */
+    AdcsParams staged;        /**< validated, waiting for the next cycle boundary */
+    bool       staged_ready;
+    AdcsParamError last_param_error;
+
+    AdcsDerived d;            /**< module parameters derived from `active` */
+
+    /* module states */
+    MagProcState  mag;
+    GyroProcState gyro;
+    BdotState     bdot;
+    MagCtrlState  mc;
+    UnloadState   ul;
+    ActuatorState act;
+    AdcsModeState modes;
+    EstState      est;
+    EstOutput     estOut;
+
+    /* health */
+    uint64_t t_prev_us;
+    bool     have_time;
+    uint64_t t_boot_us;
+    uint64_t t_mag_ok_us, t_gyro_ok_us, t_wheel_ok_us;
+    bool     mag_seen, gyro_seen, wheel_seen;
+    bool     act_fault;
+    bool     mismatch_active;
+    uint64_t t_mismatch_us;
+    Vec3f    i_cmd_prev;       /**< [A] coil currents commanded last cycle */
+    bool     coils_were_on;
+    uint8_t  cmd_mode;         /**< pending ground mode command, ADCS_MODE_NONE if none */
+    uint32_t faults;           /**< ADCS_FAULT_* of the last cycle */
+
+    CoilCommand  coil;         /**< last commands (what the HAL writes) */
+    WheelCommand wheel;
+    Vec3f        m_law_B;      /**< [A*m^2] dipole from the law, before window compensation */
+    Vec3f        torque_wheel_B; /**< [N*m] law (6) torque (POINT/SLEW) */
+    AdcsAppCounters cnt;
+} AdcsApp;
+
+/** Validates `params` and starts in SAFE.  An invalid set is refused: the defaults are
+ *  used instead, ADCS_FAULT_PARAMS is raised and the status returned. */
+AdcsStatus adcs_app_init(AdcsApp *app, const AdcsParams *params);
+/** One cycle (pure).  Always writes every field of *out. */
+void adcs_app_cycle(AdcsApp *app, const AdcsSensorInput *in, AdcsCycleOutput *out);
+/** One cycle through the HAL: read sensors, adcs_app_cycle, write coils, wheels and the
+ *  output, kick the watchdog.  Returns the first HAL error (the cycle still runs with the
+ *  sensor input marked invalid when reading failed). */
+AdcsStatus adcs_app_step_hal(AdcsApp *app, const AdcsHal *hal);
+
+/** Ground / scenario: set one parameter by name.  The change is applied to a copy of the
+ *  (staged or active) set, validated whole, and staged for the next cycle boundary; on
+ *  failure nothing changes and *err names the offending parameter. */
+AdcsStatus adcs_app_set_param(AdcsApp *app, const char *name, float value, AdcsParamError *err);
+/** Ground: stage a complete set (validated whole). */
+AdcsStatus adcs_app_load_params(AdcsApp *app, const AdcsParams *params, AdcsParamError *err);
+/** Ground: request a mode (AdcsMode); evaluated next cycle, refused if its preconditions fail. */
+void adcs_app_command_mode(AdcsApp *app, uint8_t mode);
+/** Ground: clear the latched actuator fault. */
+void adcs_app_clear_faults(AdcsApp *app);
+
+#endif

@@ -1,0 +1,174 @@
+/* The parameter table; see adcs_params.h. */
+#include <math.h>
+#include <string.h>
+
+#include "app/adcs_params.h"
+#include "core/control/bdot.h"
+#include "core/math/adcs_math.h"
+
+#define ADCS_MU_EARTH 3.986004418e14f /* [m^3/s^2] */
+
+static const AdcsParamInfo k_table[] = {
+#define ADCS_PARAM_ROW(f, n, u, lo, hi, d, doc) {n, u, lo, hi, d, offsetof(AdcsParams, f), doc},
+    ADCS_PARAM_TABLE(ADCS_PARAM_ROW)
+#undef ADCS_PARAM_ROW
+};
+#define N_PARAMS ((int)(sizeof k_table / sizeof k_table[0]))
+
+static float *slot(AdcsParams *p, size_t off) { return (float *)(void *)((unsigned char *)p + off); }
+static float get(const AdcsParams *p, size_t off)
+{
+    float v;
+    memcpy(&v, (const unsigned char *)p + off, sizeof v);
+    return v;
+}
+
+int adcs_params_count(void) { return N_PARAMS; }
+
+const AdcsParamInfo *adcs_params_info(int index)
+{
+    return (index >= 0 && index < N_PARAMS) ? &k_table[index] : NULL;
+}
+
+const AdcsParamInfo *adcs_params_find(const char *name)
+{
+    if (name == NULL) {
+        return NULL;
+    }
+    for (int i = 0; i < N_PARAMS; i++) {
+        if (strcmp(k_table[i].name, name) == 0) {
+            return &k_table[i];
+        }
+    }
+    return NULL;
+}
+
+void adcs_params_default(AdcsParams *p)
+{
+    for (int i = 0; i < N_PARAMS; i++) {
+        *slot(p, k_table[i].offset) = k_table[i].def;
+    }
+}
+
+static AdcsStatus fail(AdcsParamError *err, AdcsStatus code, const char *name, float value, const char *why)
+{
+    if (err != NULL) {
+        err->code = code;
+        err->name = name;
+        err->value = value;
+        err->why = why;
+    }
+    return code;
+}
+
+static AdcsStatus check_one(const AdcsParamInfo *in, float v, AdcsParamError *err)
+{
+    if (!adcs_isfinitef(v)) {
+        return fail(err, ADCS_E_NONFINITE, in->name, v, "not finite");
+    }
+    if (v < in->min || v > in->max) {
+        return fail(err, ADCS_E_RANGE, in->name, v, "outside [min, max]");
+    }
+    return ADCS_OK;
+}
+
+static bool is_whole(float v) { return floorf(v) <= v && floorf(v) >= v; }
+
+float adcs_params_orbit_rate(const AdcsParams *p)
+{
+    float a = p->orbit_sma_m;
+    return sqrtf(ADCS_MU_EARTH / a) / a;
+}
+
+float adcs_params_bdot_gain(const AdcsParams *p)
+{
+    if (p->bdot_gain > 0.0f) {
+        return p->bdot_gain;
+    }
+    float jmin = fminf(p->sc_j_xx, fminf(p->sc_j_yy, p->sc_j_zz));
+    return bdot_gain_avanzini(adcs_params_orbit_rate(p), p->bdot_xi_m_deg * (ADCS_PI_F / 180.0f), jmin);
+}
+
+AdcsStatus adcs_params_validate(const AdcsParams *p, AdcsParamError *err)
+{
+    fail(err, ADCS_OK, "", 0.0f, "ok");
+    for (int i = 0; i < N_PARAMS; i++) {
+        AdcsStatus st = check_one(&k_table[i], get(p, k_table[i].offset), err);
+        if (st != ADCS_OK) {
+            return st;
+        }
+    }
+    /* Switches and counts must be whole numbers. */
+    const struct { float v; const char *n; } whole[] = {
+        {p->bdot_law, "bdot.law"}, {p->bdot_sat_mode, "bdot.sat_mode"}, {p->mtq_avg_comp, "mtq.avg_comp"},
+        {p->mode_auto, "mode.auto"}, {p->orbit_j2, "orbit.j2"}, {p->orbit_epoch_jd_day, "orbit.epoch_jd_day"},
+    };
+    for (size_t i = 0; i < sizeof whole / sizeof whole[0]; i++) {
+        if (!is_whole(whole[i].v)) {
+            return fail(err, ADCS_E_PARAM, whole[i].n, whole[i].v, "must be a whole number");
+        }
+    }
+    /* Cross-checks. */
+    if (!(p->mtq_settle_s < p->cycle_period_s)) {
+        return fail(err, ADCS_E_PARAM, "mtq.settle_s", p->mtq_settle_s, "must be shorter than cycle.period_s");
+    }
+    if (!(p->mode_rate_high_deg_s > p->mode_rate_low_deg_s)) {
+        return fail(err, ADCS_E_PARAM, "mode.rate_high_deg_s", p->mode_rate_high_deg_s,
+                    "must exceed mode.rate_low_deg_s (hysteresis)");
+    }
+    if (!(p->coil_deadband < p->coil_duty_max)) {
+        return fail(err, ADCS_E_PARAM, "coil.deadband", p->coil_deadband, "must be below coil.duty_max");
+    }
+    if (!(p->sens_max_gap_s > p->cycle_period_s)) {
+        return fail(err, ADCS_E_PARAM, "sens.max_gap_s", p->sens_max_gap_s, "must exceed cycle.period_s");
+    }
+    Mat3f S = {{{p->mag_s11, p->mag_s12, p->mag_s13}, {p->mag_s21, p->mag_s22, p->mag_s23},
+                {p->mag_s31, p->mag_s32, p->mag_s33}}};
+    if (!(m3_det(S) > 1.0e-3f)) {
+        return fail(err, ADCS_E_PARAM, "mag.s11", p->mag_s11, "scale matrix singular or a reflection");
+    }
+    /* Inertia tensor positive definite (leading principal minors). */
+    float m1 = p->sc_j_xx, m2 = p->sc_j_xx * p->sc_j_yy - p->sc_j_xy * p->sc_j_xy;
+    Mat3f J = {{{p->sc_j_xx, p->sc_j_xy, p->sc_j_xz}, {p->sc_j_xy, p->sc_j_yy, p->sc_j_yz},
+                {p->sc_j_xz, p->sc_j_yz, p->sc_j_zz}}};
+    if (!(m1 > 0.0f) || !(m2 > 0.0f) || !(m3_det(J) > 0.0f)) {
+        return fail(err, ADCS_E_PARAM, "sc.j_xy", p->sc_j_xy, "inertia tensor not positive definite");
+    }
+    float qn = sqrtf(p->slew_q0 * p->slew_q0 + p->slew_q1 * p->slew_q1 + p->slew_q2 * p->slew_q2 +
+                     p->slew_q3 * p->slew_q3);
+    if (qn < 0.99f || qn > 1.01f) {
+        return fail(err, ADCS_E_PARAM, "slew.q0", p->slew_q0, "target quaternion not unit (|q| in [0.99, 1.01])");
+    }
+    if (p->wheel_mu * p->wheel_u_max > 1.5f * p->wheel_speed_max) {
+        /* a full-voltage steady state far beyond the speed limit means mu or a limit is wrong */
+        return fail(err, ADCS_E_PARAM, "wheel.mu", p->wheel_mu, "mu * u_max exceeds 1.5 wheel.speed_max");
+    }
+    if (!(p->orbit_sma_m * (1.0f - p->orbit_ecc) > 6.5e6f)) {
+        return fail(err, ADCS_E_PARAM, "orbit.ecc", p->orbit_ecc, "perigee below 6500 km");
+    }
+    return ADCS_OK;
+}
+
+AdcsStatus adcs_params_set(AdcsParams *p, const char *name, float value, AdcsParamError *err)
+{
+    const AdcsParamInfo *in = adcs_params_find(name);
+    if (in == NULL) {
+        return fail(err, ADCS_E_PARAM, name != NULL ? name : "", value, "unknown parameter");
+    }
+    AdcsStatus st = check_one(in, value, err);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    *slot(p, in->offset) = value;
+    return fail(err, ADCS_OK, in->name, value, "ok");
+}
+
+AdcsStatus adcs_params_get(const AdcsParams *p, const char *name, float *value)
+{
+    const AdcsParamInfo *in = adcs_params_find(name);
+    if (in == NULL) {
+        return ADCS_E_PARAM;
+    }
+    *value = get(p, in->offset);
+    return ADCS_OK;
+}

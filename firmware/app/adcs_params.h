@@ -1,0 +1,158 @@
+/** @file adcs_params.h
+ *  @brief The firmware's one parameter table: every tunable of every module, with its
+ *  name (as used by ground commands and the SIL's `fw.<name> = value` overrides), units,
+ *  limits and default.  All values are float (integers and switches are whole floats).
+ *
+ *  Rules: a set is validated as a whole (each value finite and within [min, max], plus the
+ *  cross-checks listed in adcs_params_validate) before it is used; a failed set names the
+ *  offending parameter and leaves the active set untouched (adcs_app_set_param stages the
+ *  change and the app swaps it in at the next cycle boundary).
+ */
+#ifndef ADCS_PARAMS_H
+#define ADCS_PARAMS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/math/adcs_status.h"
+
+/* X(field, "name", "units", min, max, default, "what it is") */
+#define ADCS_PARAM_TABLE(X) \
+    X(cycle_period_s,   "cycle.period_s",   "s",        0.01f, 60.0f, 0.1f, "control cycle period") \
+    X(sens_max_gap_s,   "sens.max_gap_s",   "s",        0.01f, 600.0f, 1.0f, "gap between accepted samples that re-primes filters and derivatives") \
+    X(sens_loss_s,      "sens.loss_s",      "s",        0.05f, 3600.0f, 5.0f, "no valid sample for this long = sensor lost") \
+    X(mag_bias_x,       "mag.bias_x",       "T",        -1e-4f, 1e-4f, 0.0f, "magnetometer offset x") \
+    X(mag_bias_y,       "mag.bias_y",       "T",        -1e-4f, 1e-4f, 0.0f, "magnetometer offset y") \
+    X(mag_bias_z,       "mag.bias_z",       "T",        -1e-4f, 1e-4f, 0.0f, "magnetometer offset z") \
+    X(mag_s11,          "mag.s11",          "-",        -2.0f, 2.0f, 1.0f, "scale/misalignment S row 1 col 1 (b = S (raw - bias))") \
+    X(mag_s12,          "mag.s12",          "-",        -2.0f, 2.0f, 0.0f, "S row 1 col 2") \
+    X(mag_s13,          "mag.s13",          "-",        -2.0f, 2.0f, 0.0f, "S row 1 col 3") \
+    X(mag_s21,          "mag.s21",          "-",        -2.0f, 2.0f, 0.0f, "S row 2 col 1") \
+    X(mag_s22,          "mag.s22",          "-",        -2.0f, 2.0f, 1.0f, "S row 2 col 2") \
+    X(mag_s23,          "mag.s23",          "-",        -2.0f, 2.0f, 0.0f, "S row 2 col 3") \
+    X(mag_s31,          "mag.s31",          "-",        -2.0f, 2.0f, 0.0f, "S row 3 col 1") \
+    X(mag_s32,          "mag.s32",          "-",        -2.0f, 2.0f, 0.0f, "S row 3 col 2") \
+    X(mag_s33,          "mag.s33",          "-",        -2.0f, 2.0f, 1.0f, "S row 3 col 3") \
+    X(mag_tau_s,        "mag.tau_s",        "s",        0.0f, 100.0f, 0.0f, "magnetometer low-pass time constant (0 = off)") \
+    X(mag_range_T,      "mag.range_T",      "T",        1e-6f, 1e-3f, 1e-4f, "largest accepted |component|") \
+    X(mag_min_norm_T,   "mag.min_norm_T",   "T",        0.0f, 1e-4f, 1e-6f, "smallest accepted |B| (a dead sensor reads ~0)") \
+    X(gyro_bias_x,      "gyro.bias_x",      "rad/s",    -0.1f, 0.1f, 0.0f, "ground-calibrated gyro bias x") \
+    X(gyro_bias_y,      "gyro.bias_y",      "rad/s",    -0.1f, 0.1f, 0.0f, "gyro bias y") \
+    X(gyro_bias_z,      "gyro.bias_z",      "rad/s",    -0.1f, 0.1f, 0.0f, "gyro bias z") \
+    X(gyro_tau_s,       "gyro.tau_s",       "s",        0.0f, 100.0f, 0.0f, "gyro low-pass time constant (0 = off)") \
+    X(gyro_range_rad_s, "gyro.range_rad_s", "rad/s",    0.01f, 20.0f, 2.0f, "largest accepted |rate component|") \
+    X(mtq_settle_s,     "mtq.settle_s",     "s",        0.0f, 10.0f, 0.02f, "coils-off time before the magnetometer sample") \
+    X(mtq_on_frac_max,  "mtq.on_frac_max",  "-",        0.0f, 1.0f, 0.8f, "largest fraction of the period the coils are on") \
+    X(mtq_avg_comp,     "mtq.avg_comp",     "-",        0.0f, 1.0f, 1.0f, "1: scale the dipole by period/on_time so the cycle-mean torque is the law's") \
+    X(coil_gain_x,      "coil.gain_x",      "A*m^2/A",  0.1f, 1e4f, 50.0f, "coil x dipole per ampere") \
+    X(coil_gain_y,      "coil.gain_y",      "A*m^2/A",  0.1f, 1e4f, 50.0f, "coil y dipole per ampere") \
+    X(coil_gain_z,      "coil.gain_z",      "A*m^2/A",  0.1f, 1e4f, 50.0f, "coil z dipole per ampere") \
+    X(coil_res_x,       "coil.res_x",       "ohm",      0.1f, 1e4f, 25.0f, "coil x resistance") \
+    X(coil_res_y,       "coil.res_y",       "ohm",      0.1f, 1e4f, 25.0f, "coil y resistance") \
+    X(coil_res_z,       "coil.res_z",       "ohm",      0.1f, 1e4f, 25.0f, "coil z resistance") \
+    X(coil_v_supply,    "coil.v_supply",    "V",        0.5f, 100.0f, 5.0f, "H-bridge supply voltage") \
+    X(coil_duty_max,    "coil.duty_max",    "-",        0.01f, 1.0f, 1.0f, "PWM duty limit") \
+    X(coil_deadband,    "coil.deadband",    "-",        0.0f, 0.5f, 0.005f, "|duty| below this is commanded 0") \
+    X(coil_m_max,       "coil.m_max",       "A*m^2",    0.01f, 1000.0f, 7.0f, "per-axis dipole limit used by every law (paper 000: 7)") \
+    X(coil_fault_tol_A, "coil.fault_tol_A", "A",        0.001f, 10.0f, 0.05f, "TCU current vs command mismatch tolerance") \
+    X(coil_fault_s,     "coil.fault_s",     "s",        0.1f, 3600.0f, 3.0f, "mismatch this long = actuator fault") \
+    X(bdot_gain,        "bdot.gain",        "N*m*s",    0.0f, 1000.0f, 0.0f, "B-dot k; 0 = Avanzini-Giulietti 2 w0 (1 + sin xi_m) J_min") \
+    X(bdot_xi_m_deg,    "bdot.xi_m_deg",    "deg",      0.0f, 90.0f, 80.0f, "orbit inclination to the geomagnetic equator (for the gain formula)") \
+    X(bdot_tau_s,       "bdot.tau_s",       "s",        0.0f, 100.0f, 2.0f, "low-pass on the field-direction derivative") \
+    X(bdot_law,         "bdot.law",         "-",        0.0f, 1.0f, 0.0f, "0 continuous, 1 on/off switching (paper 000)") \
+    X(bdot_deadband,    "bdot.deadband",    "1/s",      0.0f, 1.0f, 1e-4f, "switching law deadband on |db_i/dt|") \
+    X(bdot_sat_mode,    "bdot.sat_mode",    "-",        0.0f, 1.0f, 0.0f, "0 scale the vector (keeps direction), 1 clip per axis") \
+    X(sc_j_xx,          "sc.j_xx",          "kg*m^2",   1e-3f, 1e5f, 20.0f, "inertia xx (paper 000: 20)") \
+    X(sc_j_yy,          "sc.j_yy",          "kg*m^2",   1e-3f, 1e5f, 20.0f, "inertia yy") \
+    X(sc_j_zz,          "sc.j_zz",          "kg*m^2",   1e-3f, 1e5f, 20.0f, "inertia zz") \
+    X(sc_j_xy,          "sc.j_xy",          "kg*m^2",   -1e4f, 1e4f, 0.0f, "product of inertia xy (J_xy of the tensor)") \
+    X(sc_j_xz,          "sc.j_xz",          "kg*m^2",   -1e4f, 1e4f, 0.0f, "product of inertia xz") \
+    X(sc_j_yz,          "sc.j_yz",          "kg*m^2",   -1e4f, 1e4f, 0.0f, "product of inertia yz") \
+    X(magctrl_k_s,      "magctrl.k_s",      "N*m",      0.0f, 10.0f, 0.004f, "law (7) attitude gain (paper 000: 0.004)") \
+    X(magctrl_k_w,      "magctrl.k_w",      "N*m*s",    0.0f, 100.0f, 0.01f, "law (7) rate gain (paper 000: 0.01)") \
+    X(point_k_s,        "point.k_s",        "N*m",      0.0f, 100.0f, 0.025f, "law (6) attitude gain (wheels)") \
+    X(point_k_w,        "point.k_w",        "N*m*s",    0.0f, 1000.0f, 1.4f, "law (6) rate gain (wheels)") \
+    X(point_torque_max, "point.torque_max", "N*m",      1e-4f, 10.0f, 0.05f, "law (6) per-axis torque limit") \
+    X(unload_k,         "unload.k",         "1/s",      0.0f, 1.0f, 0.002f, "wheel unloading gain") \
+    X(unload_h_x,       "unload.h_x",       "N*m*s",    -100.0f, 100.0f, 0.0f, "target wheel momentum x") \
+    X(unload_h_y,       "unload.h_y",       "N*m*s",    -100.0f, 100.0f, 0.0f, "target wheel momentum y") \
+    X(unload_h_z,       "unload.h_z",       "N*m*s",    -100.0f, 100.0f, 0.0f, "target wheel momentum z") \
+    X(unload_deadband,  "unload.deadband",  "N*m*s",    0.0f, 100.0f, 0.01f, "|dh| below this: no unloading") \
+    X(wheel_i_m,        "wheel.i_m",        "kg*m^2",   1e-6f, 10.0f, 0.15f, "wheel axial inertia I_M (paper 001: 0.15)") \
+    X(wheel_t_g,        "wheel.t_g",        "s",        0.0f, 100.0f, 3.33f, "motor time constant T_g (paper 001: 3.33)") \
+    X(wheel_mu,         "wheel.mu",         "rad/s/V",  0.01f, 1e4f, 26.2f, "speed gain mu (6000 rpm at 24 V)") \
+    X(wheel_u_max,      "wheel.u_max",      "V",        0.1f, 48.0f, 24.0f, "voltage limit U_ms (paper 001: 24)") \
+    X(wheel_speed_max,  "wheel.speed_max",  "rad/s",    1.0f, 2e4f, 628.0f, "wheel speed limit") \
+    X(slew_rate_max,    "slew.rate_max",    "rad/s",    1e-4f, 1.0f, 0.08f, "slew rate limit phi'_m (paper 001: 0.08)") \
+    X(slew_q0,          "slew.q0",          "-",        -1.0f, 1.0f, 1.0f, "slew target q_BO scalar part") \
+    X(slew_q1,          "slew.q1",          "-",        -1.0f, 1.0f, 0.0f, "slew target q_BO x") \
+    X(slew_q2,          "slew.q2",          "-",        -1.0f, 1.0f, 0.0f, "slew target q_BO y") \
+    X(slew_q3,          "slew.q3",          "-",        -1.0f, 1.0f, 0.0f, "slew target q_BO z") \
+    X(slew_u_margin,    "slew.u_margin",    "-",        0.0f, 0.9f, 0.1f, "voltage fraction kept for feedback when planning") \
+    X(slew_k_rate,      "slew.k_rate",      "-",        0.01f, 1.0f, 0.3f, "fraction of the rate error removed per cycle") \
+    X(slew_k_att,       "slew.k_att",       "1/s",      0.0f, 10.0f, 0.05f, "attitude error to rate command gain") \
+    X(slew_done_deg,    "slew.done_deg",    "deg",      0.01f, 30.0f, 0.5f, "slew done when the attitude error is below") \
+    X(slew_done_rate,   "slew.done_rate",   "rad/s",    1e-5f, 0.1f, 1e-3f, "... and the rate error is below") \
+    X(mode_rate_low_deg_s,  "mode.rate_low_deg_s",  "deg/s", 0.01f, 10.0f, 0.3f, "DETUMBLE -> STABILIZE below this |omega| (paper: 0.1-0.5)") \
+    X(mode_rate_high_deg_s, "mode.rate_high_deg_s", "deg/s", 0.02f, 20.0f, 0.6f, "STABILIZE/POINT -> DETUMBLE above this (hysteresis)") \
+    X(mode_dwell_s,     "mode.dwell_s",     "s",        0.0f, 36000.0f, 60.0f, "a rate condition must hold this long") \
+    X(mode_auto,        "mode.auto",        "-",        0.0f, 1.0f, 1.0f, "1: autonomous transitions; 0: ground commands only (faults still fall back)") \
+    X(mode_safe_hold_s, "mode.safe_hold_s", "s",        0.0f, 36000.0f, 10.0f, "time in SAFE after boot before DETUMBLE (auto)") \
+    X(mode_est_loss_s,  "mode.est_loss_s",  "s",        0.0f, 36000.0f, 30.0f, "attitude invalid this long in STABILIZE/SLEW/POINT = divergence") \
+    X(orbit_sma_m,      "orbit.sma_m",      "m",        6.5e6f, 5e7f, 6.921e6f, "semi-major axis (paper 000: 550 km altitude)") \
+    X(orbit_ecc,        "orbit.ecc",        "-",        0.0f, 0.9f, 0.0f, "eccentricity") \
+    X(orbit_inc_deg,    "orbit.inc_deg",    "deg",      0.0f, 180.0f, 90.0f, "inclination") \
+    X(orbit_raan_deg,   "orbit.raan_deg",   "deg",      -360.0f, 360.0f, 0.0f, "RAAN at epoch") \
+    X(orbit_argp_deg,   "orbit.argp_deg",   "deg",      -360.0f, 360.0f, 0.0f, "argument of perigee at epoch") \
+    X(orbit_ma0_deg,    "orbit.ma0_deg",    "deg",      -360.0f, 360.0f, 0.0f, "mean anomaly at epoch") \
+    X(orbit_j2,         "orbit.j2",         "-",        0.0f, 1.0f, 1.0f, "1: J2 secular rates in the propagator") \
+    X(orbit_epoch_jd_day,  "orbit.epoch_jd_day",  "day", 2.4e6f, 2.6e6f, 2461041.0f, "epoch Julian date, whole days (float keeps days exactly)") \
+    X(orbit_epoch_jd_frac, "orbit.epoch_jd_frac", "day", 0.0f, 1.0f, 0.5f, "epoch Julian date, fraction (2461041.5 = 2026-01-01 0h UTC)") \
+    X(orbit_epoch_t_s,  "orbit.epoch_t_s",  "s",        0.0f, 1e9f, 0.0f, "on-board clock at the epoch") \
+    X(est_sigma_mag_T,  "est.sigma_mag_T",  "T",        1e-10f, 1e-4f, 1e-7f, "magnetometer noise 1 sigma (after calibration)") \
+    X(est_sigma_model_T,"est.sigma_model_T","T",        1e-10f, 1e-4f, 1.5e-7f, "on-board field model error 1 sigma") \
+    X(est_sigma_sun_rad,"est.sigma_sun_rad","rad",      1e-5f, 1.0f, 0.0087266f, "sun sensor noise 1 sigma (0.5 deg)") \
+    X(est_gyro_arw,     "est.gyro_arw",     "rad/sqrt(s)", 1e-8f, 1e-1f, 4.4e-5f, "gyro angle random walk") \
+    X(est_gyro_rrw,     "est.gyro_rrw",     "rad/s^1.5", 1e-12f, 1e-2f, 3e-7f, "gyro rate random walk") \
+    X(est_gate_chi2,    "est.gate_chi2",    "-",        1.0f, 1000.0f, 16.3f, "innovation gate, chi^2 3 dof (99.9 %)")
+
+typedef struct {
+#define ADCS_PARAM_FIELD(f, n, u, lo, hi, d, doc) float f;
+    ADCS_PARAM_TABLE(ADCS_PARAM_FIELD)
+#undef ADCS_PARAM_FIELD
+} AdcsParams;
+
+/** One row of the table (for ground tools, the SIL and telemetry dumps). */
+typedef struct {
+    const char *name;
+    const char *units;
+    float       min, max, def;
+    size_t      offset; /**< of the float in AdcsParams */
+    const char *doc;
+} AdcsParamInfo;
+
+/** Why a set was refused.  name points into the table (static storage), or for an unknown
+ *  name at the caller's string. */
+typedef struct {
+    AdcsStatus  code;   /**< ADCS_OK, ADCS_E_PARAM (unknown name / cross-check), ADCS_E_RANGE, ADCS_E_NONFINITE */
+    const char *name;   /**< offending parameter */
+    float       value;  /**< offending value */
+    const char *why;    /**< short reason (static string) */
+} AdcsParamError;
+
+void  adcs_params_default(AdcsParams *p);
+/** Whole-set check: every value finite and in range, then the cross-checks. */
+AdcsStatus adcs_params_validate(const AdcsParams *p, AdcsParamError *err);
+/** Sets one value by name after its own range check (the whole set is not re-checked:
+ *  call adcs_params_validate, or use adcs_app_set_param which does both). */
+AdcsStatus adcs_params_set(AdcsParams *p, const char *name, float value, AdcsParamError *err);
+AdcsStatus adcs_params_get(const AdcsParams *p, const char *name, float *value);
+int                  adcs_params_count(void);
+const AdcsParamInfo *adcs_params_info(int index);        /**< NULL out of range */
+const AdcsParamInfo *adcs_params_find(const char *name); /**< NULL if unknown */
+
+/** Derived values used by several modules. */
+float adcs_params_orbit_rate(const AdcsParams *p);   /**< [rad/s] sqrt(mu / a^3) */
+float adcs_params_bdot_gain(const AdcsParams *p);    /**< [N*m*s] bdot.gain or the formula */
+
+#endif

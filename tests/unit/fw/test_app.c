@@ -1,0 +1,270 @@
+/* Check suite for firmware/app/adcs_app: the cycle's data flow, determinism, safe outputs
+ * on bad time and lost sensors, ground commands, the actuator-fault latch, and
+ * adcs_app_step_hal through a fake HAL. */
+#include <check.h>
+#include <math.h>
+#include <string.h>
+
+#include "app/adcs_app.h"
+#include "test_util.h"
+
+static AdcsApp app, app2; /* large: static storage, as on the board */
+
+static AdcsSensorInput sample(uint32_t k)
+{
+    AdcsSensorInput in;
+    memset(&in, 0, sizeof in);
+    in.seq = k;
+    in.t_us = 1000000u + (uint64_t)k * 100000u; /* 10 Hz */
+    double t = k * 0.1, w = 0.035;              /* inertially fixed field seen from a body spinning at +2 deg/s about z */
+    in.mag_B = v3_make((float)(3e-5 * cos(w * t)), (float)(-3e-5 * sin(w * t)), 1e-5f);
+    in.gyro_B = v3_make(0.0f, 0.0f, (float)w);
+    in.sun_B = v3_make(1.0f, 0.0f, 0.0f);
+    in.valid = ADCS_IN_MAG | ADCS_IN_GYRO;
+    return in;
+}
+
+static void init(AdcsApp *a)
+{
+    AdcsParams p;
+    adcs_params_default(&p);
+    ck_assert_int_eq(adcs_app_init(a, &p), ADCS_OK);
+}
+
+START_TEST(test_boot_safe_then_detumble_commands)
+{
+    init(&app);
+    AdcsCycleOutput out;
+    AdcsSensorInput in = sample(0);
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    ck_assert_uint_eq(out.coil_enable, 0);
+    ck_assert_uint_eq(out.wheel_enable, 0);
+    ck_assert_uint_eq(out.seq, 0);
+    for (uint32_t k = 1; k <= 105; k++) {
+        in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+        ck_assert_uint_eq(out.seq, k);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_SAFE_HOLD_DONE);
+    ck_assert_uint_eq(out.coil_enable, 1);
+    ck_near(out.coil_on_time_s, 0.08, 1e-6); /* min(0.8 * 0.1, 0.1 - 0.02) */
+    ck_assert(v3_norm(out.dipole_B) > 0.1f);
+    /* Mean torque over the cycle (on 80 %) brakes the spin about z. */
+    Vec3f T = v3_cross(out.dipole_B, in.mag_B);
+    ck_assert(T.v[2] < 0.0f);
+    ck_assert_uint_eq(out.coil_seq, out.cmd_counter);
+    ck_assert(out.valid);
+}
+END_TEST
+
+START_TEST(test_deterministic_bit_for_bit)
+{
+    init(&app);
+    init(&app2);
+    for (uint32_t k = 0; k < 400; k++) {
+        AdcsSensorInput in = sample(k);
+        if (k % 37 == 5) {
+            in.mag_B.v[1] = NAN; /* a few rejections on the way */
+        }
+        AdcsCycleOutput o1, o2;
+        adcs_app_cycle(&app, &in, &o1);
+        adcs_app_cycle(&app2, &in, &o2);
+        ck_assert_msg(memcmp(&o1, &o2, sizeof o1) == 0, "outputs differ at cycle %u", k);
+    }
+    ck_assert(app.mag.cnt.nonfinite > 5);
+}
+END_TEST
+
+START_TEST(test_stale_time_gives_safe_output)
+{
+    init(&app);
+    AdcsCycleOutput out;
+    for (uint32_t k = 0; k < 120; k++) {
+        AdcsSensorInput in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.coil_enable, 1);
+    AdcsSensorInput in = sample(119); /* repeated */
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert(out.faults & ADCS_FAULT_TIME);
+    ck_assert_uint_eq(out.coil_enable, 0);
+    ck_near(out.pwm_duty[0], 0.0, 0.0);
+    ck_assert_uint_eq(app.cnt.time_stale, 1);
+    in = sample(120);
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert(!(out.faults & ADCS_FAULT_TIME));
+    ck_assert_uint_eq(out.coil_enable, 1);
+}
+END_TEST
+
+START_TEST(test_mag_loss_falls_back_to_safe)
+{
+    init(&app);
+    AdcsCycleOutput out;
+    uint32_t k = 0;
+    for (; k < 120; k++) {
+        AdcsSensorInput in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+    for (; k < 120 + 49; k++) { /* 4.9 s of NaN: not yet lost (sens.loss_s = 5) */
+        AdcsSensorInput in = sample(k);
+        in.mag_B.v[0] = NAN;
+        adcs_app_cycle(&app, &in, &out);
+        ck_near(out.pwm_duty[0], 0.0, 0.0); /* no field: zero dipole */
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+    for (; k < 120 + 52; k++) {
+        AdcsSensorInput in = sample(k);
+        in.valid &= ~ADCS_IN_MAG;
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_MAG_LOST);
+    ck_assert(out.faults & ADCS_FAULT_MAG_LOST);
+    ck_assert_uint_eq(app.mag.cnt.nonfinite, 49);
+    ck_assert(app.mag.cnt.invalid_flag >= 2);
+}
+END_TEST
+
+START_TEST(test_ground_command_needs_attitude)
+{
+    init(&app);
+    AdcsCycleOutput out;
+    AdcsSensorInput in = sample(0);
+    adcs_app_cycle(&app, &in, &out);
+    adcs_app_command_mode(&app, ADCS_MODE_STABILIZE); /* no sun, no external attitude */
+    in = sample(1);
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_CMD_REFUSED);
+    ck_assert_uint_eq(app.cnt.cmd_rejects, 1);
+    adcs_app_command_mode(&app, ADCS_MODE_STABILIZE);
+    in = sample(2);
+    in.valid |= ADCS_IN_ATT_EXT;
+    in.att_q_BO = q_identity();
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_STABILIZE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_GROUND_CMD);
+    ck_assert_uint_eq(out.att_valid, 1);
+    /* omega_rel = gyro - dcm_BO (0, 0, -w0) for the identity attitude */
+    ck_near(out.omega_BO_est.v[2], 0.035 + adcs_params_orbit_rate(&app.active), 1e-6);
+    /* A non-unit external quaternion is refused. */
+    in = sample(3);
+    in.valid |= ADCS_IN_ATT_EXT;
+    in.att_q_BO = (Quatf){{2.0f, 0.0f, 0.0f, 0.0f}};
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert_uint_eq(out.att_valid, 0);
+}
+END_TEST
+
+START_TEST(test_actuator_fault_latches_safe)
+{
+    init(&app);
+    AdcsCycleOutput out;
+    uint32_t k = 0;
+    for (; k < 120; k++) {
+        AdcsSensorInput in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+    for (; k < 160; k++) { /* TCU reports no current while coils are driven: 4 s > 3 s */
+        AdcsSensorInput in = sample(k);
+        in.valid |= ADCS_IN_TCU;
+        in.coil_current = v3_zero();
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_ACT_FAULT);
+    ck_assert(out.faults & ADCS_FAULT_ACTUATOR);
+    for (; k < 400; k++) { /* latched: SAFE hold does not leave */
+        AdcsSensorInput in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    adcs_app_clear_faults(&app);
+    for (; k < 520; k++) {
+        AdcsSensorInput in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+}
+END_TEST
+
+/* ---- fake HAL ---- */
+typedef struct {
+    uint32_t k, reads, coil_writes, wheel_writes, out_writes, kicks;
+    bool fail_read;
+    CoilCommand coil;
+    AdcsCycleOutput out;
+} FakeHal;
+
+static AdcsStatus fake_read(void *ctx, AdcsSensorInput *in)
+{
+    FakeHal *f = ctx;
+    f->reads++;
+    *in = sample(f->k++);
+    return f->fail_read ? ADCS_E_INVALID : ADCS_OK;
+}
+static uint64_t fake_time(void *ctx) { return 1000000u + (uint64_t)((FakeHal *)ctx)->k * 100000u; }
+static AdcsStatus fake_coils(void *ctx, const CoilCommand *c)
+{
+    ((FakeHal *)ctx)->coil_writes++;
+    ((FakeHal *)ctx)->coil = *c;
+    return ADCS_OK;
+}
+static AdcsStatus fake_wheels(void *ctx, const WheelCommand *c)
+{
+    (void)c;
+    ((FakeHal *)ctx)->wheel_writes++;
+    return ADCS_OK;
+}
+static AdcsStatus fake_out(void *ctx, const AdcsCycleOutput *o)
+{
+    ((FakeHal *)ctx)->out_writes++;
+    ((FakeHal *)ctx)->out = *o;
+    return ADCS_OK;
+}
+static void fake_kick(void *ctx) { ((FakeHal *)ctx)->kicks++; }
+
+START_TEST(test_step_hal)
+{
+    init(&app);
+    FakeHal f;
+    memset(&f, 0, sizeof f);
+    AdcsHal hal = {&f, fake_time, fake_read, fake_coils, fake_wheels, NULL, NULL, fake_kick, fake_out};
+    for (int i = 0; i < 120; i++) {
+        ck_assert_int_eq(adcs_app_step_hal(&app, &hal), ADCS_OK);
+    }
+    ck_assert_uint_eq(f.reads, 120);
+    ck_assert_uint_eq(f.coil_writes, 120);
+    ck_assert_uint_eq(f.wheel_writes, 120);
+    ck_assert_uint_eq(f.kicks, 120);
+    ck_assert_uint_eq(f.out.mode, ADCS_MODE_DETUMBLE);
+    ck_assert_uint_eq(f.coil.enable, 1);
+    ck_assert_uint_eq(f.coil.seq, f.out.coil_seq);
+    f.fail_read = true; /* a failed read: nothing trusted, still a cycle and a kick */
+    ck_assert_int_eq(adcs_app_step_hal(&app, &hal), ADCS_E_INVALID);
+    ck_assert_uint_eq(f.kicks, 121);
+    ck_near(f.coil.duty[0], 0.0, 0.0);
+    ck_near(f.coil.duty[1], 0.0, 0.0);
+}
+END_TEST
+
+Suite *adcs_test_suite(void)
+{
+    Suite *s = suite_create("app");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 60);
+    tcase_add_test(tc, test_boot_safe_then_detumble_commands);
+    tcase_add_test(tc, test_deterministic_bit_for_bit);
+    tcase_add_test(tc, test_stale_time_gives_safe_output);
+    tcase_add_test(tc, test_mag_loss_falls_back_to_safe);
+    tcase_add_test(tc, test_ground_command_needs_attitude);
+    tcase_add_test(tc, test_actuator_fault_latches_safe);
+    tcase_add_test(tc, test_step_hal);
+    suite_add_tcase(s, tc);
+    return s;
+}
