@@ -15,6 +15,16 @@ typedef struct {
     double u_wheel[3];    /* [V] applied wheel voltages (limits sampled at step start) */
     double v_coil[3];     /* [V] average bridge voltages */
     double temp_C[3];     /* coil temperatures */
+    /* Constants of the step, hoisted out of the four stage evaluations. */
+    double r_coil[3];     /* [ohm] R(T) at the step's temperature */
+    double inv_l[3];      /* [1/H] */
+    double k_dip[3];      /* [A m^2/A] */
+    double m_max[3];      /* [A m^2] */
+    double inv_im[3];     /* [1/(kg m^2)] rotor 1/I_M (0 without wheels) */
+    double k_motor[3];    /* [N m s] I_M/T_g, 0 when coasting or without wheels */
+    double w_target[3];   /* [rad/s] mu U: the no-load speed of the applied voltage */
+    double c_visc[3], tau_c[3], inv_wc[3];
+    double gg_k;          /* [1/s^2] 3 mu / |r|^3 (|r| is frame-independent), 0 if off */
 } StepCtx;
 
 void physics_params_default(PhysicsParams *p)
@@ -125,71 +135,65 @@ static double wheel_rel_speed(const PhysicsParams *p, int i, double h, double w_
     return p->wheels_present ? h / p->wheels[i].i_m_kgm2 - w_axis : 0.0;
 }
 
-/* Body-axis field and position at attitude q (q need not be exactly unit inside a step). */
-static void to_body(const double q[4], const double v_N[3], double v_B[3])
+/* Stage evaluation: everything the right-hand side and the outputs need at state x. */
+typedef struct {
+    double b_B[3], m_coil[3], t_mag[3], t_res[3], t_gg[3], t_ext[3];
+    double omega_rel[3], t_m[3], t_f[3];
+} StageEval;
+
+static void eval_stage(const StepCtx *c, const double *x, StageEval *e)
 {
+    const PhysicsParams *p = c->p;
+    /* One DCM per stage; q is not exactly unit inside a step, so scale by 1/|q|^2. */
     double d[3][3];
-    dq_to_dcm(q, d);
-    double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-    dm3_mulv(DM3_C(d), v_N, v_B);
+    dq_to_dcm(x, d);
+    double inv_n2 = 1.0 / (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+    const double *b_N = c->in->b_N;
     for (int i = 0; i < 3; i++) {
-        v_B[i] /= n2;
+        e->b_B[i] = inv_n2 * (d[i][0] * b_N[0] + d[i][1] * b_N[1] + d[i][2] * b_N[2]);
+        double m = c->k_dip[i] * x[10 + i];
+        e->m_coil[i] = fmax(-c->m_max[i], fmin(c->m_max[i], m));
     }
-}
-
-/* External torques on the body at state x; parts returned for the outputs. */
-static void external_torques(const StepCtx *c, const double *x, double b_B[3], double m_coil[3],
-                             double t_mag[3], double t_res[3], double t_gg[3], double t_ext[3])
-{
-    const PhysicsParams *p = c->p;
-    to_body(x, c->in->b_N, b_B);
-    for (int i = 0; i < 3; i++) {
-        m_coil[i] = coil_dipole(&p->coils[i], x[10 + i]);
-    }
-    disturb_dipole_torque(m_coil, b_B, t_mag);
-    disturb_dipole_torque(p->residual_dipole_B, b_B, t_res);
-    if (p->gravity_gradient) {
-        double r_B[3];
-        to_body(x, c->in->r_N, r_B);
-        disturb_gravity_gradient(p->inertia_B, p->mu_m3_s2, r_B, t_gg);
-    } else {
-        t_gg[0] = t_gg[1] = t_gg[2] = 0.0;
-    }
-    for (int i = 0; i < 3; i++) {
-        t_ext[i] = t_mag[i] + t_res[i] + t_gg[i] + c->in->tau_ext_B[i];
-    }
-}
-
-static void wheel_torques(const StepCtx *c, const double *x, double omega_rel[3], double t_m[3],
-                          double t_f[3])
-{
-    const PhysicsParams *p = c->p;
-    for (int i = 0; i < 3; i++) {
-        if (!p->wheels_present) {
-            omega_rel[i] = t_m[i] = t_f[i] = 0.0;
-            continue;
+    dv3_cross(e->m_coil, e->b_B, e->t_mag);
+    dv3_cross(p->residual_dipole_B, e->b_B, e->t_res);
+    if (c->gg_k != 0.0) {
+        /* 3 mu / R^5 (r_B x I r_B) = (3 mu / R^3) (u x I u) with u = r_B / R, i.e. computed on
+         * the unscaled r_B with the step's constant 3 mu / R^5. */
+        const double *r_N = c->in->r_N;
+        double r_B[3], ir[3];
+        for (int i = 0; i < 3; i++) {
+            r_B[i] = inv_n2 * (d[i][0] * r_N[0] + d[i][1] * r_N[1] + d[i][2] * r_N[2]);
         }
-        omega_rel[i] = wheel_rel_speed(p, i, x[7 + i], x[4 + i]);
-        t_m[i] = c->in->wheel_coast[i] ? 0.0
-                                       : wheel_motor_torque(&p->wheels[i], c->u_wheel[i], omega_rel[i]);
-        t_f[i] = wheel_friction_torque(&p->wheels[i], omega_rel[i]);
+        dm3_mulv(p->inertia_B, r_B, ir);
+        dv3_cross(r_B, ir, e->t_gg);
+        for (int i = 0; i < 3; i++) {
+            e->t_gg[i] *= c->gg_k;
+        }
+    } else {
+        e->t_gg[0] = e->t_gg[1] = e->t_gg[2] = 0.0;
+    }
+    for (int i = 0; i < 3; i++) {
+        e->t_ext[i] = e->t_mag[i] + e->t_res[i] + e->t_gg[i] + c->in->tau_ext_B[i];
+        double w = c->inv_im[i] * x[7 + i] - (p->wheels_present ? x[4 + i] : 0.0);
+        e->omega_rel[i] = w;
+        e->t_m[i] = c->k_motor[i] * (c->w_target[i] - w);
+        e->t_f[i] = c->c_visc[i] * w + c->tau_c[i] * tanh(w * c->inv_wc[i]);
     }
 }
 
 static void deriv(const StepCtx *c, const double *x, double *dx)
 {
-    double b_B[3], m_coil[3], t_mag[3], t_res[3], t_gg[3], t_ext[3];
-    external_torques(c, x, b_B, m_coil, t_mag, t_res, t_gg, t_ext);
-    double omega_rel[3], t_m[3], t_f[3], hdot[3];
-    wheel_torques(c, x, omega_rel, t_m, t_f);
+    StageEval e;
+    eval_stage(c, x, &e);
+    double hdot[3];
     for (int i = 0; i < 3; i++) {
-        hdot[i] = t_m[i] - t_f[i];
+        hdot[i] = e.t_m[i] - e.t_f[i];
     }
     dq_derivative(x, x + 4, dx);
-    dyn_omega_dot(c->ib, c->ib_inv, x + 4, x + 7, hdot, t_ext, dx + 4);
+    dyn_omega_dot(c->ib, c->ib_inv, x + 4, x + 7, hdot, e.t_ext, dx + 4);
     for (int i = 0; i < 3; i++) {
         dx[7 + i] = hdot[i];
-        dx[10 + i] = coil_current_rate(&c->p->coils[i], x[10 + i], c->temp_C[i], c->v_coil[i]);
+        dx[10 + i] = (c->v_coil[i] - c->r_coil[i] * x[10 + i]) * c->inv_l[i];
     }
 }
 
@@ -220,12 +224,34 @@ static PhysStatus ctx_init(StepCtx *c, const PhysicsState *s, const PhysicsParam
         return st;
     }
     for (int i = 0; i < 3; i++) {
+        const CoilParams *cp = &p->coils[i];
         double w_rel = wheel_rel_speed(p, i, s->wheel_h[i], s->omega_BN_B[i]);
         c->u_wheel[i] = (p->wheels_present && !in->wheel_coast[i])
                             ? wheel_limit_voltage(&p->wheels[i], in->wheel_voltage[i], w_rel)
                             : 0.0;
         c->v_coil[i] = coil_bridge_voltage(in->coil_duty[i], in->supply_V);
         c->temp_C[i] = s->coil_temp_C[i];
+        c->r_coil[i] = coil_resistance(cp, s->coil_temp_C[i]);
+        c->inv_l[i] = 1.0 / cp->l_H;
+        c->k_dip[i] = cp->k_Am2_per_A;
+        c->m_max[i] = cp->m_max_Am2;
+        if (p->wheels_present) {
+            const WheelParams *w = &p->wheels[i];
+            c->inv_im[i] = 1.0 / w->i_m_kgm2;
+            c->k_motor[i] = in->wheel_coast[i] ? 0.0 : w->i_m_kgm2 / w->t_g_s;
+            c->w_target[i] = w->mu_rad_s_per_V * c->u_wheel[i];
+            c->c_visc[i] = w->c_visc_Nms;
+            c->tau_c[i] = w->tau_coulomb_Nm;
+            c->inv_wc[i] = 1.0 / w->omega_coulomb_rad_s;
+        } else {
+            c->inv_im[i] = c->k_motor[i] = c->w_target[i] = 0.0;
+            c->c_visc[i] = c->tau_c[i] = c->inv_wc[i] = 0.0;
+        }
+    }
+    c->gg_k = 0.0;
+    double r = dv3_norm(in->r_N);
+    if (p->gravity_gradient && r > 0.0) {
+        c->gg_k = 3.0 * p->mu_m3_s2 / (r * r * r * r * r);
     }
     return PHYS_OK;
 }
@@ -235,26 +261,33 @@ static void outputs_from_ctx(const StepCtx *c, const PhysicsState *s, PhysicsOut
     const PhysicsParams *p = c->p;
     double x[NX];
     pack(s, x);
-    double t_ext[3];
-    external_torques(c, x, o->b_B, o->dipole_coil_B, o->torque_mag_B, o->torque_res_B,
-                     o->torque_gg_B, t_ext);
-    wheel_torques(c, x, o->wheel_speed, o->wheel_motor_torque, o->wheel_friction_torque);
+    StageEval e;
+    eval_stage(c, x, &e);
+    double d[3][3];
+    dq_to_dcm(s->q_BN, d);
+    double iw[3];
+    dm3_mulv(c->ib, s->omega_BN_B, iw);
+    double energy = 0.5 * dv3_dot(s->omega_BN_B, iw);
     for (int i = 0; i < 3; i++) {
-        o->torque_dist_B[i] = o->torque_res_B[i] + o->torque_gg_B[i];
+        o->b_B[i] = e.b_B[i];
+        o->dipole_coil_B[i] = e.m_coil[i];
+        o->torque_mag_B[i] = e.t_mag[i];
+        o->torque_res_B[i] = e.t_res[i];
+        o->torque_gg_B[i] = e.t_gg[i];
+        o->torque_dist_B[i] = e.t_res[i] + e.t_gg[i];
         o->coil_voltage[i] = c->v_coil[i];
         o->coil_resistance[i] = coil_resistance(&p->coils[i], s->coil_temp_C[i]);
         o->coil_power_W[i] = s->coil_current[i] * s->coil_current[i] * o->coil_resistance[i];
         o->wheel_voltage[i] = c->u_wheel[i];
-        o->wheel_h_rel[i] = p->wheels_present ? p->wheels[i].i_m_kgm2 * o->wheel_speed[i] : 0.0;
+        o->wheel_speed[i] = e.omega_rel[i];
+        o->wheel_motor_torque[i] = e.t_m[i];
+        o->wheel_friction_torque[i] = e.t_f[i];
+        o->wheel_h_rel[i] = p->wheels_present ? p->wheels[i].i_m_kgm2 * e.omega_rel[i] : 0.0;
+        o->h_total_B[i] = iw[i] + s->wheel_h[i];
+        energy += 0.5 * s->wheel_h[i] * s->wheel_h[i] * c->inv_im[i];
     }
-    dm3_mulv(c->ib, s->omega_BN_B, o->h_total_B);
-    for (int i = 0; i < 3; i++) {
-        o->h_total_B[i] += s->wheel_h[i];
-    }
-    double d[3][3];
-    dq_to_dcm(s->q_BN, d);
     dm3_tmulv(DM3_C(d), o->h_total_B, o->h_total_N);
-    o->energy_J = physics_energy(s, p);
+    o->energy_J = energy;
 }
 
 void physics_outputs(const PhysicsState *s, const PhysicsParams *p, const PhysicsInputs *in,
