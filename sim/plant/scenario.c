@@ -112,7 +112,7 @@ static const KeyDef KEYS[] = {
     {"run.duration", T_NUM, U_DURATION, 1, 1e-3, 1e9, RC(duration_s), 0, SP_DURATION, NULL},
     {"run.plant_dt", T_NUM, U_TIME, 1, 1e-4, 1.0, RC(plant_dt_s), 0, SP_NONE, NULL},
     {"run.fw_cycle", T_NUM, U_TIME, 1, 1e-3, 10.0, RC(fw_cycle_s), 0, SP_NONE, NULL},
-    {"run.seed", T_INT, U_DIMLESS, 1, 0, 9007199254740992.0, RC(seed), 0, SP_SEED, NULL},
+    {"run.seed", T_INT, U_DIMLESS, 1, 0, 18446744073709551615.0, RC(seed), 0, SP_SEED, NULL},
 
     {"orbit.altitude", T_NUM, U_LENGTH, 1, 100e3, 100000e3, PC(orbit.a_m), 0, SP_ALTITUDE, NULL},
     {"orbit.eccentricity", T_NUM, U_DIMLESS, 1, 0.0, 0.99, PC(orbit.e), 0, SP_NONE, NULL},
@@ -426,7 +426,7 @@ static int parse_numbers(Ctx *c, const Where *w, const KeyDef *k, char *tok[], i
         if (!isfinite(v)) {
             return fail(c, w, "non-finite number '%s' (overflow)", tok[i]);
         }
-        double s = v * u->f + u->off;
+        double s = u->off != 0.0 ? v * u->f + u->off : v * u->f; /* keeps the sign of 0 */
         if (!(s >= k->min && s <= k->max)) {
             const Unit *si_u = &UNITS[k->uc][0];
             if (u == si_u) {
@@ -908,6 +908,17 @@ static int finish(Ctx *c, const char *fname, PlantConfig *pc, RunConfig *rc)
     }
     c->pc.seed = c->rc.seed;
     c->pc.dt_s = c->rc.plant_dt_s;
+    if (c->pc.igrf_path[0] != '/') {
+        /* the default (relative to the working directory): absolute, so that a written
+         * scenario reads back the same from anywhere */
+        char cwd[PLANT_PATH_MAX], abs_path[PLANT_PATH_MAX * 2];
+        if (getcwd(cwd, sizeof cwd) != NULL) {
+            snprintf(abs_path, sizeof abs_path, "%s/%s", cwd, c->pc.igrf_path);
+            if (strlen(abs_path) < PLANT_PATH_MAX) {
+                memcpy(c->pc.igrf_path, abs_path, strlen(abs_path) + 1);
+            }
+        }
+    }
     char e2[SCN_ERR_MAX];
     if (plant_config_check(&c->pc, e2, (int)sizeof e2) != 0) {
         snprintf(c->err, (size_t)c->err_len, "%s: inconsistent configuration: %s", fname, e2);
