@@ -6,7 +6,7 @@
 void coil_params_default(CoilParams *p)
 {
     p->l_H = 0.5;
-    p->r20_ohm = 24.0;
+    p->r20_ohm = 25.0;
     p->alpha_per_C = COIL_ALPHA_CU_PER_C;
     p->k_Am2_per_A = 16.0;
     p->m_max_Am2 = 7.0;

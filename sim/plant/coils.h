@@ -10,10 +10,12 @@
  *  Thermal: C dT/dt = i^2 R(T) - G (T - T_amb).
  *
  *  Defaults (coil_params_default), a 150 kg spacecraft's ferromagnetic-core torque rod of the
- *  7-10 A m^2 class: L = 0.5 H, R20 = 24 ohm (tau = L/R = 21 ms), 12 V bridge supply
- *  (i = 0.5 A, 6 W per rod at full duty), k = 16 A m^2/A (m_max = 7 A m^2 is reached at
- *  0.44 A, i.e. at full duty up to ~50 degC), C = 150 J/degC (0.4 kg of copper),
- *  G = 0.1 W/degC to the structure (thermal time constant 25 min), T_amb = 20 degC.
+ *  7-10 A m^2 class: L = 0.5 H, R20 = 25 ohm (the firmware's coil.res default; tau = L/R = 20 ms),
+ *  for a 12 V bridge supply (set by the plant: 0.48 A, 5.8 W per rod at full duty),
+ *  k = 16 A m^2/A (7.7 A m^2 at 20 degC; the paper's m_max = 7 A m^2 is reached at 0.44 A, i.e.
+ *  at full duty up to ~45 degC, above which the hot winding's resistance caps the dipole),
+ *  C = 150 J/degC (0.4 kg of copper), G = 0.1 W/degC to the structure (thermal time constant
+ *  25 min, ~50 degC rise at continuous full duty), T_amb = 20 degC.
  */
 #ifndef SIM_COILS_H
 #define SIM_COILS_H

@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 INERTIA = np.array([[22.0, -1.2, 0.8], [-1.2, 18.0, -0.6], [0.8, -0.6, 25.0]])
 I_M, T_G, C_V, TAU_C, W_C = 0.15, 3.33, 2e-5, 2e-3, 0.5
 MU_W = (6000 * 2 * np.pi / 60) / 24.0  # [rad/s/V] no-load speed at 24 V = 6000 rpm
-L_H, R20, K_A, ALPHA = 0.5, 24.0, 16.0, 0.00393
+L_H, R20, K_A, ALPHA = 0.5, 25.0, 16.0, 0.00393
 Q0 = np.array([0.9, 0.1, -0.3, 0.2])
 W0 = np.array([0.01, -0.02, 0.015])
 WS0 = np.array([100.0, -50.0, 20.0])     # [rad/s] rotor speeds relative to the body

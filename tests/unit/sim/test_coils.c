@@ -96,13 +96,13 @@ START_TEST(test_resistance_follows_temperature)
     PhysicsInputs in;
     coil_setup(&p, &s, &in);
     const CoilParams *c = &p.coils[0];
-    ck_near(coil_resistance(c, 20.0), 24.0, 1e-12);
-    ck_near(coil_resistance(c, 80.0), 24.0 * (1.0 + 0.00393 * 60.0), 1e-12);
-    ck_near(coil_resistance(c, -40.0), 24.0 * (1.0 - 0.00393 * 60.0), 1e-12);
+    ck_near(coil_resistance(c, 20.0), 25.0, 1e-12);
+    ck_near(coil_resistance(c, 80.0), 25.0 * (1.0 + 0.00393 * 60.0), 1e-12);
+    ck_near(coil_resistance(c, -40.0), 25.0 * (1.0 - 0.00393 * 60.0), 1e-12);
     /* A hot coil draws less current: steady state V / R(80 degC), reached at its own L/R. */
     s.coil_temp_C[0] = 80.0;
     in.coil_duty[0] = 1.0;
-    double r80 = 24.0 * 1.2358;
+    double r80 = 25.0 * 1.2358;
     double tau80 = c->l_H / r80;
     for (int k = 0; k < 1000; k++) {
         ck_assert_int_eq(physics_step(&s, &p, &in, tau80 / 1000, NULL), PHYS_OK);
@@ -146,7 +146,7 @@ START_TEST(test_dipole_saturates_and_torque_is_m_cross_b)
     PhysicsState s;
     PhysicsInputs in;
     coil_setup(&p, &s, &in);
-    in.coil_duty[0] = 1.0;  /* 0.5 A * 16 = 8 A m^2 -> saturates at 7 */
+    in.coil_duty[0] = 1.0;  /* 0.48 A * 16 = 7.7 A m^2 -> saturates at 7 */
     in.coil_duty[1] = -0.25; /* linear: -2 A m^2 */
     in.b_N[2] = 4e-5;
     for (int k = 0; k < 2000; k++) { /* 20 L/R */
@@ -155,7 +155,7 @@ START_TEST(test_dipole_saturates_and_torque_is_m_cross_b)
     PhysicsOutputs o;
     physics_outputs(&s, &p, &in, &o);
     ck_near(o.dipole_coil_B[0], 7.0, 0.0);
-    ck_near(o.dipole_coil_B[1], -16.0 * 0.25 * 12.0 / 24.0, 1e-7);
+    ck_near(o.dipole_coil_B[1], -16.0 * 0.25 * 12.0 / 25.0, 1e-7);
     ck_near(coil_dipole(&p.coils[0], -10.0), -7.0, 0.0);
     /* m x b_B (the body turned a little under the torque, so use its own b_B). */
     const double *m = o.dipole_coil_B, *b = o.b_B;

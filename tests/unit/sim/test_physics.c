@@ -67,9 +67,9 @@ START_TEST(test_coupled_step_matches_scipy)
         }
     }
     /* After 20 s the coils are at their steady currents duty V / R. */
-    ck_near(s.coil_current[0], 0.6 * 12.0 / 24.0, 1e-12);
-    ck_near(s.coil_current[1], -0.3 * 12.0 / 24.0, 1e-12);
-    ck_near(s.coil_current[2], 0.8 * 12.0 / 24.0, 1e-12);
+    ck_near(s.coil_current[0], 0.6 * 12.0 / 25.0, 1e-12);
+    ck_near(s.coil_current[1], -0.3 * 12.0 / 25.0, 1e-12);
+    ck_near(s.coil_current[2], 0.8 * 12.0 / 25.0, 1e-12);
 }
 END_TEST
 
