@@ -316,62 +316,57 @@ int geomag_load_igrf(GeomagModel *m, const char *path, double decimal_year, int 
 /* Evaluation                                                                                */
 
 /* Spherical-harmonic sum.  Q_nm = P_nm / sin(theta) for m >= 1 keeps every term regular at
- * the poles; each function carries (a/r)^(n+2) so no powers are formed; dP/dtheta comes from
- * the identity sin(t) dP_nm = n cos(t) P_nm - sqrt(n^2-m^2) P_n-1,m, with no extra recurrence. */
+ * the poles; dP/dtheta comes from
+ * the identity sin(t) dP_nm = n cos(t) P_nm - sqrt(n^2-m^2) P_n-1,m, with no extra recurrence;
+ * (a/r)^(n+2) multiplies each degree's sums, built by repeated multiplication (no pow).
+ * Row by row (degree n outer, order m inner): the m iterations are independent, so the CPU
+ * overlaps them instead of waiting on one long recurrence chain per column. */
 static void sph_sum(const GeomagModel *m, int nmax, double r_km, double ct, double st,
                     double cp, double sp, double *b_r, double *b_t, double *b_p)
 {
     double ar = GEOMAG_IGRF_A_KM / r_km;
-    double u = ar * ct, v = ar * ar;
-    double p1[GEOMAG_NMAX + 2]; /* (a/r)^(n+2) P_n1, for dP_n0 */
-    double br = 0.0, bt = 0.0, bp = 0.0;
-    double cm = cp, sm = sp;     /* cos(m phi), sin(m phi) by rotation recurrence */
-    double qmm = ar * ar * ar;   /* (a/r)^3 Q_11 */
-    p1[0] = 0.0;
-    for (int mm = 1; mm <= nmax; mm++) {
-        if (mm > 1) {
-            qmm *= m->f_mm[mm] * st * ar;
-            double c2 = cm * cp - sm * sp;
-            sm = sm * cp + cm * sp;
-            cm = c2;
-        }
-        double q_prev = 0.0, q = qmm;
-        double gr = 0.0, hr = 0.0, gt = 0.0, ht = 0.0, gp = 0.0, hp = 0.0;
-        for (int n = mm; n <= nmax; n++) {
-            if (n > mm) {
-                double qn = m->f_a[n][mm] * u * q - m->f_b[n][mm] * v * q_prev;
-                q_prev = q;
-                q = qn;
-            }
-            double p = st * q;
-            double dp = n * ct * q - m->f_s[n][mm] * ar * q_prev;
-            double pr = (n + 1.0) * p;
-            double g = m->g[n][mm], h = m->h[n][mm];
-            gr += pr * g;
-            hr += pr * h;
-            gt += dp * g;
-            ht += dp * h;
-            gp += q * g;
-            hp += q * h;
-            if (mm == 1) {
-                p1[n] = p;
-            }
-        }
-        br += cm * gr + sm * hr;
-        bt -= cm * gt + sm * ht;
-        bp += mm * (sm * gp - cm * hp);
+    double cm[GEOMAG_NMAX + 1], sm[GEOMAG_NMAX + 1]; /* cos(m phi), sin(m phi) */
+    /* Three row buffers (n, n-1, n-2): column 0 holds P_n0, columns m >= 1 Q_nm; entries
+     * beyond a row's degree stay zero.  (a/r)^(n+2) is applied once per row. */
+    double rows[3][GEOMAG_NMAX + 2];
+    memset(rows, 0, sizeof rows);
+    cm[0] = 1.0;
+    sm[0] = 0.0;
+    for (int k = 1; k <= nmax; k++) {
+        cm[k] = cm[k - 1] * cp - sm[k - 1] * sp;
+        sm[k] = sm[k - 1] * cp + cm[k - 1] * sp;
     }
-    /* m = 0: zonal terms, P_00 = (a/r)^2, dP_n0 = -sqrt(n(n+1)/2) P_n1. */
-    double p_prev = v, p = u * v; /* n = 0, n = 1 */
+    double *q = rows[0], *q1 = rows[1], *q2 = rows[2];
+    q1[0] = 1.0; /* P_00 */
+    double arn = ar * ar; /* (a/r)^(n+2), advanced at the top of each row */
+    double br = 0.0, bt = 0.0, bp = 0.0;
     for (int n = 1; n <= nmax; n++) {
-        if (n > 1) {
-            double pn = m->f_a[n][0] * u * p - m->f_b[n][0] * v * p_prev;
-            p_prev = p;
-            p = pn;
+        const double *fa = m->f_a[n], *fb = m->f_b[n], *fs = m->f_s[n];
+        const double *gn = m->g[n], *hn = m->h[n];
+        arn *= ar;
+        for (int k = 0; k < n; k++) {
+            q[k] = fa[k] * ct * q1[k] - fb[k] * q2[k];
         }
-        double g = m->g[n][0];
-        br += (n + 1.0) * p * g;
-        bt += m->f_d0[n] * p1[n] * g;
+        q[n] = n == 1 ? 1.0 : m->f_mm[n] * st * q1[n - 1];
+        double nct = (double)n * ct;
+        /* m = 0: P_n0 and dP_n0 = -sqrt(n(n+1)/2) P_n1 = -f_d0 sin(t) Q_n1 */
+        double sq = 0.0; /* sum of Q a: times sin(theta) gives the P-weighted sum */
+        double sth = -m->f_d0[n] * st * q[1] * gn[0];
+        double sph = 0.0;
+        for (int k = 1; k <= n; k++) {
+            double a = gn[k] * cm[k] + hn[k] * sm[k];
+            double b = gn[k] * sm[k] - hn[k] * cm[k];
+            sq += q[k] * a;
+            sth += (nct * q[k] - fs[k] * q1[k]) * a;
+            sph += (double)k * q[k] * b;
+        }
+        br += (n + 1.0) * arn * (q[0] * gn[0] + st * sq);
+        bt -= arn * sth;
+        bp += arn * sph;
+        double *t = q2;
+        q2 = q1;
+        q1 = q;
+        q = t;
     }
     *b_r = br;
     *b_t = bt;

@@ -9,6 +9,8 @@
 #define ORBIT_KEPLER_MAX_ITER 30
 #define ORBIT_KEPLER_TOL 1e-15 /* [rad] Newton step below which E is converged */
 #define ORBIT_J2000_JD 2451545.0
+/* d(ERA)/dt: 2 pi x 1.00273781191135448 rev per UT1 day. */
+#define ORBIT_ERA_RATE_RAD_S (ORBIT_TWO_PI * 1.00273781191135448 / 86400.0)
 
 double orbit_mean_motion(double a_m)
 {
@@ -115,30 +117,65 @@ static void fill_nan(OrbitSample *out, double t_s)
     }
 }
 
-void orbit_eval(const OrbitElements *el, double t_s, OrbitSample *out)
+int orbit_prepare(const OrbitElements *el, OrbitPropagator *p)
 {
-    if (orbit_elements_check(el) != 0 || !finite_d(t_s)) {
+    memset(p, 0, sizeof *p);
+    if (orbit_elements_check(el) != 0) {
+        return -1;
+    }
+    p->el = *el;
+    orbit_secular_rates(el, &p->raan_dot, &p->argp_dot, &p->m_dot);
+    p->ci = cos(el->i_rad);
+    p->si = sin(el->i_rad);
+    p->co0 = cos(el->raan_rad);
+    p->so0 = sin(el->raan_rad);
+    p->sq = sqrt(1.0 - el->e * el->e);
+    p->era0_rad = earth_rotation_angle(el->epoch_jd);
+    p->valid = 1;
+    return 0;
+}
+
+void orbit_propagate(const OrbitPropagator *p, double t_s, OrbitSample *out)
+{
+    if (!p->valid || !finite_d(t_s)) {
         fill_nan(out, t_s);
         return;
     }
-    double raan_dot, argp_dot, m_dot;
-    orbit_secular_rates(el, &raan_dot, &argp_dot, &m_dot);
-    double e = el->e;
-    double raan = el->raan_rad + raan_dot * t_s;
+    const OrbitElements *el = &p->el;
+    double raan_dot = p->raan_dot, argp_dot = p->argp_dot, m_dot = p->m_dot;
+    double e = el->e, sq = p->sq;
     double argp = el->argp_rad + argp_dot * t_s;
-    double ecc = orbit_solve_kepler(el->m0_rad + m_dot * t_s, e);
-
-    double ce = cos(ecc), se = sin(ecc);
-    double sq = sqrt(1.0 - e * e);
-    double r = el->a_m * (1.0 - e * ce);
-    /* True anomaly from E without atan2 ambiguity: cos/sin directly. */
-    double cnu = (ce - e) / (1.0 - e * ce);
-    double snu = sq * se / (1.0 - e * ce);
-    double nu = atan2(snu, cnu);
-    double u = argp + nu;
-    double cu = cos(u), su = sin(u);
-    double co = cos(raan), so = sin(raan);
-    double ci = cos(el->i_rad), si = sin(el->i_rad);
+    double m_an = el->m0_rad + m_dot * t_s;
+    double r, cnu, snu, u, cu, su, ce, se;
+    if (e == 0.0) {
+        /* Circular: E = nu = M; one sin/cos pair. */
+        u = argp + m_an;
+        cu = cos(u);
+        su = sin(u);
+        r = el->a_m;
+        ce = 1.0;
+        se = 0.0;
+        cnu = 1.0;
+        snu = 0.0;
+    } else {
+        double ecc = orbit_solve_kepler(m_an, e);
+        ce = cos(ecc);
+        se = sin(ecc);
+        r = el->a_m * (1.0 - e * ce);
+        /* True anomaly from E without atan2 ambiguity: cos/sin directly. */
+        cnu = (ce - e) / (1.0 - e * ce);
+        snu = sq * se / (1.0 - e * ce);
+        u = argp + atan2(snu, cnu);
+        cu = cos(u);
+        su = sin(u);
+    }
+    double co = p->co0, so = p->so0;
+    if (raan_dot != 0.0) {
+        double raan = el->raan_rad + raan_dot * t_s;
+        co = cos(raan);
+        so = sin(raan);
+    }
+    double ci = p->ci, si = p->si;
 
     /* Unit radial r^, transverse t^ = h^ x r^, orbit normal h^ in N. */
     double rh[3] = {co * cu - so * su * ci, so * cu + co * su * ci, su * si};
@@ -149,9 +186,10 @@ void orbit_eval(const OrbitElements *el, double t_s, OrbitSample *out)
     double edot = m_dot / (1.0 - e * ce);
     double rdot = el->a_m * e * se * edot;
     double one_ecnu = 1.0 + e * cnu;
-    double nudot = m_dot * one_ecnu * one_ecnu / (sq * sq * sq);
+    double sq3 = sq * sq * sq;
+    double nudot = m_dot * one_ecnu * one_ecnu / sq3;
     double udot = argp_dot + nudot;
-    double nuddot = m_dot * 2.0 * one_ecnu * (-e * snu) * nudot / (sq * sq * sq);
+    double nuddot = m_dot * 2.0 * one_ecnu * (-e * snu) * nudot / sq3;
 
     out->t_s = t_s;
     out->u_rad = fmod(u, ORBIT_TWO_PI);
@@ -176,12 +214,26 @@ void orbit_eval(const OrbitElements *el, double t_s, OrbitSample *out)
     out->domega_ON_O[1] = raan_dot * udot * cu * si;
     out->domega_ON_O[2] = -nuddot;
 
-    double era = earth_rotation_angle(el->epoch_jd + t_s / 86400.0);
+    /* ERA advanced from its epoch value in seconds (keeps the sub-ms digits a JD loses). */
+    double era = fmod(p->era0_rad + ORBIT_ERA_RATE_RAD_S * t_s, ORBIT_TWO_PI);
+    if (era < 0.0) {
+        era += ORBIT_TWO_PI;
+    }
     earth_dcm_EN(era, out->dcm_EN);
     for (int k = 0; k < 3; k++) {
         out->r_E[k] = out->dcm_EN[k][0] * out->r_N[0] + out->dcm_EN[k][1] * out->r_N[1] +
                       out->dcm_EN[k][2] * out->r_N[2];
     }
+}
+
+void orbit_eval(const OrbitElements *el, double t_s, OrbitSample *out)
+{
+    OrbitPropagator p;
+    if (orbit_prepare(el, &p) != 0) {
+        fill_nan(out, t_s);
+        return;
+    }
+    orbit_propagate(&p, t_s, out);
 }
 
 double earth_rotation_angle(double jd_ut1)

@@ -74,4 +74,19 @@ void earth_dcm_EN(double era_rad, double dcm_EN[3][3]);
 /** Julian date of a Gregorian calendar date, hour_utc in [0, 24). */
 double jd_from_calendar(int year, int month, int day, double hour_utc);
 
+/** Elements with their per-orbit constants precomputed (trigonometry of i and RAAN, rates,
+ *  ERA at epoch): the plant's per-step path.  orbit_eval() == orbit_prepare() +
+ *  orbit_propagate(), same numbers. */
+typedef struct {
+    OrbitElements el;
+    int    valid;                       /**< 1 after a successful orbit_prepare() */
+    double raan_dot, argp_dot, m_dot;   /**< [rad/s] secular rates applied */
+    double ci, si, co0, so0;            /**< cos/sin of i and of RAAN at epoch */
+    double sq;                          /**< sqrt(1 - e^2) */
+    double era0_rad;                    /**< [rad] Earth rotation angle at epoch */
+} OrbitPropagator;
+/** Returns 0, or -1 for invalid elements (then orbit_propagate() gives NaN samples). */
+int  orbit_prepare(const OrbitElements *el, OrbitPropagator *p);
+void orbit_propagate(const OrbitPropagator *p, double t_s, OrbitSample *out);
+
 #endif

@@ -24,7 +24,9 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-typedef enum { K_FIELD_N, K_FIELD_E, K_ORBIT, K_SUN } Kind;
+typedef enum { K_FIELD_N, K_FIELD_E, K_ORBIT, K_PROP, K_SUN } Kind;
+
+static OrbitPropagator prop;
 
 /* Best (minimum) ns per call over `reps` runs of `n` calls: the least disturbed run on a
  * shared machine. */
@@ -48,6 +50,14 @@ static double time_calls(Kind kind, const GeomagModel *m, const OrbitElements *e
             case K_ORBIT: {
                 OrbitSample o;
                 orbit_eval(el, 0.01 * (double)i, &o);
+                b[0] = o.r_N[0];
+                b[1] = o.dcm_ON[1][1];
+                b[2] = o.r_E[2];
+                break;
+            }
+            case K_PROP: {
+                OrbitSample o;
+                orbit_propagate(&prop, 0.01 * (double)i, &o);
                 b[0] = o.r_N[0];
                 b[1] = o.dcm_ON[1][1];
                 b[2] = o.r_E[2];
@@ -82,6 +92,10 @@ int main(int argc, char **argv)
     for (int i = 0; i < NPOS; i++) {
         orbit_eval(&el, period * i / NPOS, &samples[i]);
     }
+    if (orbit_prepare(&el, &prop) != 0) {
+        fprintf(stderr, "bench_geomag: invalid default orbit\n");
+        return 1;
+    }
     char err[256];
     double year = jd_to_decimal_year(el.epoch_jd);
     geomag_init_paper_dipole(&models[0], GEOMAG_B0_IGRF2025_T);
@@ -105,6 +119,7 @@ int main(int argc, char **argv)
         {"IGRF n=13, field_N", K_FIELD_N, 2},
         {"IGRF n=13, field_E only", K_FIELD_E, 2},
         {"orbit_eval (Kepler + O + ERA)", K_ORBIT, 0},
+        {"orbit_propagate (prepared)", K_PROP, 0},
         {"sun_direction_N", K_SUN, 0},
     };
     int nrows = (int)(sizeof rows / sizeof rows[0]);

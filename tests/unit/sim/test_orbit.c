@@ -274,13 +274,29 @@ START_TEST(test_earth_rotation)
     orbit_elements_default(&el);
     OrbitSample s;
     orbit_eval(&el, 3600.0, &s);
+    /* (the sample advances ERA in seconds from epoch; a JD near 2.46e6 resolves only ~50 us,
+     * i.e. ~4e-9 rad of Earth rotation) */
     double era = earth_rotation_angle(el.epoch_jd + 3600.0 / 86400.0);
-    ck_near(s.dcm_EN[0][0], cos(era), 1e-15);
-    ck_near(s.dcm_EN[0][1], sin(era), 1e-15);
+    ck_near(s.dcm_EN[0][0], cos(era), 1e-8);
+    ck_near(s.dcm_EN[0][1], sin(era), 1e-8);
     ck_near(s.dcm_EN[2][2], 1.0, 0.0);
     double rE = norm3(s.r_E);
     ck_near(rE, norm3(s.r_N), 1e-6);
-    ck_near(s.r_E[0], cos(era) * s.r_N[0] + sin(era) * s.r_N[1], 1e-6);
+    ck_near(s.r_E[0], cos(era) * s.r_N[0] + sin(era) * s.r_N[1], 0.05);
+    /* Over a day the seconds-based ERA agrees with the JD-based one. */
+    orbit_eval(&el, 86400.0 * 3.3, &s);
+    era = earth_rotation_angle(el.epoch_jd + 3.3);
+    ck_near(s.dcm_EN[0][1], sin(era), 1e-8);
+    /* orbit_eval == orbit_prepare + orbit_propagate, bit for bit. */
+    OrbitPropagator p;
+    ck_assert_int_eq(orbit_prepare(&el, &p), 0);
+    OrbitSample s2;
+    orbit_propagate(&p, 86400.0 * 3.3, &s2);
+    ck_assert(memcmp(&s, &s2, sizeof s) == 0);
+    el.e = 2.0;
+    ck_assert_int_eq(orbit_prepare(&el, &p), -1);
+    orbit_propagate(&p, 1.0, &s2);
+    ck_assert(isnan(s2.r_N[0]));
 }
 END_TEST
 
