@@ -34,13 +34,16 @@ void est_params_default(EstParams *p)
      * after calibration; coarse-fine sun sensor 0.5 deg; MEMS gyro ARW 0.15 deg/sqrt(h)
      * (4.4e-5 rad/sqrt(s)) and bias instability drift ~ 3e-7 rad/s^1.5. */
     p->sigma_mag_T = 100.0e-9f;
-    p->sigma_mag_model_T = 150.0e-9f;
+    /* IGRF n <= 8 truncation ~35 nT per axis at 550 km, plus crust and external fields. */
+    p->sigma_mag_model_T = 60.0e-9f;
+    p->tau_mag_model_s = 60.0f;
     p->sigma_sun_rad = 0.5f * ADCS_PI_F / 180.0f;
     p->sigma_gyro_arw = 4.4e-5f;
     p->sigma_gyro_rrw = 3.0e-7f;
     p->sigma_att0_rad = 5.0f * ADCS_PI_F / 180.0f;
     p->sigma_bias0_rad_s = 0.2f * ADCS_PI_F / 180.0f;
     p->gate_chi2 = 16.3f; /* chi^2, 3 dof, 99.9 % */
+    p->gate_warmup_s = 30.0f;
     p->mag_min_T = 5.0e-6f;
     p->dt_max_s = 5.0f;
     p->triad_min_sin = 0.17f; /* ~10 deg between sun and field */
@@ -68,10 +71,12 @@ AdcsStatus est_params_check(const EstParams *p)
         return st;
     }
     if (!pos_finite(p->sigma_mag_T) || !adcs_isfinitef(p->sigma_mag_model_T) ||
-        p->sigma_mag_model_T < 0.0f || !pos_finite(p->sigma_sun_rad) ||
+        p->sigma_mag_model_T < 0.0f || !adcs_isfinitef(p->tau_mag_model_s) ||
+        p->tau_mag_model_s < 0.0f || !pos_finite(p->sigma_sun_rad) ||
         !pos_finite(p->sigma_gyro_arw) || !adcs_isfinitef(p->sigma_gyro_rrw) ||
         p->sigma_gyro_rrw < 0.0f || !pos_finite(p->sigma_att0_rad) ||
         !pos_finite(p->sigma_bias0_rad_s) || !pos_finite(p->gate_chi2) ||
+        !adcs_isfinitef(p->gate_warmup_s) || p->gate_warmup_s < 0.0f ||
         !pos_finite(p->mag_min_T) || !pos_finite(p->dt_max_s) ||
         !pos_finite(p->triad_min_sin) || p->triad_min_sin >= 1.0f ||
         !pos_finite(p->valid_sigma_att_rad) ||
@@ -132,6 +137,7 @@ AdcsStatus estimator_set_attitude(EstState *s, const EstParams *p, Quatf q_BN, f
         s->P[k + 3][k + 3] = p->sigma_bias0_rad_s * p->sigma_bias0_rad_s;
     }
     s->initialized = true;
+    s->t_since_init_s = 0.0f;
     s->cnt.inits++;
     s->cnt.consec_rejects = 0u;
     return ADCS_OK;
@@ -173,21 +179,21 @@ static void propagate_cov(float P[EST_NX][EST_NX], Mat3f F, float dt, float q11,
     }
 }
 
-/* Vector update with unit measurement m_B of unit reference ref_N, isotropic sigma [rad].
- * Returns true when applied, false when gated out.  dx is accumulated (6). */
-static bool vector_update(EstState *s, const EstParams *p, Vec3f m_B, Vec3f ref_N, float sigma,
-                          float dx[EST_NX])
-{
-    Mat3f dcm_BN = q_to_dcm(s->q_BN);
-    Vec3f pred = m3_mulv(dcm_BN, ref_N);
-    /* Innovation relative to the current accumulated correction (linearized). */
-    Mat3f H = m3_skew(pred); /* d m_B / d dtheta */
-    Vec3f dth = v3_make(dx[0], dx[1], dx[2]);
-    Vec3f r = v3_sub(v3_sub(m_B, pred), m3_mulv(H, dth));
-    float var = sigma * sigma;
+/* One vector measurement: unit m_B of unit reference ref_N, isotropic sigma [rad]. */
+typedef struct {
+    Vec3f m_B;
+    Vec3f ref_N;
+    float sigma;
+} VecMeas;
 
-    /* Gate: d^2 = r^T (H A H^T + var I)^-1 r, A = attitude block. */
-    Mat3f A;
+/* Mahalanobis^2 of the innovation with the prior state and covariance of this cycle:
+ * d^2 = r^T (H A H^T + var I)^-1 r, A = attitude block, H = [pred x].  Both vectors are
+ * gated against the same prior, so the first update cannot make the second look wrong. */
+static float gate_d2(const EstState *s, const VecMeas *z)
+{
+    Vec3f pred = m3_mulv(q_to_dcm(s->q_BN), z->ref_N);
+    Vec3f r = v3_sub(z->m_B, pred);
+    Mat3f H = m3_skew(pred), A;
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
             A.m[i][j] = s->P[i][j];
@@ -195,18 +201,34 @@ static bool vector_update(EstState *s, const EstParams *p, Vec3f m_B, Vec3f ref_
     }
     Mat3f S = m3_mul(m3_mul(H, A), m3_transpose(H));
     for (int k = 0; k < 3; k++) {
-        S.m[k][k] += var;
+        S.m[k][k] += z->sigma * z->sigma;
     }
     Mat3f Si;
     if (m3_inverse(S, &Si) != ADCS_OK) {
-        return false;
+        return 1.0e30f;
     }
     float d2 = v3_dot(r, m3_mulv(Si, r));
-    if (!(d2 <= p->gate_chi2)) {
-        return false;
-    }
-    /* Three sequential scalar updates; P downdated by the symmetric rank-1 form
-     * P -= (P h)(P h)^T / s, written to both triangles so P stays exactly symmetric. */
+    return adcs_isfinitef(d2) ? d2 : 1.0e30f;
+}
+
+static void apply_correction(EstState *s, const float dx[EST_NX])
+{
+    Quatf dq = {{1.0f, 0.5f * dx[0], 0.5f * dx[1], 0.5f * dx[2]}};
+    Quatf q = q_mul(s->q_BN, dq);
+    (void)q_normalize(q, &s->q_BN);
+    s->bias_B = v3_add(s->bias_B, v3_make(dx[3], dx[4], dx[5]));
+}
+
+/* Three sequential scalar updates (the components of m_B), no matrix inverse; P downdated
+ * by the symmetric rank-1 form P -= (P h)(P h)^T / s written to both triangles, so P stays
+ * exactly symmetric.  The correction is applied at the end (the next vector is then
+ * linearized about the corrected attitude). */
+static void vector_update(EstState *s, const VecMeas *z)
+{
+    Vec3f pred = m3_mulv(q_to_dcm(s->q_BN), z->ref_N);
+    Mat3f H = m3_skew(pred); /* d m_B / d dtheta */
+    float var = z->sigma * z->sigma;
+    float dx[EST_NX] = {0};
     for (int k = 0; k < 3; k++) {
         float h[3] = {H.m[k][0], H.m[k][1], H.m[k][2]};
         float ph[EST_NX];
@@ -214,7 +236,7 @@ static bool vector_update(EstState *s, const EstParams *p, Vec3f m_B, Vec3f ref_
             ph[i] = s->P[i][0] * h[0] + s->P[i][1] * h[1] + s->P[i][2] * h[2];
         }
         float sk = h[0] * ph[0] + h[1] * ph[1] + h[2] * ph[2] + var;
-        float innov = m_B.v[k] - pred.v[k] - (h[0] * dx[0] + h[1] * dx[1] + h[2] * dx[2]);
+        float innov = z->m_B.v[k] - pred.v[k] - (h[0] * dx[0] + h[1] * dx[1] + h[2] * dx[2]);
         float inv_s = 1.0f / sk;
         for (int i = 0; i < EST_NX; i++) {
             dx[i] += ph[i] * inv_s * innov;
@@ -227,15 +249,7 @@ static bool vector_update(EstState *s, const EstParams *p, Vec3f m_B, Vec3f ref_
             }
         }
     }
-    return true;
-}
-
-static void apply_correction(EstState *s, const float dx[EST_NX])
-{
-    Quatf dq = {{1.0f, 0.5f * dx[0], 0.5f * dx[1], 0.5f * dx[2]}};
-    Quatf q = q_mul(s->q_BN, dq);
-    (void)q_normalize(q, &s->q_BN);
-    s->bias_B = v3_add(s->bias_B, v3_make(dx[3], dx[4], dx[5]));
+    apply_correction(s, dx);
 }
 
 static bool state_finite(const EstState *s)
@@ -365,6 +379,7 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
                 q_from_dcm(dcm_BN, &s->q_BN) == ADCS_OK) {
                 set_cov(s, p->sigma_att0_rad, p->sigma_bias0_rad_s);
                 s->initialized = true;
+                s->t_since_init_s = 0.0f;
                 s->cnt.inits++;
                 s->cnt.consec_rejects = 0u;
             } else {
@@ -398,36 +413,47 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
             propagate_cov(s->P, F, dt, v2 * dt + u2 * dt * dt * dt / 3.0f, -0.5f * u2 * dt * dt,
                           u2 * dt);
         }
-        float dx[EST_NX] = {0};
-        bool any = false;
-        if (mag_ok && orbit_ok) {
-            Vec3f bN_u;
+        VecMeas zm = {m_B, v3_zero(), 0.0f}, zs = {su_B, s_N, p->sigma_sun_rad};
+        bool use_m = mag_ok && orbit_ok, use_s = sun_ok && orbit_ok;
+        if (use_m) {
             float bn = v3_norm(b_N);
-            (void)v3_normalize(b_N, &bN_u);
-            float sig = sqrtf(p->sigma_mag_T * p->sigma_mag_T +
-                              p->sigma_mag_model_T * p->sigma_mag_model_T) / bn;
-            if (vector_update(s, p, m_B, bN_u, sig, dx)) {
-                s->cnt.mag_used++;
-                s->cnt.consec_rejects = 0u;
-                any = true;
-            } else {
+            (void)v3_normalize(b_N, &zm.ref_N);
+            /* The field-model error is not white: it is correlated over tau along the orbit,
+             * so at 10 Hz it must not average down like sensor noise.  Its equivalent white
+             * variance at the update interval dt is sigma_c^2 * 2 tau / dt (first-order
+             * Gauss-Markov), which keeps the covariance consistent (see test_mekf NEES). */
+            float dtu = (dt > 0.0f) ? dt : 0.1f;
+            float kc = 2.0f * p->tau_mag_model_s / dtu;
+            kc = (kc < 1.0f) ? 1.0f : kc;
+            zm.sigma = sqrtf(p->sigma_mag_T * p->sigma_mag_T +
+                             kc * p->sigma_mag_model_T * p->sigma_mag_model_T) / bn;
+        }
+        /* After an initialization the linearization error of a large initial error would
+         * make the gate reject good data: the gate is enforced only after a warm-up. */
+        bool enforce = s->t_since_init_s >= p->gate_warmup_s;
+        bool gated_m = use_m && enforce && gate_d2(s, &zm) > p->gate_chi2;
+        bool gated_s = use_s && enforce && gate_d2(s, &zs) > p->gate_chi2;
+        if (use_m) {
+            if (gated_m) {
                 s->cnt.mag_gated++;
                 s->cnt.consec_rejects++;
+            } else {
+                vector_update(s, &zm);
+                s->cnt.mag_used++;
+                s->cnt.consec_rejects = 0u;
             }
         }
-        if (sun_ok && orbit_ok) {
-            if (vector_update(s, p, su_B, s_N, p->sigma_sun_rad, dx)) {
-                s->cnt.sun_used++;
-                s->cnt.consec_rejects = 0u;
-                any = true;
-            } else {
+        if (use_s) {
+            if (gated_s) {
                 s->cnt.sun_gated++;
                 s->cnt.consec_rejects++;
+            } else {
+                vector_update(s, &zs);
+                s->cnt.sun_used++;
+                s->cnt.consec_rejects = 0u;
             }
         }
-        if (any) {
-            apply_correction(s, dx);
-        }
+        s->t_since_init_s += dt;
         for (int k = 0; k < EST_NX; k++) {
             if (s->P[k][k] < EST_P_FLOOR) {
                 s->P[k][k] = EST_P_FLOOR;

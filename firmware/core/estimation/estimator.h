@@ -45,12 +45,14 @@ typedef struct {
     EstFieldParams field;
     float sigma_mag_T;          /**< [T] magnetometer noise per axis, 1 sigma (after cal.) */
     float sigma_mag_model_T;    /**< [T] field model error per axis (truncation, crust) */
+    float tau_mag_model_s;      /**< [s] correlation time of that error along the orbit */
     float sigma_sun_rad;        /**< [rad] sun sensor direction noise per axis */
     float sigma_gyro_arw;       /**< [rad/sqrt(s)] gyro angle random walk */
     float sigma_gyro_rrw;       /**< [rad/s^1.5] gyro bias (rate) random walk */
     float sigma_att0_rad;       /**< [rad] initial attitude sigma per axis (after TRIAD) */
     float sigma_bias0_rad_s;    /**< [rad/s] initial bias sigma per axis */
     float gate_chi2;            /**< [-] Mahalanobis^2 gate per vector measurement (3 dof) */
+    float gate_warmup_s;        /**< [s] after an initialization the gate is not enforced */
     float mag_min_T;            /**< [T] |B| below which the magnetometer is not used */
     float dt_max_s;             /**< [s] longer gaps re-initialize the filter */
     float triad_min_sin;        /**< [-] TRIAD refuses near-parallel sun and field */
@@ -84,6 +86,7 @@ typedef struct {
     bool     primed;            /**< t_prev_us valid */
     bool     have_gyro;         /**< gyro_last_B valid */
     bool     initialized;       /**< attitude initialized (TRIAD or command) */
+    float    t_since_init_s;    /**< [s] filter time since the last initialization */
     uint32_t faults;            /**< EST_FAULT_* latched */
     EstCounters cnt;
 } EstState;
