@@ -195,8 +195,10 @@ static int read_table(IgrfTable *t, const char *path, char *err, int err_len)
                           path, lineno, key, nv, t->n_epochs);
                 break;
             }
-            int n = (int)v[0], mm = (int)v[1];
-            if (v[0] != n || v[1] != mm || n < 1 || n > t->nmax || mm < kind || mm > n) {
+            int ok = v[0] >= 1.0 && v[0] <= t->nmax && v[1] >= kind && v[1] <= v[0] &&
+                     v[0] == floor(v[0]) && v[1] == floor(v[1]);
+            int n = ok ? (int)v[0] : 0, mm = ok ? (int)v[1] : 0;
+            if (!ok) {
                 rc = fail(err, err_len, "%s:%d: bad degree/order '%s %g %g' (need 1<=n<=%d, %d<=m<=n)",
                           path, lineno, key, v[0], v[1], t->nmax, kind);
                 break;
@@ -378,7 +380,9 @@ void geomag_field_sph(const GeomagModel *m, double r_km, double cos_colat, doubl
                       double *b_phi)
 {
     int nmax = m->kind == GEOMAG_IGRF ? m->nmax : 1;
-    if (nmax < 1 || nmax > GEOMAG_NMAX) {
+    if (nmax < 1 || nmax > GEOMAG_NMAX ||
+        (m->kind != GEOMAG_IGRF && m->kind != GEOMAG_TILTED_DIPOLE &&
+         m->kind != GEOMAG_PAPER_DIPOLE)) {
         *b_r = *b_theta = *b_phi = NAN;
         return;
     }
@@ -427,6 +431,10 @@ void geomag_field_E(const GeomagModel *m, const double r_E[3], double b_E[3])
     }
     if (m->kind == GEOMAG_TILTED_DIPOLE) {
         tilted_dipole(m, r_E, b_E);
+        return;
+    }
+    if (m->kind != GEOMAG_IGRF) {
+        b_E[0] = b_E[1] = b_E[2] = NAN; /* unknown model: visible, never silently zero */
         return;
     }
     double x = r_E[0], y = r_E[1], z = r_E[2];

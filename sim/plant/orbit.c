@@ -287,6 +287,9 @@ double jd_to_decimal_year(double jd)
 {
     /* Calendar year from JD (Meeus ch. 7), then year + elapsed days / days in that year:
      * the convention IGRF tables and ppigrf use. */
+    if (!finite_d(jd) || jd < 0.0 || jd > 1e8) {
+        return NAN;
+    }
     double z = floor(jd + 0.5);
     double alpha = floor((z - 1867216.25) / 36524.25);
     double a = z + 1.0 + alpha - floor(alpha / 4.0);

@@ -309,6 +309,28 @@ END_TEST
 
 /* ---- bad inputs ---- */
 
+/* NaN positions and an unknown model kind give NaN fields (visible), never a crash or a
+ * plausible-looking number. */
+START_TEST(test_field_bad_inputs)
+{
+    load(&model, 2026.0, 13);
+    double r_nan[3] = {NAN, 0.0, 7e6}, b[3];
+    geomag_field_E(&model, r_nan, b);
+    ck_assert(isnan(b[0]) && isnan(b[1]) && isnan(b[2]));
+    double r_ok[3] = {7e6, 0.0, 0.0};
+    model.kind = (GeomagModelKind)7;
+    geomag_field_E(&model, r_ok, b);
+    ck_assert(isnan(b[0]) && isnan(b[2]));
+    double ned[3];
+    geomag_field_ned_geocentric(&model, 7000.0, 1.0, 1.0, ned);
+    ck_assert(isnan(ned[0]));
+    model.kind = GEOMAG_IGRF;
+    model.nmax = 99;
+    geomag_field_ned_geocentric(&model, 7000.0, 1.0, 1.0, ned);
+    ck_assert(isnan(ned[1]));
+}
+END_TEST
+
 static char tmp_path[64];
 
 static void write_tmp(const char *text)
@@ -356,6 +378,8 @@ START_TEST(test_loader_errors)
     expect_error(GOOD_HEAD "g 1 0 1 2 3\ng 1 0 1 2 3\n", "duplicate");
     expect_error(GOOD_HEAD "g 2 0 1 2 3\n", "bad degree");
     expect_error(GOOD_HEAD "h 1 0 1 2 3\n", "bad degree");
+    expect_error(GOOD_HEAD "g 1e300 0 1 2 3\n", "bad degree");
+    expect_error(GOOD_HEAD "g 1.5 0 1 2 3\n", "bad degree");
     expect_error(GOOD_HEAD "q 1 0 1 2 3\n", "unknown keyword 'q'");
     expect_error("nmax 1\ng 1 0 1 2 3\n", "before the");
     expect_error("nmax 1\nepochs 2020 2025\ng 1 0 1 2 3\ng 1 1 1 2 3\nh 1 1 1 2 3\n", "sv_until");
@@ -388,6 +412,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_unprepared_model);
     tcase_add_test(tc, test_field_N_rotation);
     tcase_add_test(tc, test_loader_errors);
+    tcase_add_test(tc, test_field_bad_inputs);
     suite_add_tcase(s, tc);
     return s;
 }

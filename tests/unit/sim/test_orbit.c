@@ -311,6 +311,8 @@ START_TEST(test_time_conversions)
     ck_near(jd_from_calendar(2026, 1, 1, 0.0), ORBIT_DEFAULT_EPOCH_JD, 0.0);
     ck_near(jd_to_decimal_year(ORBIT_DEFAULT_EPOCH_JD), 2026.0, 1e-12);
     ck_near(jd_to_decimal_year(jd_from_calendar(2024, 7, 2, 0.0)), 2024.5, 1e-12); /* leap */
+    ck_assert(isnan(jd_to_decimal_year(NAN)));
+    ck_assert(isnan(jd_to_decimal_year(-5.0)));
 }
 END_TEST
 
