@@ -410,6 +410,15 @@ static void paper_dipole(double b0_T, const double r[3], double b[3])
     b[2] = s * (3.0 * zr * zr - 1.0);
 }
 
+void geomag_paper_dipole_O(double b0_T, double r_m, double u_rad, double i_rad, double b_O[3])
+{
+    double k = EARTH_R_MEAN_M / r_m;
+    double s = b0_T * k * k * k, si = sin(i_rad);
+    b_O[0] = s * cos(u_rad) * si;
+    b_O[1] = -2.0 * s * sin(u_rad) * si;
+    b_O[2] = -s * cos(i_rad);
+}
+
 static void tilted_dipole(const GeomagModel *m, const double r_E[3], double b_E[3])
 {
     double gv[3] = {m->g[1][1], m->h[1][1], m->g[1][0]};

@@ -47,6 +47,10 @@ int geomag_load_igrf(GeomagModel *m, const char *path, double decimal_year, int 
                      char *err, int err_len);
 /** Paper model with equatorial field b0_T at R_E.  */
 void geomag_init_paper_dipole(GeomagModel *m, double b0_T);
+/** The paper's direct dipole in the orbital frame O (x transverse, y radial, z = -normal)
+ *  at radius r_m, argument of latitude u and inclination i (circular-orbit geometry):
+ *  b_O = b0 (R_E/r)^3 (cos u sin i, -2 sin u sin i, -cos i) [T]. */
+void geomag_paper_dipole_O(double b0_T, double r_m, double u_rad, double i_rad, double b_O[3]);
 /** Fills the recurrence tables (idempotent; the load/init functions call it). */
 void geomag_prepare(GeomagModel *m);
 /** Field [nT] in geocentric spherical components at radius r_km, from cos/sin of the

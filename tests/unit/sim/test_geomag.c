@@ -228,6 +228,14 @@ START_TEST(test_paper_dipole_magnitude)
             double su = sin(s.u_rad), si = sin(el.i_rad);
             double expect = b0 * pow(EARTH_R_MEAN_M / rr, 3) * sqrt(1.0 + 3.0 * su * su * si * si);
             ck_near(norm3(b_N), expect, 1e-12 * expect);
+            /* The closed form in O equals the N-frame field rotated by dcm_ON. */
+            double b_O[3];
+            geomag_paper_dipole_O(b0, rr, s.u_rad, el.i_rad, b_O);
+            for (int k = 0; k < 3; k++) {
+                double bo = s.dcm_ON[k][0] * b_N[0] + s.dcm_ON[k][1] * b_N[1] +
+                            s.dcm_ON[k][2] * b_N[2];
+                ck_near(b_O[k], bo, 1e-12 * expect);
+            }
         }
     }
     /* The paper's full-scale induction 4.5e-5 T is the polar value at 550 km. */
