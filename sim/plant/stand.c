@@ -24,6 +24,18 @@ void stand_params_default(StandParams *p)
     p->omega0_rad_s = sqrt(3.986004418e14 / (r * r * r)) * sqrt(4.22 * 0.9 / 35.0);
     p->c_damp_Nms = 0.0;
     p->model = STAND_EXACT;
+    p->coil_dynamics = false;
+    coil_params_default(&p->coil);
+    p->coil.k_Am2_per_A = 4.0;
+    p->coil.m_max_Am2 = STAND_L_AM2;
+}
+
+void stand_state_init(StandState *s, const StandParams *p, double phi, double phidot)
+{
+    s->phi_rad = phi;
+    s->phidot_rad_s = phidot;
+    s->coil_current_A = 0.0;
+    s->coil_temp_C = p->coil.t_amb_C;
 }
 
 static void tensor(const StandParams *p, double j[3][3])
@@ -55,6 +67,9 @@ PhysStatus stand_params_check(const StandParams *p)
     if (fabs(dv3_norm(p->n_B) - 1.0) > 1e-9 || p->l_max_Am2 < 0.0 || !(p->omega0_rad_s > 0.0) ||
         p->c_damp_Nms < 0.0 || (p->model != STAND_EXACT && p->model != STAND_PAPER)) {
         return PHYS_E_STAND;
+    }
+    if (p->coil_dynamics && (st = coil_params_check(&p->coil)) != PHYS_OK) {
+        return st;
     }
     if (p->model == STAND_PAPER) {
         double a1, a2;
@@ -126,22 +141,43 @@ void stand_field_B(const StandParams *p, double phi, double b_B[3])
     }
 }
 
-void stand_torque_B(const StandParams *p, const StandInputs *in, double phi, double m_B[3])
+void stand_torque_dipole_B(const StandParams *p, const StandInputs *in, double m_x, double phi,
+                           double m_B[3])
 {
     double b[3];
     stand_field_B(p, phi, b);
-    double mx = fmax(-p->l_max_Am2, fmin(p->l_max_Am2, in->coil_dipole_Am2));
-    const double dip[3] = {mx, 0.0, 0.0};
+    const double dip[3] = {m_x, 0.0, 0.0};
     dv3_cross(dip, b, m_B);
     for (int i = 0; i < 3; i++) {
         m_B[i] += in->torque_ext_B[i];
     }
 }
 
-static double accel(const StandParams *p, const StandInputs *in, double phi, double phidot)
+static double ideal_dipole(const StandParams *p, const StandInputs *in)
+{
+    return fmax(-p->l_max_Am2, fmin(p->l_max_Am2, in->coil_dipole_Am2));
+}
+
+void stand_torque_B(const StandParams *p, const StandInputs *in, double phi, double m_B[3])
+{
+    stand_torque_dipole_B(p, in, ideal_dipole(p, in), phi, m_B);
+}
+
+double stand_coil_dipole(const StandParams *p, const StandInputs *in, const StandState *s)
+{
+    return p->coil_dynamics ? coil_dipole(&p->coil, s->coil_current_A) : ideal_dipole(p, in);
+}
+
+double stand_energy(const StandParams *p, const StandState *s)
+{
+    return 0.5 * stand_axis_inertia(p) * s->phidot_rad_s * s->phidot_rad_s;
+}
+
+static double accel(const StandParams *p, const StandInputs *in, double m_x, double phi,
+                    double phidot)
 {
     double m[3];
-    stand_torque_B(p, in, phi, m);
+    stand_torque_dipole_B(p, in, m_x, phi, m);
     if (p->model == STAND_PAPER) {
         double a1, a2;
         stand_paper_coeffs(p, &a1, &a2);
@@ -152,26 +188,56 @@ static double accel(const StandParams *p, const StandInputs *in, double phi, dou
 
 double stand_accel(const StandParams *p, const StandInputs *in, const StandState *s)
 {
-    return accel(p, in, s->phi_rad, s->phidot_rad_s);
+    return accel(p, in, stand_coil_dipole(p, in, s), s->phi_rad, s->phidot_rad_s);
+}
+
+/* Right-hand side of (phi, phi', i); the coil current is frozen without coil dynamics. */
+static void stand_deriv(const StandParams *p, const StandInputs *in, double v_coil, double r_coil,
+                        const double x[3], double dx[3])
+{
+    double m_x = p->coil_dynamics ? coil_dipole(&p->coil, x[2]) : ideal_dipole(p, in);
+    dx[0] = x[1];
+    dx[1] = accel(p, in, m_x, x[0], x[1]);
+    dx[2] = p->coil_dynamics ? (v_coil - r_coil * x[2]) / p->coil.l_H : 0.0;
 }
 
 PhysStatus stand_step(StandState *s, const StandParams *p, const StandInputs *in, double dt)
 {
-    if (!isfinite(in->coil_dipole_Am2) || !isfinite(in->torque_ext_B[0]) ||
-        !isfinite(in->torque_ext_B[1]) || !isfinite(in->torque_ext_B[2]) ||
-        !isfinite(s->phi_rad) || !isfinite(s->phidot_rad_s) || !isfinite(dt)) {
+    if (!isfinite(in->coil_dipole_Am2) || !isfinite(in->coil_duty) || !isfinite(in->supply_V) ||
+        !isfinite(in->torque_ext_B[0]) || !isfinite(in->torque_ext_B[1]) ||
+        !isfinite(in->torque_ext_B[2]) || !isfinite(s->phi_rad) || !isfinite(s->phidot_rad_s) ||
+        !isfinite(s->coil_current_A) || !isfinite(s->coil_temp_C) || !isfinite(dt)) {
         return PHYS_E_NONFINITE;
     }
-    if (!(dt > 0.0)) {
+    if (!(dt > 0.0) || in->supply_V < 0.0) {
         return PHYS_E_INPUT;
     }
-    double x = s->phi_rad, v = s->phidot_rad_s;
-    double k1x = v, k1v = accel(p, in, x, v);
-    double k2x = v + 0.5 * dt * k1v, k2v = accel(p, in, x + 0.5 * dt * k1x, k2x);
-    double k3x = v + 0.5 * dt * k2v, k3v = accel(p, in, x + 0.5 * dt * k2x, k3x);
-    double k4x = v + dt * k3v, k4v = accel(p, in, x + dt * k3x, k4x);
-    s->phi_rad = x + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-    s->phidot_rad_s = v + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    double v_coil = coil_bridge_voltage(in->coil_duty, in->supply_V);
+    double r_coil = coil_resistance(&p->coil, s->coil_temp_C);
+    double x0[3] = {s->phi_rad, s->phidot_rad_s, s->coil_current_A}, k[4][3], xt[3];
+    stand_deriv(p, in, v_coil, r_coil, x0, k[0]);
+    for (int j = 0; j < 3; j++) {
+        xt[j] = x0[j] + 0.5 * dt * k[0][j];
+    }
+    stand_deriv(p, in, v_coil, r_coil, xt, k[1]);
+    for (int j = 0; j < 3; j++) {
+        xt[j] = x0[j] + 0.5 * dt * k[1][j];
+    }
+    stand_deriv(p, in, v_coil, r_coil, xt, k[2]);
+    for (int j = 0; j < 3; j++) {
+        xt[j] = x0[j] + dt * k[2][j];
+    }
+    stand_deriv(p, in, v_coil, r_coil, xt, k[3]);
+    for (int j = 0; j < 3; j++) {
+        xt[j] = x0[j] + dt / 6.0 * (k[0][j] + 2.0 * k[1][j] + 2.0 * k[2][j] + k[3][j]);
+    }
+    s->phi_rad = xt[0];
+    s->phidot_rad_s = xt[1];
+    if (p->coil_dynamics) {
+        double i_rms = sqrt(0.5 * (x0[2] * x0[2] + xt[2] * xt[2]));
+        s->coil_current_A = xt[2];
+        s->coil_temp_C = coil_temp_step(&p->coil, s->coil_temp_C, i_rms, dt);
+    }
     return PHYS_OK;
 }
 

@@ -25,6 +25,9 @@
 #ifndef SIM_STAND_H
 #define SIM_STAND_H
 
+#include <stdbool.h>
+
+#include "plant/coils.h"
 #include "plant/dynamics.h"
 #include "plant/geomag.h"
 
@@ -47,36 +50,57 @@ typedef struct {
     double omega0_rad_s;    /**< [rad/s] time scale of the paper's dimensionless form */
     double c_damp_Nms;      /**< [N m s/rad] suspension viscous damping (>= 0) */
     StandModel model;
+    bool   coil_dynamics;   /**< true: coil driven by duty through its L/R model (coil below);
+                                 false: ideal dipole coil_dipole_Am2 (the paper's view) */
+    CoilParams coil;        /**< the model's coil along body x (m_max = l_max_Am2) */
 } StandParams;
 
 typedef struct {
     double phi_rad;         /**< [rad] rotation about n from the reference heading */
     double phidot_rad_s;    /**< [rad/s] */
+    double coil_current_A;  /**< [A] (coil_dynamics) */
+    double coil_temp_C;     /**< [degC] (coil_dynamics) */
 } StandState;
 
 typedef struct {
-    double coil_dipole_Am2; /**< [A m^2] commanded coil dipole along body x (clamped to l_max) */
+    double coil_dipole_Am2; /**< [A m^2] ideal coil dipole along body x (clamped to l_max), used
+                                 when coil_dynamics is false */
+    double coil_duty;       /**< [-] signed PWM duty, used when coil_dynamics is true */
+    double supply_V;        /**< [V] H-bridge supply, used when coil_dynamics is true */
     double torque_ext_B[3]; /**< [N m] further torque in body axes (tests, disturbances) */
 } StandInputs;
 
 /** Model spacecraft of paper 000 (J = 0.59 kg m^2 on all axes, no products, n = y, L = 1.66),
  *  field |B| = 51 uT with the paper's 7 deg declination and a nominal 72 deg inclination (use
  *  stand_site_field() for the IGRF inclination), omega0 = the full-scale orbital rate at 550 km
- *  times K_omega0 = (K_L K_B / K_J)^(1/2), exact model, no damping. */
+ *  times K_omega0 = (K_L K_B / K_J)^(1/2), exact model, no damping, ideal coil; the coil model
+ *  (used with coil_dynamics) is the flight rod's coils.h default scaled to the model's dipole:
+ *  k = 4 A m^2/A, m_max = 1.66 A m^2 (1.9 A m^2 unsaturated at 12 V). */
 void       stand_params_default(StandParams *p);
 PhysStatus stand_params_check(const StandParams *p);
 
+/** State at angle phi and rate phidot, coil at rest at its ambient temperature. */
+void   stand_state_init(StandState *s, const StandParams *p, double phi_rad, double phidot_rad_s);
+/** Coil dipole along body x [A m^2] for the state and inputs (ideal or from the current). */
+double stand_coil_dipole(const StandParams *p, const StandInputs *in, const StandState *s);
+/** Kinetic energy of the turn about n, 1/2 (n^T J n) phi'^2 [J]. */
+double stand_energy(const StandParams *p, const StandState *s);
 /** The paper's coefficients a1, a2 of eq. (11). */
 void   stand_paper_coeffs(const StandParams *p, double *a1, double *a2);
 /** n^T J n [kg m^2]: the inertia about the suspension axis. */
 double stand_axis_inertia(const StandParams *p);
 /** Field in body axes [T] at angle phi. */
 void   stand_field_B(const StandParams *p, double phi_rad, double b_B[3]);
-/** Total torque on the body [N m] (coil dipole x b_B + external) at angle phi. */
+/** Total torque on the body [N m] (coil dipole m_x along body x, times b_B, + external) at phi. */
 void   stand_torque_B(const StandParams *p, const StandInputs *in, double phi_rad, double m_B[3]);
+/** The same for an explicit coil dipole m_x [A m^2] (not clamped). */
+void   stand_torque_dipole_B(const StandParams *p, const StandInputs *in, double m_x_Am2,
+                             double phi_rad, double m_B[3]);
 /** phi'' [rad/s^2] of the selected model. */
 double stand_accel(const StandParams *p, const StandInputs *in, const StandState *s);
-/** One RK4 step (inputs held).  Rejects non-finite inputs or dt <= 0, leaving the state. */
+/** One RK4 step (inputs held) of phi, phi' and, with coil_dynamics, the coil current; the coil
+ *  temperature follows once per step.  Rejects non-finite inputs, supply < 0 or dt <= 0,
+ *  leaving the state. */
 PhysStatus stand_step(StandState *s, const StandParams *p, const StandInputs *in, double dt_s);
 
 /** The paper's quadrature (12), dimensionless: tau(phi) - tau(phi0) for a1 phi'' + a2 phi'^2 =

@@ -59,7 +59,8 @@ START_TEST(test_paper_model_matches_quadrature_12)
     StandInputs in;
     memset(&in, 0, sizeof in);
     in.torque_ext_B[1] = GS_M_Y;
-    StandState s = {GS_PHI0, GS_PHIDOT0};
+    StandState s;
+    stand_state_init(&s, &p, GS_PHI0, GS_PHIDOT0);
     double t = 0.0, worst = 0.0, worst_q = 0.0;
     for (int k = 0; k < GS_NPTS; k++) {
         run_to(&s, &p, &in, &t, gs_tau[k] / GS_W0, 0.01);
@@ -90,7 +91,9 @@ START_TEST(test_exact_model_conserves_energy_paper_does_not)
     golden_params(&pp, STAND_PAPER);
     StandInputs in;
     memset(&in, 0, sizeof in);
-    StandState se = {GS_PHI0, GS_PHIDOT0}, sp = se;
+    StandState se, sp;
+    stand_state_init(&se, &pe, GS_PHI0, GS_PHIDOT0);
+    sp = se;
     double te = 0.0, tp = 0.0;
     run_to(&se, &pe, &in, &te, 300.0, 0.01);
     run_to(&sp, &pp, &in, &tp, 300.0, 0.01);
@@ -119,7 +122,8 @@ START_TEST(test_exact_model_constant_torque_parabola)
     in.torque_ext_B[1] = 3e-5;
     in.torque_ext_B[2] = -2e-5;
     double alpha = (1e-5 * n[0] + 3e-5 * n[1] - 2e-5 * n[2]) / jn;
-    StandState s = {0.2, -0.004};
+    StandState s;
+    stand_state_init(&s, &p, 0.2, -0.004);
     double t = 0.0;
     run_to(&s, &p, &in, &t, 200.0, 0.01);
     ck_near(s.phi_rad, 0.2 - 0.004 * 200.0 + 0.5 * alpha * 200.0 * 200.0, 1e-11);
@@ -150,7 +154,8 @@ START_TEST(test_coil_is_a_compass_needle)
     ck_near(b[2], p.b_L_T[1], 1e-18);
     double phi_eq = -STAND_DECLINATION_DEG * DEG;
     double period = 2.0 * PI * sqrt(STAND_J_KGM2 / (STAND_L_AM2 * bh));
-    StandState s = {phi_eq + 0.01, 0.0};
+    StandState s;
+    stand_state_init(&s, &p, phi_eq + 0.01, 0.0);
     double t = 0.0;
     run_to(&s, &p, &in, &t, 0.5 * period, 0.01);
     ck_near(s.phi_rad, phi_eq - 0.01, 2e-6); /* amplitude-dependent period: ~1e-5 relative */
@@ -158,6 +163,49 @@ START_TEST(test_coil_is_a_compass_needle)
     ck_near(s.phi_rad, phi_eq + 0.01, 2e-6);
     ck_near(s.phidot_rad_s, 0.0, 1e-7);
     ck_assert(period > 900.0 && period < 1000.0); /* a slow needle: ~16 min */
+}
+END_TEST
+
+START_TEST(test_coil_driven_by_duty)
+{
+    /* The same needle driven through the coil model: full duty at 12 V gives 0.48 A, 1.9 A m^2
+     * unsaturated, so the core holds it at 1.66 A m^2 and the swing matches the ideal dipole's
+     * but for the 20 ms L/R lag; the winding warms meanwhile. */
+    StandParams pi, pc;
+    stand_params_default(&pi);
+    stand_params_default(&pc);
+    pc.coil_dynamics = true;
+    ck_assert_int_eq(stand_params_check(&pc), PHYS_OK);
+    double phi0 = -STAND_DECLINATION_DEG * DEG + 0.01;
+    StandState si, sc;
+    stand_state_init(&si, &pi, phi0, 0.0);
+    stand_state_init(&sc, &pc, phi0, 0.0);
+    ck_near(sc.coil_temp_C, 20.0, 0.0);
+    StandInputs in;
+    memset(&in, 0, sizeof in);
+    in.coil_dipole_Am2 = STAND_L_AM2; /* used by the ideal one */
+    in.coil_duty = 1.0;               /* used by the coil model */
+    in.supply_V = 12.0;
+    double ti = 0.0, tc = 0.0;
+    run_to(&si, &pi, &in, &ti, 200.0, 0.01);
+    run_to(&sc, &pc, &in, &tc, 200.0, 0.01);
+    ck_near(stand_coil_dipole(&pc, &in, &sc), STAND_L_AM2, 0.0);
+    /* Quasi-steady: the current trails the warming winding by ~L/R (a few uA). */
+    ck_near(sc.coil_current_A, 12.0 / coil_resistance(&pc.coil, sc.coil_temp_C), 5e-6);
+    ck_assert(sc.coil_current_A * pc.coil.k_Am2_per_A > STAND_L_AM2); /* really saturated */
+    /* Thermal: P/G (1 - exp(-t G/C)) with P ~ 5.6 W: ~7 degC after 200 s. */
+    double rise = 12.0 * 12.0 / 25.0 / 0.1 * (1.0 - exp(-200.0 * 0.1 / 150.0));
+    ck_near(sc.coil_temp_C - 20.0, rise, 0.05 * rise);
+    /* A 20 ms lag against a 943 s period: phase ~1.3e-4 rad of a 0.01 rad swing. */
+    ck_near(sc.phi_rad, si.phi_rad, 3e-6);
+    ck_assert(fabs(sc.phi_rad - phi0) > 1e-3); /* and both did swing */
+    ck_near(stand_energy(&pc, &sc), 0.5 * STAND_J_KGM2 * sc.phidot_rad_s * sc.phidot_rad_s, 1e-20);
+    /* Duty 0: the current decays, the needle is free. */
+    in.coil_duty = 0.0;
+    run_to(&sc, &pc, &in, &tc, 201.0, 0.001);
+    ck_near(sc.coil_current_A, 0.0, 1e-6);
+    in.supply_V = -1.0;
+    ck_assert_int_eq(stand_step(&sc, &pc, &in, 0.01), PHYS_E_INPUT);
 }
 END_TEST
 
@@ -206,7 +254,9 @@ START_TEST(test_bad_params_and_inputs_rejected)
     stand_params_default(&p);
     StandInputs in;
     memset(&in, 0, sizeof in);
-    StandState s = {0.1, 0.01}, s0 = s;
+    StandState s, s0;
+    stand_state_init(&s, &p, 0.1, 0.01);
+    s0 = s;
     in.coil_dipole_Am2 = NAN;
     ck_assert_int_eq(stand_step(&s, &p, &in, 0.01), PHYS_E_NONFINITE);
     in.coil_dipole_Am2 = 0.0;
@@ -225,6 +275,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_exact_model_conserves_energy_paper_does_not);
     tcase_add_test(tc, test_exact_model_constant_torque_parabola);
     tcase_add_test(tc, test_coil_is_a_compass_needle);
+    tcase_add_test(tc, test_coil_driven_by_duty);
     tcase_add_test(tc, test_site_field_against_ppigrf);
     tcase_add_test(tc, test_bad_params_and_inputs_rejected);
     suite_add_tcase(s, tc);
