@@ -207,8 +207,8 @@ AdcsStatus est_field_eval_E(const EstFieldParams *p, float year, Vec3f r_E_m, Ve
         return ADCS_E_NONFINITE;
     }
     float x = r_E_m.v[0], y = r_E_m.v[1], z = r_E_m.v[2];
-    float rho = sqrtf(x * x + y * y);
-    float r = sqrtf(rho * rho + z * z);
+    float rho = adcs_sqrtf(x * x + y * y);
+    float r = adcs_sqrtf(rho * rho + z * z);
     if (r < 1.0e6f) {
         return ADCS_E_RANGE;
     }

@@ -39,9 +39,9 @@ static uint64_t phase_at(uint64_t phase0, uint64_t rate_q88, bool negative, uint
 static float q64_to_rad(uint64_t ph)
 {
     if (ph & (1ull << 63)) {
-        return -(float)(0u - ph) * TWO_PI_OVER_2P64;
+        return -est_u64_to_f(0u - ph) * TWO_PI_OVER_2P64;
     }
-    return (float)ph * TWO_PI_OVER_2P64;
+    return est_u64_to_f(ph) * TWO_PI_OVER_2P64;
 }
 
 static bool finite_all(const EstOrbitParams *p)
@@ -82,6 +82,8 @@ AdcsStatus est_orbit_reset(EstOrbitState *s, const EstOrbitParams *p)
     s->m0_q64 = 0u;
     s->raan_dot = s->argp_dot = 0.0f;
     s->p_m = s->sqrt_mu_p = 0.0f;
+    s->cos_i = 1.0f;
+    s->sin_i = 0.0f;
     AdcsStatus st = est_orbit_params_check(p);
     if (st != ADCS_OK) {
         return st;
@@ -92,7 +94,9 @@ AdcsStatus est_orbit_reset(EstOrbitState *s, const EstOrbitParams *p)
     EstFF n0 = est_ff_sqrt(est_ff_div(MU_FF, a3));
     float one_m_e2 = 1.0f - p->e * p->e;
     s->p_m = p->a_m * one_m_e2;
-    s->sqrt_mu_p = sqrtf(EST_MU_M3_S2 * s->p_m);
+    s->cos_i = cosf(p->i_rad);
+    s->sin_i = sinf(p->i_rad);
+    s->sqrt_mu_p = adcs_sqrtf(EST_MU_M3_S2 * s->p_m);
     EstFF ndot = n0;
     if (p->j2) {
         float ci = cosf(p->i_rad), si = sinf(p->i_rad);
@@ -100,14 +104,13 @@ AdcsStatus est_orbit_reset(EstOrbitState *s, const EstOrbitParams *p)
         float k = 1.5f * EST_J2 * req_p * req_p;
         s->raan_dot = -k * n0.hi * ci;
         s->argp_dot = k * n0.hi * (2.0f - 2.5f * si * si);
-        float dn = k * sqrtf(one_m_e2) * (1.0f - 1.5f * si * si);
+        float dn = k * adcs_sqrtf(one_m_e2) * (1.0f - 1.5f * si * si);
         ndot = est_ff_mul(n0, est_ff_two_sum(1.0f, dn));
     }
     EstFF nq = est_ff_mul(ndot, K_RADS_TO_Q88);
     /* hi is an integer-valued float (~5e16); lo is within +-ulp(hi)/2. */
-    int64_t lo = (int64_t)nq.lo;
-    s->n_q88 = (uint64_t)nq.hi + (uint64_t)lo;
-    s->m0_q64 = (uint64_t)(int64_t)(p->m0_rad * TWO_P62_OVER_2PI) << 2;
+    s->n_q88 = (uint64_t)est_f_to_i64(nq.hi) + (uint64_t)est_f_to_i64(nq.lo);
+    s->m0_q64 = (uint64_t)est_f_to_i64(p->m0_rad * TWO_P62_OVER_2PI) << 2;
     s->ready = true;
     return ADCS_OK;
 }
@@ -123,8 +126,8 @@ float est_decimal_year(int64_t t_j2000_us)
 {
     /* Split whole days off in integers so the float sum keeps its resolution. */
     int64_t days = t_j2000_us / EST_US_PER_DAY;
-    float frac = (float)(t_j2000_us - days * EST_US_PER_DAY) * (1.0f / 8.64e10f);
-    return 2000.0f + ((float)days + frac + 0.5f) * (1.0f / 365.25f);
+    float frac = est_i64_to_f(t_j2000_us - days * EST_US_PER_DAY) * (1.0f / 8.64e10f);
+    return 2000.0f + ((float)(int32_t)days + frac + 0.5f) * (1.0f / 365.25f);
 }
 
 AdcsStatus est_orbit_update(const EstOrbitState *s, const EstOrbitParams *p, uint64_t t_us,
@@ -142,15 +145,18 @@ AdcsStatus est_orbit_update(const EstOrbitState *s, const EstOrbitParams *p, uin
     }
     bool neg = t_us < p->epoch_t_us;
     uint64_t dt_us = neg ? p->epoch_t_us - t_us : t_us - p->epoch_t_us;
-    float dt_s = (neg ? -1.0f : 1.0f) * (float)dt_us * 1.0e-6f;
+    float dt_s = (neg ? -1.0f : 1.0f) * est_u64_to_f(dt_us) * 1.0e-6f;
     out->t_j2000_us = neg ? p->epoch_j2000_us - (int64_t)dt_us : p->epoch_j2000_us + (int64_t)dt_us;
 
     float m = q64_to_rad(phase_at(s->m0_q64, s->n_q88, neg, dt_us));
     out->m_rad = m;
     float e = p->e;
     /* Kepler's equation M = E - e sin E by Newton, bounded; float resolution ~1e-7 rad. */
-    float ecc_an = (e < 0.8f) ? m + e * sinf(m) : (m < 0.0f ? -ADCS_PI_F : ADCS_PI_F);
-    for (int it = 0; it < EST_KEPLER_MAX_IT; it++) {
+    float ecc_an = (e > 0.0f) ? m + e * sinf(m) : m;
+    if (e > 0.8f) {
+        ecc_an = (m < 0.0f) ? -ADCS_PI_F : ADCS_PI_F;
+    }
+    for (int it = 0; it < EST_KEPLER_MAX_IT && e > 0.0f; it++) {
         float f = ecc_an - e * sinf(ecc_an) - m;
         float d = f / (1.0f - e * cosf(ecc_an));
         ecc_an -= d;
@@ -160,7 +166,7 @@ AdcsStatus est_orbit_update(const EstOrbitState *s, const EstOrbitParams *p, uin
     }
     float cE = cosf(ecc_an), sE = sinf(ecc_an);
     float one_m_ecE = 1.0f - e * cE;
-    float sq = sqrtf(1.0f - e * e);
+    float sq = adcs_sqrtf(1.0f - e * e);
     float cnu = (cE - e) / one_m_ecE, snu = sq * sE / one_m_ecE;
     float r = p->a_m * one_m_ecE;
 
@@ -168,7 +174,7 @@ AdcsStatus est_orbit_update(const EstOrbitState *s, const EstOrbitParams *p, uin
     float argp = p->argp_rad + s->argp_dot * dt_s;
     float cw = cosf(argp), sw = sinf(argp);
     float cu = cw * cnu - sw * snu, su = sw * cnu + cw * snu;
-    float cO = cosf(raan), sO = sinf(raan), ci = cosf(p->i_rad), si = sinf(p->i_rad);
+    float cO = cosf(raan), sO = sinf(raan), ci = s->cos_i, si = s->sin_i;
     out->u_rad = atan2f(su, cu);
 
     Vec3f rhat = v3_make(cO * cu - sO * su * ci, sO * cu + cO * su * ci, su * si);

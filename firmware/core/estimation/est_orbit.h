@@ -51,6 +51,7 @@ typedef struct {
     float    argp_dot;     /**< [rad/s] J2 apsidal rotation (0 without J2) */
     float    p_m;          /**< [m] semi-latus rectum */
     float    sqrt_mu_p;    /**< [m^2/s] specific angular momentum sqrt(mu p) */
+    float    cos_i, sin_i; /**< of the inclination (constant) */
     bool     ready;        /**< reset succeeded with valid elements */
 } EstOrbitState;
 

@@ -14,16 +14,16 @@
 /* x mod 360 in [0, 360). */
 static float wrap360(float x)
 {
-    return x - 360.0f * floorf(x * (1.0f / 360.0f));
+    return x - 360.0f * __builtin_floorf(x * (1.0f / 360.0f));
 }
 
 /* (rate_hi + rate_lo) * days mod 360, with the product kept exact in float-float: the
  * plain float product of ~1e4 deg would lose ~0.01 deg. */
 static float mean_rate_deg(float rate_hi, float rate_lo, int64_t days)
 {
-    float d = (float)days; /* exact below 2^24 days */
+    float d = (float)(int32_t)days; /* exact below 2^24 days */
     EstFF p = est_ff_two_prod(rate_hi, d);
-    float turns = floorf(p.hi * (1.0f / 360.0f));
+    float turns = __builtin_floorf(p.hi * (1.0f / 360.0f));
     float red = p.hi - 360.0f * turns; /* exact: 360 * turns is close to p.hi */
     return wrap360(red + p.lo + rate_lo * d);
 }
@@ -33,8 +33,8 @@ Vec3f est_sun_dir_N(int64_t t_j2000_us)
     /* Days since J2000 split into whole days (exact in int64) and a fraction so that the
      * ~1 deg/day rates are reduced before the float sum loses resolution. */
     int64_t d_int = t_j2000_us / EST_US_PER_DAY;
-    float d_frac = (float)(t_j2000_us - d_int * EST_US_PER_DAY) * (1.0f / 8.64e10f);
-    float d = (float)d_int + d_frac;
+    float d_frac = est_i64_to_f(t_j2000_us - d_int * EST_US_PER_DAY) * (1.0f / 8.64e10f);
+    float d = (float)(int32_t)d_int + d_frac;
     float l_deg = wrap360(280.460f + mean_rate_deg(0.9856474f, L_RATE_LO, d_int) +
                           0.9856474f * d_frac);
     float g_deg = wrap360(357.528f + mean_rate_deg(0.9856003f, G_RATE_LO, d_int) +

@@ -10,10 +10,12 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "core/estimation/est_ff.h"
 #include "core/estimation/est_sun.h"
 #include "core/estimation/est_triad.h"
 
 #define EST_P_FLOOR 1.0e-14f  /* [rad^2] keeps the diagonal positive in float */
+#define EST_SUN_REFRESH_US 60000000LL /* [us] */
 #define EST_GYRO_MAX 1.0f     /* [rad/s] above this the gyro sample is not trusted (57 deg/s) */
 
 void est_params_default(EstParams *p)
@@ -303,7 +305,14 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
         orbit_ok = est_field_eval_E(&p->field, est_decimal_year(orb.t_j2000_us), orb.r_E, &b_E) ==
                    ADCS_OK;
         b_N = m3_tmulv(orb.dcm_EN, b_E);
-        s_N = est_sun_dir_N(orb.t_j2000_us);
+        /* The sun moves ~1 deg/day: re-evaluated once a minute (0.0007 deg), not each cycle. */
+        int64_t since = orb.t_j2000_us - s->sun_t_j2000_us;
+        if (!s->sun_ready || since > EST_SUN_REFRESH_US || since < -EST_SUN_REFRESH_US) {
+            s->sun_N = est_sun_dir_N(orb.t_j2000_us);
+            s->sun_t_j2000_us = orb.t_j2000_us;
+            s->sun_ready = true;
+        }
+        s_N = s->sun_N;
         eclipse = est_sun_eclipse(orb.r_N, s_N);
     }
     if (!orbit_ok) {
@@ -353,7 +362,7 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
     } else {
         uint64_t dt_us = in->t_us - s->t_prev_us;
         s->t_prev_us = in->t_us;
-        dt = (float)dt_us * 1.0e-6f;
+        dt = est_u64_to_f(dt_us) * 1.0e-6f;
         if (dt > p->dt_max_s) {
             /* Too long to trust the propagation: start again from TRIAD. */
             s->cnt.time_bad++;
@@ -425,7 +434,7 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
             float dtu = (dt > 0.0f) ? dt : 0.1f;
             float kc = 2.0f * p->tau_mag_model_s / dtu;
             kc = (kc < 1.0f) ? 1.0f : kc;
-            zm.sigma = sqrtf(p->sigma_mag_T * p->sigma_mag_T +
+            zm.sigma = adcs_sqrtf(p->sigma_mag_T * p->sigma_mag_T +
                              kc * p->sigma_mag_model_T * p->sigma_mag_model_T) / bn;
         }
         /* After an initialization the linearization error of a large initial error would
@@ -487,7 +496,7 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
     out->omega_BO_B = v3_sub(w_BN, m3_mulv(dcm_BO, orb.omega_ON_O));
     out->bias_B = s->bias_B;
     for (int k = 0; k < EST_NX; k++) {
-        out->sigma[k] = sqrtf(s->P[k][k]);
+        out->sigma[k] = adcs_sqrtf(s->P[k][k]);
     }
     out->b_N_T = b_N;
     out->b_O_T = m3_mulv(orb.dcm_ON, b_N);

@@ -88,6 +88,9 @@ typedef struct {
     bool     initialized;       /**< attitude initialized (TRIAD or command) */
     float    t_since_init_s;    /**< [s] filter time since the last initialization */
     uint32_t faults;            /**< EST_FAULT_* latched */
+    Vec3f    sun_N;             /**< cached sun direction (refreshed every minute) */
+    int64_t  sun_t_j2000_us;    /**< [us] time of sun_N */
+    bool     sun_ready;         /**< sun_N valid */
     EstCounters cnt;
 } EstState;
 
