@@ -81,7 +81,7 @@ static double time_calls(Kind kind, const GeomagModel *m, const OrbitElements *e
 int main(int argc, char **argv)
 {
     const char *path = argc > 1 ? argv[1] : "sim/data/igrf14coeffs.txt";
-    int reps = argc > 2 ? atoi(argv[2]) : 5;
+    int reps = argc > 2 ? atoi(argv[2]) : 9;
     if (reps < 1) {
         fprintf(stderr, "bench_geomag: repetitions must be >= 1\n");
         return 2;
@@ -123,11 +123,22 @@ int main(int argc, char **argv)
         {"sun_direction_N", K_SUN, 0},
     };
     int nrows = (int)(sizeof rows / sizeof rows[0]);
+    /* Rounds interleave the rows so that every row sees the same machine load; each row keeps
+     * its best round. */
     double ns[16];
     for (int k = 0; k < nrows; k++) {
-        ns[k] = time_calls(rows[k].kind, &models[rows[k].model], &el, n, reps);
+        ns[k] = 1e30;
     }
-    printf("bench_geomag: %ld calls x best of %d, 550 km polar orbit, epoch %.3f\n", n, reps,
+    for (int r = 0; r < reps; r++) {
+        for (int k = 0; k < nrows; k++) {
+            double t = time_calls(rows[k].kind, &models[rows[k].model], &el, n / 4, 1);
+            if (t < ns[k]) {
+                ns[k] = t;
+            }
+        }
+    }
+    printf("bench_geomag: %ld calls x best of %d interleaved rounds, 550 km polar orbit, "
+           "epoch %.3f\n", n / 4, reps,
            year);
     printf("%-34s %10s %12s %22s\n", "call", "ns/call", "x dipole", "ms per orbit @100 Hz");
     for (int k = 0; k < nrows; k++) {
