@@ -42,7 +42,11 @@ typedef struct {
 #define GEOMAG_WGS84_E2 0.00669437999014
 
 /** Loads IGRF coefficients from the shipped file and interpolates (or extrapolates with the
- *  secular variation) to decimal_year.  Returns 0, or -1 with a message in err. */
+ *  secular variation) to decimal_year.  Returns 0, or -1 with a message in err.
+ *  Linear in decimal year between the 5-year models, then the SV up to the file's sv_until
+ *  (IGRF-14: 1900.0..2030.0; outside -> error).  Errors name the file, and the line for a
+ *  malformed one ("path:LINE: ..."); format documented in sim/data/igrf14coeffs.txt.
+ *  The coefficients stay fixed at decimal_year for the run (SV ~ 0.1 nT/day). */
 int geomag_load_igrf(GeomagModel *m, const char *path, double decimal_year, int nmax,
                      char *err, int err_len);
 /** Paper model with equatorial field b0_T at R_E.  */
