@@ -30,9 +30,7 @@ START_TEST(test_defaults_valid_and_table_sane)
     }
     ck_assert_ptr_null(adcs_params_info(n));
     ck_assert_ptr_null(adcs_params_info(-1));
-    /* The paper 000 numbers are the defaults of the laws. */
-    ck_near(p.magctrl_k_s, 0.004, 1e-9);
-    ck_near(p.magctrl_k_w, 0.01, 1e-9);
+    /* Paper 000 numbers where physics allows (law (7) gains: see test_closed_loop). */
     ck_near(p.coil_m_max, 7.0, 1e-9);
     ck_near(p.sc_j_xx, 20.0, 1e-9);
 }
@@ -136,7 +134,7 @@ START_TEST(test_app_staged_swap_and_rejection_keeps_old)
     ck_assert_uint_eq(app.cnt.param_rejects, 1);
     ck_assert_int_eq(adcs_app_set_param(&app, "magctrl.k_w", 0.02f, &e), ADCS_OK);
     ck_assert_int_eq(adcs_app_set_param(&app, "magctrl.k_s", 0.003f, &e), ADCS_OK);
-    ck_near(app.active.magctrl_k_w, 0.01, 1e-9); /* not yet: swapped at the boundary */
+    ck_near(app.active.magctrl_k_w, 0.1, 1e-8); /* not yet: swapped at the boundary */
     AdcsSensorInput in = sample(1000000u);
     AdcsCycleOutput out;
     adcs_app_cycle(&app, &in, &out);
