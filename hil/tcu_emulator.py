@@ -5,7 +5,8 @@ virtual, a real adapter), speaking firmware/proto/tcu.dbc through cantools.
 It accepts TCU_CoilCmd / ADCS_Sync / TCU_Control / WHL_VoltageCmd with the same E2E checks
 as the flight unit, answers every accepted coil command with TCU_Status (acknowledge),
 TCU_CoilCurrent and WHL_Speed, sends TCU_Thermal and TCU_Heartbeat every 5th answer, and
-stops the coils after OnTime or the command timeout.  Currents follow the commanded duty
+stops the coils after OnTime or the command timeout.  Without commands it still sends that
+telemetry every --period seconds (TCU_Thermal and TCU_Heartbeat every 0.5 s).  Currents follow the commanded duty
 (I = duty * --full-current while the coil is on).  --inject makes it misbehave on purpose
 for the firmware's bad-input tests.  At exit it prints a JSON summary on stdout.
 """
@@ -29,7 +30,7 @@ INJECT = ["none", "bad_crc", "bad_dlc", "unknown_id", "repeat", "stale", "silenc
 class TcuEmulator:
     def __init__(self, bus, proto: Protocol | None = None, *, full_current=0.25,
                  cmd_timeout=0.3, inject="none", inject_after=5, defect=None,
-                 clock=time.monotonic):
+                 period=0.1, clock=time.monotonic):
         self.bus, self.p = bus, proto or Protocol()
         self.full_current, self.cmd_timeout = full_current, cmd_timeout
         self.inject, self.inject_after, self.defect = inject, inject_after, defect
@@ -50,6 +51,9 @@ class TcuEmulator:
         self.history: list[dict] = []   # accepted coil commands
         self.wheel_v = [0.0, 0.0, 0.0]
         self.last_status = None
+        self.period = period
+        self.last_answer = -1e9
+        self.last_slow = -1e9
 
     # -- what the coils do now
     def coil_duty(self, t=None):
@@ -119,6 +123,7 @@ class TcuEmulator:
                                   data=bytes(data), is_extended_id=extended))
 
     def answer(self, t):
+        self.last_answer = t
         self.answers += 1
         n = self.answers
         bad = self.inject != "none" and n > self.inject_after
@@ -156,7 +161,8 @@ class TcuEmulator:
         self._send("TCU_CoilCurrent", {"Cur_X": cur[0], "Cur_Y": cur[1], "Cur_Z": cur[2]})
         self._send("WHL_Speed", {"Spd_X": 10.0 * self.wheel_v[0], "Spd_Y": 10.0 * self.wheel_v[1],
                                  "Spd_Z": 10.0 * self.wheel_v[2]})
-        if n % 5 == 1:
+        if t - self.last_slow >= 0.5:
+            self.last_slow = t
             self._send("TCU_Thermal", {"Thm_TempX": 25.0 + 10 * abs(duty[0]),
                                        "Thm_TempY": 25.0 + 10 * abs(duty[1]),
                                        "Thm_TempZ": 25.0 + 10 * abs(duty[2]), "Thm_Supply": 28.0})
@@ -168,6 +174,9 @@ class TcuEmulator:
         msg = self.bus.recv(timeout)
         if msg is not None:
             self.handle(msg)
+        t = self.clock()
+        if t - self.last_answer >= self.period:
+            self.answer(t)
         return msg
 
     def summary(self):
@@ -188,6 +197,8 @@ def main(argv=None):
                     help="[A] coil current at duty 1 (default 0.25)")
     ap.add_argument("--cmd-timeout", type=float, default=0.3,
                     help="[s] coils off this long after the last valid command (default 0.3)")
+    ap.add_argument("--period", type=float, default=0.1,
+                    help="[s] telemetry period when no command arrives (default 0.1)")
     ap.add_argument("--inject", choices=INJECT, default="none",
                     help="misbehave on the TCU_Status frames after --inject-after answers")
     ap.add_argument("--inject-after", type=int, default=5, help="good answers first (default 5)")
@@ -199,7 +210,8 @@ def main(argv=None):
     extra = {"sleep_after_open": args.sleep_after_open} if args.interface == "slcan" else {}
     bus = open_bus(args.interface, args.channel, args.bitrate, **extra)
     emu = TcuEmulator(bus, full_current=args.full_current, cmd_timeout=args.cmd_timeout,
-                      inject=args.inject, inject_after=args.inject_after, defect=args.defect)
+                      inject=args.inject, inject_after=args.inject_after, defect=args.defect,
+                      period=args.period)
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))

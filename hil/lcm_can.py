@@ -1,0 +1,85 @@
+"""The LCM-carried CAN frame (sim/lcmtypes/adcs_can_frame_t.lcm) for Python.
+
+Uses the class lcm-gen made for the SIL build ($ADCS_LCM_PY, $ADCS_BUILD/gen/lcm/py or
+build/gen/lcm/py) when it is there, otherwise runs lcm-gen once into a temporary directory.
+"""
+from __future__ import annotations
+
+import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+LCM_FILE = ROOT / "sim/lcmtypes/adcs_can_frame_t.lcm"
+DEFAULT_CHANNEL = "CAN_TCU"
+SENDER_ADCS, SENDER_TCU, SENDER_BRIDGE = 0, 1, 2
+
+_cls = None
+
+
+def _candidates():
+    for env in ("ADCS_LCM_PY",):
+        if os.environ.get(env):
+            yield Path(os.environ[env])
+    if os.environ.get("ADCS_BUILD"):
+        yield Path(os.environ["ADCS_BUILD"]) / "gen/lcm/py"
+    yield ROOT / "build/gen/lcm/py"
+
+
+def _lcm_gen():
+    exe = Path(sys.executable).parent / "lcm-gen"
+    return str(exe) if exe.exists() else shutil.which("lcm-gen")
+
+
+def can_frame_t():
+    """The generated class adcs.can_frame_t."""
+    global _cls
+    if _cls is not None:
+        return _cls
+    path = None
+    for d in _candidates():
+        p = d / "adcs/can_frame_t.py"
+        if p.exists():
+            path = p
+            break
+    if path is None:
+        gen = _lcm_gen()
+        if gen is None:
+            raise SystemExit("lcm-gen not found: cannot generate adcs_can_frame_t for Python")
+        out = Path(tempfile.mkdtemp(prefix="adcs_lcm_"))
+        subprocess.run([gen, "-p", "--ppath", str(out), str(LCM_FILE)], check=True)
+        path = out / "adcs/can_frame_t.py"
+    spec = importlib.util.spec_from_file_location("adcs_lcm_can_frame_t", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    _cls = mod.can_frame_t
+    return _cls
+
+
+def to_lcm(msg, sender=SENDER_BRIDGE, seq=0, t_us=None):
+    """python-can Message -> adcs_can_frame_t."""
+    m = can_frame_t()()
+    m.t_us = int(msg.timestamp * 1e6) if t_us is None else int(t_us)
+    m.seq = seq
+    m.sender = sender
+    m.id = msg.arbitration_id
+    m.extended = bool(msg.is_extended_id)
+    m.rtr = bool(msg.is_remote_frame)
+    m.error = bool(msg.is_error_frame)
+    m.dlc = min(len(msg.data), 8) if not msg.is_remote_frame else msg.dlc
+    m.data = bytes(msg.data[:8]).ljust(8, b"\0")
+    return m
+
+
+def from_lcm(m):
+    """adcs_can_frame_t -> python-can Message (None if malformed)."""
+    import can
+    if not 0 <= m.dlc <= 8 or m.id < 0 or (not m.extended and m.id > 0x7FF):
+        return None
+    return can.Message(timestamp=m.t_us / 1e6, arbitration_id=m.id, is_extended_id=m.extended,
+                       is_remote_frame=m.rtr, is_error_frame=m.error, dlc=m.dlc,
+                       data=bytes(m.data[:m.dlc]) if not m.rtr else None)
