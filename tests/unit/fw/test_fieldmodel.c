@@ -58,8 +58,8 @@ START_TEST(test_igrf_matches_ppigrf)
     printf("float synthesis vs ppigrf at the same degree: worst |dB| n=8 %.3f nT, n=4 %.3f nT\n",
            worst8, worst4);
     fflush(stdout);
-    ck_assert_double_lt(worst8, 1.0);
-    ck_assert_double_lt(worst4, 1.0);
+    ck_assert_double_lt(worst8, 0.1);
+    ck_assert_double_lt(worst4, 0.1);
 }
 END_TEST
 
