@@ -117,6 +117,7 @@ void plant_config_defaults(PlantConfig *c)
     c->igrf_nmax = GEOMAG_NMAX;
     c->field_b0_T = 3.0e-5; /* textbook 30 uT: |B| = 47 uT over the pole at 550 km */
     c->field_hold = PLANT_HOLD_MIDPOINT;
+    c->field_knot_s = 0.1;
 
     physics_params_default(&c->physics);
     c->supply_V = 12.0;
@@ -174,6 +175,9 @@ int plant_config_check(const PlantConfig *c, char *err, int err_len)
     if (c->field_hold != PLANT_HOLD_MIDPOINT && c->field_hold != PLANT_HOLD_START) {
         CFG_FAIL("field: unknown hold %d", (int)c->field_hold);
     }
+    if (!(isfinite(c->field_knot_s) && c->field_knot_s >= 0.0 && c->field_knot_s <= 10.0)) {
+        CFG_FAIL("field: interpolation knot spacing %g s outside [0, 10]", c->field_knot_s);
+    }
     PhysStatus ps = physics_params_check(&c->physics);
     if (ps != PHYS_OK) {
         CFG_FAIL("physics: %s", phys_status_str(ps));
@@ -223,7 +227,7 @@ int plant_config_check(const PlantConfig *c, char *err, int err_len)
 /* ---------------------------------------------------------------- init */
 static void field_at(const Plant *p, double t_s, OrbitSample *os, double b_N[3])
 {
-    orbit_eval(&p->cfg.orbit, t_s, os);
+    orbit_propagate(&p->orb, t_s, os);
     geomag_field_N(&p->field, &p->cfg.orbit, os, b_N);
 }
 
@@ -247,6 +251,10 @@ int plant_init(Plant *p, const PlantConfig *c, char *err, int err_len)
     }
     memset(p, 0, sizeof *p);
     p->cfg = *c;
+    if (orbit_prepare(&c->orbit, &p->orb) != 0) {
+        snprintf(err, (size_t)err_len, "orbit: invalid elements");
+        return -1;
+    }
     if (c->field_model == GEOMAG_PAPER_DIPOLE) {
         geomag_init_paper_dipole(&p->field, c->field_b0_T);
     } else {
@@ -335,14 +343,52 @@ double plant_time(const Plant *p)
 }
 
 /* ---------------------------------------------------------------- step */
+static void knot_eval(Plant *p, int i, double t)
+{
+    OrbitSample os;
+    p->knot_t[i] = t;
+    field_at(p, t, &os, p->knot_b_N[i]);
+    memcpy(p->knot_r_N[i], os.r_N, sizeof os.r_N);
+}
+
+/* Field and position at t_hold: exact, or linear between exact knots field_knot_s apart.
+ * The field turns at ~2 omega0 (plus IGRF's higher harmonics, ~13 omega0 at most), so over a
+ * 0.1 s knot the chord error is ~(h^2/8) |b''| ~ 1e-13 T; measured in test_plant.c. */
+static void held_field(Plant *p, double t_hold, double b_N[3], double r_N[3])
+{
+    const double h = p->cfg.field_knot_s;
+    if (h <= 0.0) {
+        OrbitSample os;
+        field_at(p, t_hold, &os, b_N);
+        memcpy(r_N, os.r_N, sizeof os.r_N);
+        return;
+    }
+    double k = floor(t_hold / h);
+    double ta = k * h;
+    if (!p->knots_valid || ta != p->knot_t[0]) {
+        if (p->knots_valid && ta == p->knot_t[1]) {
+            p->knot_t[0] = p->knot_t[1]; /* slide: one exact evaluation per knot */
+            memcpy(p->knot_b_N[0], p->knot_b_N[1], sizeof p->knot_b_N[0]);
+            memcpy(p->knot_r_N[0], p->knot_r_N[1], sizeof p->knot_r_N[0]);
+        } else {
+            knot_eval(p, 0, ta);
+        }
+        knot_eval(p, 1, (k + 1.0) * h);
+        p->knots_valid = true;
+    }
+    double w = (t_hold - p->knot_t[0]) / h;
+    for (int i = 0; i < 3; i++) {
+        b_N[i] = p->knot_b_N[0][i] + w * (p->knot_b_N[1][i] - p->knot_b_N[0][i]);
+        r_N[i] = p->knot_r_N[0][i] + w * (p->knot_r_N[1][i] - p->knot_r_N[0][i]);
+    }
+}
+
 int plant_step(Plant *p)
 {
     const double dt = p->cfg.dt_s;
     const double t0 = plant_time(p);
     double t_hold = p->cfg.field_hold == PLANT_HOLD_MIDPOINT ? t0 + 0.5 * dt : t0;
-    OrbitSample os;
-    field_at(p, t_hold, &os, p->in.b_N);
-    memcpy(p->in.r_N, os.r_N, sizeof os.r_N);
+    held_field(p, t_hold, p->in.b_N, p->in.r_N);
 
     double w0[3];
     memcpy(w0, p->st.omega_BN_B, sizeof w0);

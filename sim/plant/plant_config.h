@@ -37,6 +37,10 @@ struct PlantConfig {
     int             igrf_nmax;                 /**< degree used by GEOMAG_IGRF (1..13) */
     double          field_b0_T;                /**< [T] paper dipole: equatorial field at R_E */
     PlantFieldHold  field_hold;                /**< default midpoint (see plant.c) */
+    double          field_knot_s;              /**< [s] orbit and field evaluated exactly every
+                                                    field_knot_s and interpolated linearly in
+                                                    between (0 = exact at every step); the
+                                                    error is measured in test_plant.c */
 
     /* body, wheels, coils, disturbances (plant/physics.h) */
     PhysicsParams   physics;
@@ -66,6 +70,7 @@ struct PlantConfig {
 
 struct Plant {
     PlantConfig    cfg;
+    OrbitPropagator orb;           /**< cfg.orbit prepared once */
     GeomagModel    field;
     PhysicsState   st;
     PhysicsInputs  in;             /**< inputs of the last step (duty, voltages, field...) */
@@ -80,6 +85,10 @@ struct Plant {
     double         gyro_since_s;   /**< [s] time that integral spans */
     double         last_sample_t_s;
     bool           sampled_once;
+    double         knot_t[2];      /**< [s] bracketing times of the field/position knots */
+    double         knot_b_N[2][3]; /**< [T] exact field at the knots */
+    double         knot_r_N[2][3]; /**< [m] exact position at the knots */
+    bool           knots_valid;
     uint32_t       input_rejects;  /**< non-finite commands replaced by 0 */
     uint32_t       step_errors;    /**< physics_step refusals */
 };

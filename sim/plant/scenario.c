@@ -130,6 +130,7 @@ static const KeyDef KEYS[] = {
     {"field.igrf_degree", T_INT, U_DIMLESS, 1, 1, GEOMAG_NMAX, PC(igrf_nmax), 0, SP_NMAX, NULL},
     {"field.b0", T_NUM, U_FIELD, 1, 1e-6, 1e-3, PC(field_b0_T), 0, SP_NONE, NULL},
     {"field.hold", T_WORD, U_NONE, 1, 0, 0, PC(field_hold), 0, SP_FIELD_HOLD, NULL},
+    {"field.knot_step", T_NUM, U_TIME, 1, 0, 10, PC(field_knot_s), 0, SP_NONE, NULL},
 
     {"body.inertia", T_NUM, U_INERTIA, 3, 1e-4, 1e6, PC(physics.inertia_B), 0, SP_INERTIA_DIAG, NULL},
     {"body.products_of_inertia", T_NUM, U_INERTIA, 3, -1e6, 1e6, PC(physics.inertia_B), 0,
