@@ -68,3 +68,39 @@ $(foreach v,$(VARIANTS),$(eval $(call CAN_RULES,$(v))))
 _can: $(foreach v,$(VARIANTS),$(BUILD)/$(v)/can/can_tcu_driver $(BUILD)/$(v)/lib/libtcu_model.a)
 ALL_TARGETS += $(BUILD)/host/can/can_tcu_driver $(BUILD)/host/lib/libtcu_model.a
 EXTRA_TEST_DEPS += $(BUILD)/host/can/can_tcu_driver
+
+# ---- fuzzing ------------------------------------------------------------------------------
+# libFuzzer target over the codec, link manager, TCU model decoder and SLCAN parser, seeded
+# with the golden vectors.  `make test` runs it CAN_FUZZ_SMOKE_S seconds, `make fuzz`
+# CAN_FUZZ_SECONDS (crashes land in $(BUILD)/can/fuzz_artifacts/).
+FUZZ_CC          ?= clang
+CAN_FUZZ_SMOKE_S ?= 20
+CAN_FUZZ_SECONDS ?= 300
+CAN_FUZZ_BIN     := $(BUILD)/can/fuzz_tcu_decode
+CAN_FUZZ_SRC     := tests/fuzz/fuzz_tcu_decode.c $(FW_PROTO_SRC) $(CAN_TCU_SRC) firmware/bsp/host/can_slcan.c
+CAN_FUZZ_RUN      = $(CAN_FUZZ_BIN) -print_final_stats=1 -artifact_prefix=$(BUILD)/can/fuzz_artifacts/ \
+                    $(BUILD)/can/fuzz_corpus
+
+$(CAN_FUZZ_BIN): $(CAN_FUZZ_SRC) $(wildcard firmware/proto/*.h sim/tcu/*.h firmware/bsp/host/can_backend.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	    -D_POSIX_C_SOURCE=200809L -Ifirmware -Isim -o $@ $(CAN_FUZZ_SRC) -lm
+
+$(BUILD)/can/fuzz_corpus/.stamp: tests/golden/can_vectors.json tools/golden/gen_can.py
+	$(VENV_PY) tools/golden/gen_can.py --corpus $(@D)
+	@touch $@
+
+# EXTRA_TESTS entries are single words: the command lives in a generated script.
+$(BUILD)/can/fuzz_smoke.sh: $(CAN_FUZZ_BIN) $(BUILD)/can/fuzz_corpus/.stamp
+	@mkdir -p $(BUILD)/can/fuzz_artifacts
+	@printf '#!/bin/sh\nexec %s -max_total_time=%s\n' '$(CAN_FUZZ_RUN)' '$(CAN_FUZZ_SMOKE_S)' > $@
+	@chmod +x $@
+
+EXTRA_TEST_DEPS += $(BUILD)/can/fuzz_smoke.sh
+EXTRA_TESTS     += can_fuzz_smoke=$(BUILD)/can/fuzz_smoke.sh
+
+.PHONY: _can-fuzz
+_can-fuzz: $(CAN_FUZZ_BIN) $(BUILD)/can/fuzz_corpus/.stamp
+	@mkdir -p $(BUILD)/can/fuzz_artifacts
+	$(CAN_FUZZ_RUN) -max_total_time=$(CAN_FUZZ_SECONDS)
+_fuzz: _can-fuzz
