@@ -37,6 +37,23 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->wheelP = (WheelDrvParams){p->wheel_i_m, p->wheel_t_g, p->wheel_mu, p->wheel_u_max};
     d->modeP = (AdcsModeParams){p->mode_rate_low_deg_s * DEG, p->mode_rate_high_deg_s * DEG, p->mode_dwell_s,
                                 p->mode_safe_hold_s, p->mode_est_loss_s, p->mode_auto > 0.5f};
+    slew_params_default(&d->slewP);
+    d->slewP.wheel_inertia = p->wheel_i_m;
+    d->slewP.speed_gain = p->wheel_mu;
+    d->slewP.motor_tau_s = p->wheel_t_g;
+    d->slewP.u_max_V = p->wheel_u_max;
+    d->slewP.rate_max = p->slew_rate_max;
+    d->slewP.wheel_speed_max = p->wheel_speed_max;
+    d->slewP.hdot_max = p->slew_hdot_max;
+    d->slewP.u_margin = p->slew_u_margin;
+    d->slewP.brake = (uint8_t)p->slew_brake;
+    d->slewP.cycle_dt_s = p->cycle_period_s;
+    d->slewP.k_rate = p->slew_k_rate;
+    d->slewP.k_att = p->slew_k_att;
+    d->slewP.att_err_max = p->slew_att_err_max;
+    d->slewP.done_att_rad = p->slew_done_deg * DEG;
+    d->slewP.done_rate = p->slew_done_rate;
+    d->inertia_B = v3_make(p->sc_j_xx, p->sc_j_yy, p->sc_j_zz);
     Quatf qt = {{p->slew_q0, p->slew_q1, p->slew_q2, p->slew_q3}};
     (void)q_normalize(qt, &d->q_TO);
 
@@ -48,10 +65,12 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->estP.orbit.argp_rad = p->orbit_argp_deg * DEG;
     d->estP.orbit.m0_rad = p->orbit_ma0_deg * DEG;
     d->estP.orbit.j2 = p->orbit_j2 > 0.5f;
-    /* JD -> microseconds since J2000.0 (JD 2451545.0), whole days and fraction kept apart. */
-    int64_t days = (int64_t)p->orbit_epoch_jd_day - 2451545;
-    d->estP.orbit.epoch_j2000_us = days * 86400000000LL + (int64_t)(p->orbit_epoch_jd_frac * 86400.0f) * 1000000LL;
-    d->estP.orbit.epoch_t_us = (uint64_t)p->orbit_epoch_t_s * 1000000u;
+    /* JD -> microseconds since J2000.0 (JD 2451545.0), whole days and fraction kept apart.
+     * Conversions go through 32-bit integers: float -> 64-bit casts pull libgcc's
+     * double-precision helpers into the flight image (the values fit: validated ranges). */
+    int64_t days = (int64_t)(int32_t)p->orbit_epoch_jd_day - 2451545;
+    d->estP.orbit.epoch_j2000_us = days * 86400000000LL + (int64_t)(int32_t)(p->orbit_epoch_jd_frac * 86400.0f) * 1000000LL;
+    d->estP.orbit.epoch_t_us = (uint64_t)(uint32_t)p->orbit_epoch_t_s * 1000000u;
     d->estP.sigma_mag_T = p->est_sigma_mag_T;
     d->estP.sigma_mag_model_T = p->est_sigma_model_T;
     d->estP.sigma_sun_rad = p->est_sigma_sun_rad;
@@ -81,6 +100,7 @@ static AdcsStatus validate_set(const AdcsParams *p, AdcsParamError *err)
     else if (coil_drv_params_check(&d.coilP) != ADCS_OK) who = "coil.v_supply";
     else if (wheel_drv_params_check(&d.wheelP) != ADCS_OK) who = "wheel.mu";
     else if (est_params_check(&d.estP) != ADCS_OK) who = "orbit.sma_m";
+    else if (slew_params_check(&d.slewP) != ADCS_OK) who = "slew.rate_max";
     if (who != NULL) {
         if (err != NULL) {
             err->code = ADCS_E_PARAM;
@@ -115,6 +135,7 @@ AdcsStatus adcs_app_init(AdcsApp *app, const AdcsParams *params)
     actuators_reset(&app->act);
     adcs_modes_reset(&app->modes);
     (void)estimator_reset(&app->est, &app->d.estP);
+    slew_reset(&app->slew);
     app->cmd_mode = ADCS_MODE_NONE;
     return st;
 }
@@ -315,29 +336,37 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
     attitude_step(a, in, &dcm_BO, &w_BO, &q_BO, &w0_O, &att_valid, &diverged);
     if (!att_valid || diverged) a->faults |= ADCS_FAULT_EST;
 
-    /* 3. slew completion (interim path: error angle and rate against the target) */
-    Quatf q_BT = q_mul(q_conj(a->d.q_TO), q_BO); /* q_BT = q_OT (x) q_BO, q_OT = conj(q_TO) */
-    bool slew_done = att_valid && q_angle(q_BT) < a->active.slew_done_deg * DEG &&
-                     v3_norm(w_BO) < a->active.slew_done_rate;
+    /* 3. slew outcome of the previous cycle */
+    bool slew_done = a->modes.mode == ADCS_MODE_SLEW && a->slew.started && a->slewOut.done;
 
     AdcsModeInputs mi = {t, a->gyro.valid ? v3_norm(a->gyro.omega_B) : -1.0f, mag_ok, gyro_ok, wheels_ok,
-                         att_valid, diverged, a->act_fault, slew_done, false, a->cmd_mode};
+                         att_valid, diverged, a->act_fault, slew_done, a->slew_failed, a->cmd_mode};
     uint32_t nev = a->modes.n_events;
     uint8_t mode = adcs_modes_update(&a->modes, &a->d.modeP, &mi);
     if (a->cmd_mode != ADCS_MODE_NONE && a->modes.n_events > nev && a->modes.last_reason == ADCS_REASON_CMD_REFUSED) {
         a->cnt.cmd_rejects++;
     }
     a->cmd_mode = ADCS_MODE_NONE;
+    a->slew_failed = false;
     if (a->modes.entered && mode == ADCS_MODE_POINT && a->modes.last_reason == ADCS_REASON_SLEW_DONE) {
         a->cnt.slew_done++;
     }
     if (a->modes.entered) {
         bdot_reset(&a->bdot); /* a fresh derivative in a new mode: no stale history */
+        slew_reset(&a->slew);
+        memset(&a->slewOut, 0, sizeof a->slewOut);
+        if (mode == ADCS_MODE_SLEW) {
+            SlewPlan plan;
+            (void)slew_plan_from_attitude(&a->d.slewP, q_BO, a->d.q_TO, in->wheel_speed, a->d.inertia_B, &plan);
+            if (plan.status != ADCS_OK || slew_start(&a->slew, &a->d.slewP, &plan, q_BO, t) != ADCS_OK) {
+                a->slew_failed = true; /* the mode manager moves to POINT (hold) next cycle */
+            }
+        }
     }
 
     /* 4. control law */
     Vec3f m = v3_zero(), hdot = v3_zero();
-    bool coils_on = false, wheels_on = false, sat = false;
+    bool coils_on = false, wheels_on = false, sat = false, wheels_by_slew = false;
     AdcsStatus lst = ADCS_OK;
     switch (mode) {
     case ADCS_MODE_DETUMBLE:
@@ -354,16 +383,21 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         coils_on = true;
         break;
     case ADCS_MODE_SLEW:
+        if (a->slew.started) {
+            SlewInput si = {t, q_BO, w_BO, in->wheel_speed, att_valid, wheels_ok};
+            (void)slew_update(&a->slew, &a->d.slewP, &si, &a->slewOut);
+            wheels_by_slew = true;
+            wheels_on = true;
+            break;
+        }
+        /* no plan (refused): hold with law (6) until the mode manager moves to POINT */
+        /* fall through */
     case ADCS_MODE_POINT: {
         /* law (6) in the target frame T (fixed in O): dcm_BT = dcm_BO dcm_OT */
         Mat3f dcm_BT = m3_mul(dcm_BO, m3_transpose(q_to_dcm(a->d.q_TO)));
         Vec3f w0_T = m3_mulv(q_to_dcm(a->d.q_TO), w0_O);
-        IdealLawParams il = a->d.ilP;
-        if (mode == ADCS_MODE_SLEW && v3_norm(w_BO) > a->active.slew_rate_max) {
-            il.k_s = 0.0f; /* interim slew: above the rate limit only damp the rate */
-        }
         Vec3f M;
-        lst = ideal_law_torque(&il, dcm_BT, w_BO, w0_T, v3_zero(), &M, &sat);
+        lst = ideal_law_torque(&a->d.ilP, dcm_BT, w_BO, w0_T, v3_zero(), &M, &sat);
         a->torque_wheel_B = M;
         if (a->mag.valid) {
             (void)unload_update(&a->ul, &a->d.ulP, h_B, a->mag.b_B, &m, &sat);
@@ -394,7 +428,12 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         (void)dipole_saturate(&m, a->active.coil_m_max, BDOT_SAT_SCALE);
     }
     (void)coil_command(&a->act, &a->d.coilP, m, on, coils_on && on > 0.0f, &a->coil);
-    (void)wheel_command(&a->act, &a->d.wheelP, h_B, hdot, wheels_on && wheels_ok, &a->wheel);
+    if (wheels_by_slew) {
+        (void)wheel_command_voltage(&a->act, &a->d.wheelP, a->slewOut.wheel_voltage_V, wheels_on && wheels_ok,
+                                    &a->wheel);
+    } else {
+        (void)wheel_command(&a->act, &a->d.wheelP, h_B, hdot, wheels_on && wheels_ok, &a->wheel);
+    }
     a->coils_were_on = a->coil.enable != 0u;
     for (int i = 0; i < 3; i++) {
         a->i_cmd_prev.v[i] = a->coil.enable ? a->coil.duty[i] * a->d.coilP.v_supply / a->d.coilP.res_ohm[i] : 0.0f;

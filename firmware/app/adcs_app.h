@@ -9,9 +9,10 @@
  *      when present and finite
  *   3. mode manager (firmware/app/adcs_modes.h)
  *   4. control law of the mode: SAFE off; DETUMBLE B-dot; STABILIZE law (7);
- *      SLEW/POINT law (6) on the wheels toward the slew.q* target + magnetic unloading
- *      (the interim SLEW path: until firmware/core/slew is integrated the slew is the
- *      same law (6) regulator, bounded by point.torque_max and slew.rate_max)
+ *      SLEW: paper 001 eigenaxis slew (firmware/core/slew) planned on entry from the
+ *      estimate to the slew.q* target (frame R = O), coils off so the plan's momentum
+ *      bookkeeping holds; POINT: law (6) on the wheels about the same target + magnetic
+ *      unloading
  *   5. actuator commands (coil duty within the coils-off window, wheel voltage by the exact
  *      inverse of the motor model), outputs and telemetry counters
  *  Same inputs in the same order -> same outputs, bit for bit.
@@ -31,6 +32,7 @@
 #include "core/control/unload.h"
 #include "core/estimation/estimator.h"
 #include "core/sensors/sensors.h"
+#include "core/slew/slew.h"
 #include "hal/adcs_hal.h"
 
 /* AdcsCycleOutput.faults bits */
@@ -69,6 +71,8 @@ typedef struct {
     WheelDrvParams   wheelP;
     AdcsModeParams   modeP;
     EstParams        estP;
+    SlewParams       slewP;
+    Vec3f            inertia_B; /**< [kg*m^2] principal moments (the slew planner's model) */
     Quatf            q_TO;     /**< POINT/SLEW target: body-to-be from orbital */
 } AdcsDerived;
 
@@ -93,6 +97,9 @@ typedef struct {
     AdcsModeState modes;
     EstState      est;
     EstOutput     estOut;
+    SlewState     slew;
+    SlewOutput    slewOut;
+    bool          slew_failed;  /**< planner refused the commanded slew (reported next cycle) */
 
     /* health */
     uint64_t t_prev_us;

@@ -101,3 +101,32 @@ AdcsStatus wheel_command(ActuatorState *s, const WheelDrvParams *p, Vec3f h_B, V
     out->enable = 1u;
     return ADCS_OK;
 }
+
+AdcsStatus wheel_command_voltage(ActuatorState *s, const WheelDrvParams *p, const float u_V[3], bool enable,
+                                 WheelCommand *out)
+{
+    *out = (WheelCommand){{0.0f, 0.0f, 0.0f}, ++s->wheelSeq, 0u, 1u, 0u};
+    for (int i = 0; i < 3; i++) {
+        if (!adcs_isfinitef(u_V[i])) {
+            out->valid = 0u;
+            s->nInvalid++;
+            return ADCS_E_NONFINITE;
+        }
+    }
+    if (!enable) {
+        return ADCS_OK;
+    }
+    for (int i = 0; i < 3; i++) {
+        float u = u_V[i];
+        if (adcs_fabsf(u) > p->u_max) {
+            u = u > 0.0f ? p->u_max : -p->u_max;
+            out->saturated = (uint8_t)(out->saturated | (1u << i));
+        }
+        out->voltage[i] = u;
+    }
+    if (out->saturated != 0u) {
+        s->nWheelSat++;
+    }
+    out->enable = 1u;
+    return ADCS_OK;
+}

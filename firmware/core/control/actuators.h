@@ -70,4 +70,8 @@ Vec3f coil_dipole_from_duty(const CoilDrvParams *p, const float duty[3]);
 AdcsStatus wheel_command(ActuatorState *s, const WheelDrvParams *p, Vec3f h_B, Vec3f hdot_B, bool enable,
                          WheelCommand *out);
 
+/** Voltages computed elsewhere (e.g. the slew planner) -> a sequenced, clamped command. */
+AdcsStatus wheel_command_voltage(ActuatorState *s, const WheelDrvParams *p, const float u_V[3], bool enable,
+                                 WheelCommand *out);
+
 #endif

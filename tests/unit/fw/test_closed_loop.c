@@ -29,6 +29,10 @@ typedef struct {
     double J[3]; /* principal inertia [kg m^2] */
     double t;    /* [s] */
     double r, w0;
+    /* reaction wheels on the body axes (paper 001 motor, eq. 2.3): T_g dH/dt + H = mu I_M U */
+    double h[3]; /* [N m s] wheel momentum relative to the body */
+    double u[3]; /* [V] motor voltage, held over the cycle */
+    double i_m, t_g, mu;
 } Plant;
 
 static void cross(const double a[3], const double b[3], double o[3])
@@ -125,15 +129,18 @@ static void field_B(const Plant *p, const double q[4], double t, double bB[3])
     mv(BN, bN, bB);
 }
 
-static void deriv(const Plant *p, const double q[4], const double w[3], double t, const double m[3], double dq[4],
-                  double dw[3])
+static void deriv(const Plant *p, const double q[4], const double w[3], const double h[3], double t,
+                  const double m[3], double dq[4], double dw[3], double dh[3])
 {
     double bB[3], T[3], K[3], wk[3];
     field_B(p, q, t, bB);
     cross(m, bB, T);
-    for (int i = 0; i < 3; i++) K[i] = p->J[i] * w[i];
+    for (int i = 0; i < 3; i++) {
+        dh[i] = p->t_g > 0 ? (p->mu * p->i_m * p->u[i] - h[i]) / p->t_g : 0.0;
+        K[i] = p->J[i] * w[i] + h[i]; /* total momentum; J with the wheels locked */
+    }
     cross(w, K, wk);
-    for (int i = 0; i < 3; i++) dw[i] = (T[i] - wk[i]) / p->J[i];
+    for (int i = 0; i < 3; i++) dw[i] = (T[i] - dh[i] - wk[i]) / p->J[i];
     /* dq = 1/2 q (x) [0, w] */
     dq[0] = -0.5 * (q[1] * w[0] + q[2] * w[1] + q[3] * w[2]);
     dq[1] = 0.5 * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
@@ -144,17 +151,19 @@ static void deriv(const Plant *p, const double q[4], const double w[3], double t
 /* Advance by h with the dipole m held (RK4). */
 static void step(Plant *p, double h, const double m[3])
 {
-    double q1[4], w1[3], k1q[4], k1w[3], k2q[4], k2w[3], k3q[4], k3w[3], k4q[4], k4w[3];
-    deriv(p, p->q, p->w, p->t, m, k1q, k1w);
+    double q1[4], w1[3], h1[3], k1q[4], k1w[3], k2q[4], k2w[3], k3q[4], k3w[3], k4q[4], k4w[3];
+    double k1h[3], k2h[3], k3h[3], k4h[3];
+    deriv(p, p->q, p->w, p->h, p->t, m, k1q, k1w, k1h);
     for (int i = 0; i < 4; i++) q1[i] = p->q[i] + h / 2 * k1q[i];
-    for (int i = 0; i < 3; i++) w1[i] = p->w[i] + h / 2 * k1w[i];
-    deriv(p, q1, w1, p->t + h / 2, m, k2q, k2w);
+    for (int i = 0; i < 3; i++) w1[i] = p->w[i] + h / 2 * k1w[i], h1[i] = p->h[i] + h / 2 * k1h[i];
+    deriv(p, q1, w1, h1, p->t + h / 2, m, k2q, k2w, k2h);
     for (int i = 0; i < 4; i++) q1[i] = p->q[i] + h / 2 * k2q[i];
-    for (int i = 0; i < 3; i++) w1[i] = p->w[i] + h / 2 * k2w[i];
-    deriv(p, q1, w1, p->t + h / 2, m, k3q, k3w);
+    for (int i = 0; i < 3; i++) w1[i] = p->w[i] + h / 2 * k2w[i], h1[i] = p->h[i] + h / 2 * k2h[i];
+    deriv(p, q1, w1, h1, p->t + h / 2, m, k3q, k3w, k3h);
     for (int i = 0; i < 4; i++) q1[i] = p->q[i] + h * k3q[i];
-    for (int i = 0; i < 3; i++) w1[i] = p->w[i] + h * k3w[i];
-    deriv(p, q1, w1, p->t + h, m, k4q, k4w);
+    for (int i = 0; i < 3; i++) w1[i] = p->w[i] + h * k3w[i], h1[i] = p->h[i] + h * k3h[i];
+    deriv(p, q1, w1, h1, p->t + h, m, k4q, k4w, k4h);
+    for (int i = 0; i < 3; i++) p->h[i] += h / 6 * (k1h[i] + 2 * k2h[i] + 2 * k3h[i] + k4h[i]);
     double n = 0;
     for (int i = 0; i < 4; i++) {
         p->q[i] += h / 6 * (k1q[i] + 2 * k2q[i] + 2 * k3q[i] + k4q[i]);
@@ -404,6 +413,89 @@ START_TEST(test_app_detumble_then_stabilize)
 }
 END_TEST
 
+/* ---- 5: wheels: ground-commanded paper 001 slew, then POINT with magnetic unloading ---- */
+START_TEST(test_app_slew_then_point_with_unloading)
+{
+    Plant p;
+    plant_init(&p, 50.0, 70.0, 90.0); /* paper 001's I */
+    p.i_m = 0.15;
+    p.t_g = 3.33;
+    p.mu = 26.17994;
+    p.h[0] = 2.0; /* initial wheel momentum: the slew starts with H0 != 0 */
+    AdcsParams prm;
+    adcs_params_default(&prm);
+    AdcsParamError err;
+    ck_assert_int_eq(adcs_params_set(&prm, "sc.j_xx", 50.0f, &err), ADCS_OK);
+    ck_assert_int_eq(adcs_params_set(&prm, "sc.j_yy", 70.0f, &err), ADCS_OK);
+    ck_assert_int_eq(adcs_params_set(&prm, "sc.j_zz", 90.0f, &err), ADCS_OK);
+    /* target: 60 deg about the paper's Euler axis (-0.8, 0.33, 0.47), normalized */
+    double e[3] = {-0.8, 0.33, 0.47}, en = norm(e), th = 60.0 * PI / 180.0;
+    const char *qn[4] = {"slew.q0", "slew.q1", "slew.q2", "slew.q3"};
+    double qt[4] = {cos(th / 2), sin(th / 2) * e[0] / en, sin(th / 2) * e[1] / en, sin(th / 2) * e[2] / en};
+    for (int i = 0; i < 4; i++) ck_assert_int_eq(adcs_params_set(&prm, qn[i], (float)qt[i], &err), ADCS_OK);
+    ck_assert_int_eq(adcs_params_validate(&prm, &err), ADCS_OK);
+    ck_assert_int_eq(adcs_app_init(&app, &prm), ADCS_OK);
+    /* body aligned with O, at rest in O */
+    double BO[3][3], rN[3], ON[3][3], wrel[3], w0O[3] = {0, 0, -p.w0}, w0B[3];
+    orbit(&p, 0.0, rN, ON);
+    dcm2q(ON, p.q);
+    truth_BO(&p, BO, wrel);
+    mv(BO, w0O, w0B);
+    for (int i = 0; i < 3; i++) p.w[i] = w0B[i];
+    double T_slew = -1, umax = 0, h_point0 = -1;
+    AdcsCycleOutput out;
+    const double dt = 0.1;
+    for (uint32_t k = 0; p.t < 1500.0; k++) {
+        AdcsSensorInput in;
+        memset(&in, 0, sizeof in);
+        in.seq = k;
+        in.t_us = (uint64_t)llround(p.t * 1e6) + 1000000u;
+        double bB[3], q[4];
+        field_B(&p, p.q, p.t, bB);
+        in.mag_B = v3f(bB);
+        in.gyro_B = v3f(p.w);
+        in.wheel_speed = v3_make((float)(p.h[0] / p.i_m), (float)(p.h[1] / p.i_m), (float)(p.h[2] / p.i_m));
+        truth_BO(&p, BO, wrel);
+        dcm2q(BO, q);
+        in.att_q_BO = (Quatf){{(float)q[0], (float)q[1], (float)q[2], (float)q[3]}};
+        in.valid = ADCS_IN_MAG | ADCS_IN_GYRO | ADCS_IN_ATT_EXT | ADCS_IN_WHEELS;
+        if (k == 1) adcs_app_command_mode(&app, ADCS_MODE_SLEW);
+        adcs_app_cycle(&app, &in, &out);
+        if (k == 1) ck_assert_uint_eq(out.mode, ADCS_MODE_SLEW);
+        if (out.mode == ADCS_MODE_SLEW)
+            for (int i = 0; i < 3; i++) umax = fmax(umax, fabs(out.wheel_voltage[i]));
+        if (out.mode == ADCS_MODE_POINT && T_slew < 0) {
+            T_slew = p.t;
+            ck_assert_uint_eq(out.mode_reason, ADCS_REASON_SLEW_DONE);
+            h_point0 = norm(p.h);
+        }
+        for (int i = 0; i < 3; i++) p.u[i] = out.wheel_enable ? out.wheel_voltage[i] : 0.0;
+        double m[3] = {0, 0, 0};
+        if (out.coil_enable)
+            for (int i = 0; i < 3; i++) m[i] = out.pwm_duty[i] * prm.coil_v_supply / prm.coil_res_x * prm.coil_gain_x;
+        double on = out.coil_enable ? out.coil_on_time_s : 0.0, zero[3] = {0, 0, 0};
+        if (on > 0) step(&p, on, m);
+        step(&p, dt - on, zero);
+    }
+    /* error relative to the target: dcm_BT = dcm_BO dcm_TO^T */
+    truth_BO(&p, BO, wrel);
+    double TO[3][3], BT[3][3];
+    q2dcm(qt, TO);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) BT[i][j] = BO[i][0] * TO[j][0] + BO[i][1] * TO[j][1] + BO[i][2] * TO[j][2];
+    printf("closed_loop: slew 60 deg (H0 = 2 N m s): done at %.1f s, peak |U| %.2f V; POINT at 1500 s: "
+           "error %.3f deg, |w_rel| %.1e, |h| %.3f -> %.3f N m s\n",
+           T_slew, umax, angle_of(BT) * 180 / PI, norm(wrel), h_point0, norm(p.h));
+    fflush(stdout);
+    ck_assert_msg(T_slew > 0 && T_slew < 120.0, "slew not done (%.1f)", T_slew);
+    ck_assert(umax <= 24.0);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_POINT);
+    ck_assert_msg(angle_of(BT) < 0.5 * PI / 180.0, "pointing error %.3f deg", angle_of(BT) * 180 / PI);
+    ck_assert_msg(norm(p.h) < h_point0 - 0.05, "no unloading: %.3f -> %.3f", h_point0, norm(p.h));
+    ck_assert_uint_eq(app.cnt.slew_done, 1);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("closed_loop");
@@ -415,6 +507,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_law7_paper_gains_do_not_capture_here);
     tcase_add_test(tc, test_law7_wrong_sign_is_unstable);
     tcase_add_test(tc, test_app_detumble_then_stabilize);
+    tcase_add_test(tc, test_app_slew_then_point_with_unloading);
     suite_add_tcase(s, tc);
     return s;
 }
