@@ -29,7 +29,9 @@ $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 SIL_SIM_COMMON := sil_lockstep sil_record sil_plant_run sil_args
 SIL_FW_COMMON  := host_link
 # The real backends exist once the plant (sim/plant) and firmware app (firmware/app) APIs do.
-SIL_REAL := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard firmware/bsp/host/fw_backend_app.c))
+SIL_REAL_PLANT := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard sim/plant/scenario.c))
+SIL_REAL_FW    := $(and $(wildcard firmware/bsp/host/fw_backend_app.c),$(wildcard firmware/app/adcs_app.c))
+SIL_REAL       := $(and $(SIL_REAL_PLANT),$(SIL_REAL_FW))
 
 define SIL_RULES
 # $(1) = variant
@@ -92,7 +94,9 @@ $(foreach v,$(VARIANTS),$(eval $(call SIL_RULES,$(v))))
 
 SIL_STANDIN_BINS := $(addprefix $(BUILD)/host/sil-standin/,adcs_plant adcs_fw adcs_sil1)
 SIL_REAL_BINS    := $(addprefix $(BUILD)/host/sil/,adcs_plant adcs_fw adcs_sil1)
-SIL_BINS         := $(SIL_STANDIN_BINS) $(if $(SIL_REAL),$(SIL_REAL_BINS))
+SIL_BINS         := $(SIL_STANDIN_BINS) $(if $(SIL_REAL_PLANT),$(BUILD)/host/sil/adcs_plant) \
+                    $(if $(SIL_REAL_FW),$(BUILD)/host/sil/adcs_fw) \
+                    $(if $(SIL_REAL),$(BUILD)/host/sil/adcs_sil1)
 
 .PHONY: _sil-bins _sil-standin bench-sil
 _sil-standin: $(SIL_STANDIN_BINS) $(SIL_GEN_STAMP)
@@ -106,9 +110,10 @@ _sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP)
 	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SCENARIO)
 else
 _sil: $(SIL_STANDIN_BINS)
-	@echo "make sil: the SIL harness is built, but the real plant backend" >&2
-	@echo "          (sim/sil/sil_plant_backend.c) or firmware backend" >&2
-	@echo "          (firmware/bsp/host/fw_backend_app.c) is not there yet; ran nothing." >&2
+	@echo "make sil: the SIL harness is built, but the real plant (sim/plant/scenario.c," >&2
+	@echo "          sim/sil/sil_plant_backend.c) or firmware application" >&2
+	@echo "          (firmware/app/adcs_app.c, firmware/bsp/host/fw_backend_app.c) is not" >&2
+	@echo "          there yet; ran nothing." >&2
 	@exit 1
 endif
 

@@ -35,8 +35,11 @@ int  silp_open(const char *scenario_path, const SilRunOverrides *ov, SilRunParam
 void silp_sample(adcs_sensor_sample_t *s);
 /** Apply one firmware cycle's commands (coil duties, wheel voltages). */
 void silp_apply(const adcs_cycle_output_t *o);
-/** Integrate one plant step (plant_dt_s). */
-void silp_step(void);
+/** Switch the coils off until the next silp_apply (the end of the commanded on-time:
+ *  the TCU's automatic stop, which gives the firmware its coils-off measurement window). */
+void silp_coils_off(void);
+/** Integrate one plant step (plant_dt_s).  Returns 0, or -1 with a message in err. */
+int  silp_step(char *err, size_t errlen);
 /** Ground truth at the current plant time. */
 void silp_truth(adcs_truth_t *t);
 const char *silp_name(void);  /**< "plant" or "standin" */

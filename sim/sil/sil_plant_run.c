@@ -44,12 +44,19 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
             "  \"sim_time_s\": %.6f,\n  \"wall_time_s\": %.6f,\n  \"real_time_factor\": %.3f,\n"
             "  \"cycles\": %llu,\n  \"plant_steps\": %llu,\n  \"republish\": %llu,\n"
             "  \"duplicate_answers\": %llu,\n  \"wall_exchange_s\": %.6f,\n"
-            "  \"wall_plant_s\": %.6f\n}\n",
+            "  \"wall_plant_s\": %.6f,\n",
             run->fw_period_s, run->plant_dt_s, run->duration_s, run->detumble_threshold_rad_s,
             st->sim_time_s, st->wall_time_s, st->real_time_factor,
             (unsigned long long)st->cycles, (unsigned long long)st->plant_steps,
             (unsigned long long)st->republish, (unsigned long long)st->duplicate,
             st->wall_exchange_s, st->wall_plant_s);
+    fprintf(f, "  \"max_abs_pwm\": %.9g,\n  \"max_abs_voltage_V\": %.9g,\n",
+            st->max_abs_pwm, st->max_abs_voltage_V);
+    fprintf(f, "  \"n_mode_transitions\": %d,\n  \"mode_transitions\": [", st->n_mode_transitions);
+    for (int i = 0; i < st->n_mode_transitions && i < SIL_MAX_TRANSITIONS; i++)
+        fprintf(f, "%s\n    {\"t_s\": %.3f, \"from\": %d, \"to\": %d}", i ? "," : "",
+                st->mode_tr[i].t_s, st->mode_tr[i].from, st->mode_tr[i].to);
+    fprintf(f, "%s]\n}\n", st->n_mode_transitions ? "\n  " : "");
     return fclose(f) == 0 ? 0 : -1;
 }
 
@@ -113,6 +120,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     adcs_cycle_output_t out;
     adcs_truth_t truth;
     long k;
+    int last_mode = -1;
     for (k = 0; k < n_cycles; k++) {
         if (stop && *stop) {
             snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)t_now_us);
@@ -135,6 +143,20 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
             sil_log_write(&log, s.t_us, SIL_CH_CYCLE, ls.answer_raw, ls.answer_len);
         }
         silp_apply(&out);
+        for (int i = 0; i < 3; i++) {
+            double pwm = fabs((double)out.pwm_duty[i]), u = fabs((double)out.wheel_voltage[i]);
+            if (pwm > st->max_abs_pwm || pwm != pwm) st->max_abs_pwm = pwm;
+            if (u > st->max_abs_voltage_V || u != u) st->max_abs_voltage_V = u;
+        }
+        if (k > 0 && out.mode != last_mode) {
+            if (st->n_mode_transitions < SIL_MAX_TRANSITIONS) {
+                st->mode_tr[st->n_mode_transitions].t_s = 1e-6 * (double)s.t_us;
+                st->mode_tr[st->n_mode_transitions].from = last_mode;
+                st->mode_tr[st->n_mode_transitions].to = out.mode;
+            }
+            st->n_mode_transitions++;
+        }
+        last_mode = out.mode;
         if (k % csv_every == 0) {
             silp_truth(&truth);
             truth.seq = (int32_t)k;
@@ -148,8 +170,19 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
             sil_csv_row(&csv, &truth, &out);
         }
         const double w2 = sil_wall_s();
-        for (long i = 0; i < n_sub; i++) silp_step();
+        /* Coils on for the commanded on-time, then off (TCU automatic stop). */
+        const double on_s = (double)out.coil_on_time_s;
+        long i;
+        for (i = 0; i < n_sub; i++) {
+            if ((double)i * run->plant_dt_s >= on_s - 1e-9) silp_coils_off();
+            if (silp_step(err, errlen) != 0) break;
+        }
         st->wall_plant_s += sil_wall_s() - w2;
+        if (i < n_sub) {
+            status = SIL_EXIT_FAIL;
+            k++;
+            break;
+        }
         st->plant_steps += (uint64_t)n_sub;
 
         if (opt->progress && (k & 1023) == 0) {

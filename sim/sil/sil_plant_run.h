@@ -22,11 +22,18 @@ typedef struct {
     int         sim_log;     /**< write the sim-time LCM log */
 } SilRunOptions;
 
+#define SIL_MAX_TRANSITIONS 64
+
 typedef struct {
     double   sim_time_s, wall_time_s, real_time_factor;
     uint64_t cycles, plant_steps, republish, duplicate;
     double   wall_exchange_s;  /**< wall time inside lockstep exchanges (publish .. answer) */
     double   wall_plant_s;     /**< wall time integrating the plant */
+    /* over every cycle (the CSV only holds every csv_every-th) */
+    double   max_abs_pwm;        /**< [-] largest |PWM duty| commanded */
+    double   max_abs_voltage_V;  /**< [V] largest |wheel voltage| commanded */
+    int      n_mode_transitions;
+    struct { double t_s; int from, to; } mode_tr[SIL_MAX_TRANSITIONS]; /**< the first ones */
 } SilRunStats;
 
 /** Runs the whole scenario.  Returns SIL_EXIT_* with a message in err on failure; what was

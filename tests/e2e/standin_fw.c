@@ -52,6 +52,7 @@ void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
             out->pwm_duty[i] = m / 7.0f;
         }
         out->coil_on_time_s = 0.08f;
+        out->coil_enable = 1;
     }
     out->q_BO_est = q_identity();
     out->omega_BO_est = in->gyro_B;
@@ -70,4 +71,10 @@ void fwb_health(int32_t counters[FW_HEALTH_N], int32_t *reason)
 
 const char *fwb_health_name(int slot) { return slot == 0 ? "rejected" : NULL; }
 const char *fwb_name(void) { return "standin"; }
+int fwb_param(const char *name, float *value)
+{
+    if (strcmp(name, "mode.rate_low_deg_s") != 0) return -1;
+    *value = 0.5f;
+    return 0;
+}
 void fwb_close(void) {}

@@ -81,14 +81,18 @@ void silp_sample(adcs_sensor_sample_t *s)
 void silp_apply(const adcs_cycle_output_t *o)
 {
     for (int i = 0; i < 3; i++) {
-        double d = o->pwm_duty[i];
+        double d = o->coil_enable ? o->pwm_duty[i] : 0.0;
         d = d > 1.0 ? 1.0 : d < -1.0 ? -1.0 : d;
         g.m[i] = 7.0 * d;
     }
 }
 
-void silp_step(void)
+void silp_coils_off(void) { g.m[0] = g.m[1] = g.m[2] = 0.0; }
+
+int silp_step(char *err, size_t errlen)
 {
+    (void)err;
+    (void)errlen;
     double bo[3], b[3], tq[3];
     field_O(g.t_s, bo);
     rot_OB(g.q, bo, b);
@@ -105,6 +109,7 @@ void silp_step(void)
     double n = sqrt(g.q[0] * g.q[0] + g.q[1] * g.q[1] + g.q[2] * g.q[2] + g.q[3] * g.q[3]);
     for (int i = 0; i < 4; i++) g.q[i] /= n;
     g.t_s += g.dt_s;
+    return 0;
 }
 
 void silp_truth(adcs_truth_t *t)

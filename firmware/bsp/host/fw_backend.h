@@ -22,6 +22,8 @@ void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out);
  *  last mode transition. */
 void fwb_health(int32_t counters[FW_HEALTH_N], int32_t *last_mode_reason);
 const char *fwb_health_name(int slot);  /**< NULL for a spare slot */
+/** Effective value of a parameter by table name (after fwb_open).  0, or -1 if unknown. */
+int  fwb_param(const char *name, float *value);
 const char *fwb_name(void);              /**< "app" or "standin" */
 void fwb_close(void);
 

@@ -24,18 +24,22 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: adcs_fw [--lcm-url URL] [--scenario FILE] [--tlm-every N] [--silence-s S]\n"
+            "               [--print-param NAME]\n"
             "  Firmware host process of the SIL: answers each sensor sample on " HOST_CH_SENSORS
             "\n  with one cycle's output on " HOST_CH_CYCLE ".\n"
             "  --lcm-url URL    LCM provider (default: LCM's default udpm)\n"
             "  --scenario FILE  apply the scenario's fw.* parameters\n"
             "  --tlm-every N    telemetry every N cycles (default 10, 0 = off)\n"
-            "  --silence-s S    exit with an error after S s without a sample (default 10)\n");
+            "  --silence-s S    exit with an error after S s without a sample (default 10)\n"
+            "  --print-param P  print parameter P's effective value (after --scenario), exit\n"
+            "  --drop-every N   fault injection: withhold the first answer to every Nth sample\n"
+            "  --dup-every N    fault injection: send every Nth answer twice\n");
 }
 
 int main(int argc, char **argv)
 {
-    const char *url = NULL, *scenario = NULL;
-    long tlm_every = 10;
+    const char *url = NULL, *scenario = NULL, *print_param = NULL;
+    long tlm_every = 10, drop_every = 0, dup_every = 0;
     double silence_s = 10.0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -47,6 +51,9 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--lcm-url") && v) {
             url = v;
             i++;
+        } else if (!strcmp(a, "--print-param") && v) {
+            print_param = v;
+            i++;
         } else if (!strcmp(a, "--scenario") && v) {
             scenario = v;
             i++;
@@ -56,6 +63,15 @@ int main(int argc, char **argv)
                 fprintf(stderr, "adcs_fw: --tlm-every wants an integer 0..1000000, got '%s'\n", v);
                 return 2;
             }
+            i++;
+        } else if ((!strcmp(a, "--drop-every") || !strcmp(a, "--dup-every")) && v) {
+            long n = strtol(v, &end, 10);
+            if (*end || n < 0 || n > 1000000000L) {
+                fprintf(stderr, "adcs_fw: %s wants an integer >= 0, got '%s'\n", a, v);
+                return 2;
+            }
+            if (a[2] == 'd' && a[3] == 'r') drop_every = n;
+            else dup_every = n;
             i++;
         } else if (!strcmp(a, "--silence-s") && v) {
             silence_s = strtod(v, &end);
@@ -76,6 +92,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs_fw: %s\n", err);
         return 2;
     }
+    if (print_param) {
+        float value = 0.0f;
+        int known = fwb_param(print_param, &value) == 0;
+        if (known) printf("%.9g\n", (double)value);
+        else fprintf(stderr, "adcs_fw: unknown parameter '%s'\n", print_param);
+        fwb_close();
+        return known ? 0 : 2;
+    }
     lcm_t *lcm = lcm_create(url);
     if (!lcm) {
         fprintf(stderr, "adcs_fw: cannot create LCM (url %s); is multicast routed on lo?\n",
@@ -87,6 +111,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs_fw: cannot subscribe to %s\n", HOST_CH_SENSORS);
         return 1;
     }
+    hl.drop_every = (int32_t)drop_every;
+    hl.dup_every = (int32_t)dup_every;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
 
@@ -120,9 +146,11 @@ int main(int argc, char **argv)
         }
     }
     if (g_stop) rc = 5;
-    fprintf(stderr, "adcs_fw[%s]: %d cycles, %d repeated samples, %d stale, %d gaps, %d bad\n",
+    fprintf(stderr,
+            "adcs_fw[%s]: %d cycles, %d repeated samples, %d stale, %d gaps, %d bad, "
+            "%d answers withheld\n",
             fwb_name(), (int)hl.n_cycles, (int)hl.n_repeat, (int)hl.n_stale, (int)hl.n_gap,
-            (int)hl.n_bad);
+            (int)hl.n_bad, (int)hl.n_dropped);
     host_link_fini(&hl);
     lcm_destroy(lcm);
     fwb_close();

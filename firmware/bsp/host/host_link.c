@@ -28,6 +28,7 @@ static void publish_event(HostLink *hl, const AdcsSensorInput *in, uint8_t from,
     int32_t counters[FW_HEALTH_N], reason = 0;
     adcs_event_t ev;
     fwb_health(counters, &reason);
+    reason = hl->out.mode_reason;
     snprintf(text, sizeof text, "mode %s -> %s (reason %d)", mode_name(from), mode_name(to),
              (int)reason);
     memset(&ev, 0, sizeof ev);
@@ -104,6 +105,12 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
     copy3f(msg.omega_BO_est, out->omega_BO_est.v);
     copy3f(msg.gyro_bias_est, out->gyro_bias_est.v);
     msg.faults = (int32_t)out->faults;
+    msg.coil_enable = (int8_t)out->coil_enable;
+    msg.wheel_enable = (int8_t)out->wheel_enable;
+    msg.coil_seq = (int16_t)out->coil_seq;
+    msg.wheel_seq = (int16_t)out->wheel_seq;
+    msg.mode_reason = (int8_t)out->mode_reason;
+    msg.mode_events = (int32_t)out->mode_events;
     hl->answer_len = adcs_cycle_output_t_encode(hl->answer_raw, 0, (int)sizeof hl->answer_raw, &msg);
 }
 
@@ -131,6 +138,12 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel,
         if (s->seq != hl->last_seq + 1) hl->n_gap++;
         hl->last_seq = s->seq;
         run_cycle(hl, s);
+        if (hl->drop_every > 0 && s->seq % hl->drop_every == 0) {
+            hl->n_dropped++; /* as if lost on the way: the plant re-publishes */
+            return;
+        }
+        if (hl->dup_every > 0 && s->seq % hl->dup_every == 0 && hl->answer_len > 0)
+            lcm_publish(hl->lcm, HOST_CH_CYCLE, hl->answer_raw, (unsigned)hl->answer_len);
     }
     if (hl->answer_len > 0)
         lcm_publish(hl->lcm, HOST_CH_CYCLE, hl->answer_raw, (unsigned)hl->answer_len);

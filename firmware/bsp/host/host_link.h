@@ -31,6 +31,9 @@
 typedef struct {
     lcm_t   *lcm;
     int32_t  tlm_every;        /**< telemetry every N cycles (by seq); 0 = never */
+    int32_t  drop_every;       /**< fault injection: withhold the first answer to every Nth
+                                    seq (the plant must re-publish); 0 = off */
+    int32_t  dup_every;        /**< fault injection: send every Nth answer twice; 0 = off */
     int32_t  last_seq;         /**< -1 before the first sample */
     int      ended;            /**< FLAG_END received */
     int      cycles_since_poll;/**< for the process main's watchdog */
@@ -41,7 +44,7 @@ typedef struct {
     AdcsSensorInput in;
     AdcsCycleOutput out;
     /* counters */
-    int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad;
+    int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad, n_dropped;
     lcm_subscription_t *sub;
 } HostLink;
 

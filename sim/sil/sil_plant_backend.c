@@ -1,0 +1,107 @@
+/* The real SIL plant backend: sim/plant (Plant API) configured by a scenario file. */
+#include "sil/sil_plant_backend.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "app/adcs_io.h"
+#include "plant/plant.h"
+#include "plant/plant_config.h"
+#include "plant/scenario.h"
+
+static Plant g_plant;
+static PlantConfig g_pc;
+static RunConfig g_rc;
+
+int silp_open(const char *path, const SilRunOverrides *ov, SilRunParams *run, char *err,
+              size_t errlen)
+{
+    int n = errlen > 0x7fffffff ? 0x7fffffff : (int)errlen;
+    plant_config_defaults(&g_pc);
+    run_config_defaults(&g_rc);
+    if (scenario_load(path, &g_pc, &g_rc, err, n) != 0) return -1;
+    if (ov->duration_s > 0) g_rc.duration_s = ov->duration_s;
+    if (ov->has_seed) g_rc.seed = g_pc.seed = ov->seed;
+    if (plant_init(&g_plant, &g_pc, err, n) != 0) return -1;
+    run->duration_s = g_rc.duration_s;
+    run->fw_period_s = g_rc.fw_cycle_s;
+    run->plant_dt_s = g_rc.plant_dt_s;
+    run->seed = g_pc.seed;
+    run->detumble_threshold_rad_s = 0.0; /* the firmware's parameter: the runner asks it */
+    return 0;
+}
+
+static void f3(float *dst, const double *src)
+{
+    for (int i = 0; i < 3; i++) dst[i] = (float)src[i];
+}
+
+void silp_sample(adcs_sensor_sample_t *s)
+{
+    PlantSensors ps;
+    plant_sample_sensors(&g_plant, &ps);
+    memset(s, 0, sizeof *s);
+    f3(s->mag_B, ps.mag_B);
+    f3(s->gyro_B, ps.gyro_B);
+    f3(s->sun_B, ps.sun_B);
+    f3(s->wheel_speed, ps.wheel_speed);
+    f3(s->coil_current, ps.coil_current);
+    f3(s->coil_temp_C, ps.coil_temp_C);
+    s->supply_V = (float)ps.supply_V;
+    /* Coil current comes straight from the plant until the CAN path carries TCU telemetry. */
+    s->valid = (int32_t)((ps.mag_valid ? ADCS_IN_MAG : 0u) | (ps.gyro_valid ? ADCS_IN_GYRO : 0u) |
+                         (ps.sun_valid ? ADCS_IN_SUN : 0u) |
+                         (ps.wheel_valid ? ADCS_IN_WHEELS : 0u) | ADCS_IN_TCU);
+}
+
+void silp_apply(const adcs_cycle_output_t *o)
+{
+    double duty[3], v[3];
+    for (int i = 0; i < 3; i++) {
+        duty[i] = o->coil_enable ? (double)o->pwm_duty[i] : 0.0;
+        v[i] = o->wheel_enable ? (double)o->wheel_voltage[i] : 0.0;
+    }
+    plant_set_coil_duty(&g_plant, duty);
+    plant_set_wheel_voltage(&g_plant, v);
+}
+
+void silp_coils_off(void)
+{
+    static const double off[3] = {0.0, 0.0, 0.0};
+    plant_set_coil_duty(&g_plant, off);
+}
+
+int silp_step(char *err, size_t errlen)
+{
+    if (plant_step(&g_plant) == 0) return 0;
+    snprintf(err, errlen, "plant: the physics refused the step at t = %.3f s (state non-finite?)",
+             plant_time(&g_plant));
+    return -1;
+}
+
+void silp_truth(adcs_truth_t *t)
+{
+    PlantTruth pt;
+    plant_truth(&g_plant, &pt);
+    memset(t, 0, sizeof *t);
+    memcpy(t->q_BN, pt.q_BN, sizeof t->q_BN);
+    memcpy(t->q_BO, pt.q_BO, sizeof t->q_BO);
+    memcpy(t->omega_BN_B, pt.omega_BN_B, sizeof t->omega_BN_B);
+    memcpy(t->omega_BO_B, pt.omega_BO_B, sizeof t->omega_BO_B);
+    memcpy(t->euler_yzx, pt.euler_yzx, sizeof t->euler_yzx);
+    memcpy(t->h_wheel_B, pt.h_wheel_B, sizeof t->h_wheel_B);
+    memcpy(t->wheel_speed, pt.wheel_speed, sizeof t->wheel_speed);
+    memcpy(t->wheel_voltage, pt.wheel_voltage, sizeof t->wheel_voltage);
+    memcpy(t->b_B, pt.b_B, sizeof t->b_B);
+    memcpy(t->dipole_B, pt.dipole_B, sizeof t->dipole_B);
+    memcpy(t->coil_current, pt.coil_current, sizeof t->coil_current);
+    memcpy(t->torque_mag_B, pt.torque_mag_B, sizeof t->torque_mag_B);
+    memcpy(t->torque_dist_B, pt.torque_dist_B, sizeof t->torque_dist_B);
+    memcpy(t->h_total_N, pt.h_total_N, sizeof t->h_total_N);
+    t->u_rad = pt.u_rad;
+    t->energy_J = pt.energy_J;
+    t->eclipse = (int8_t)pt.eclipse;
+}
+
+const char *silp_name(void) { return "plant"; }
+void silp_close(void) {}

@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""SIL benchmark (make bench): real-time factor of the two-process LCM lockstep and of the
+single-process memq:// mode on a scenario (default: `default`, full length), the measured LCM
+round trip, and the wall time per firmware cycle, printed as one table.
+
+How each figure is measured (all side by side on this machine, same build):
+  - RTF = simulated time / wall time of the plant's run loop (run_stats.json).
+  - LCM round trip = wall time inside the lockstep exchange per cycle (publish sample ->
+    answer decoded) with the TEST-ONLY stand-in firmware, whose cycle costs ~0.1 us: what is
+    left is LCM transport + encode/decode + the two process wake-ups.
+  - Firmware cycle = exchange time per cycle of the real single-process run minus that of the
+    stand-in single-process run (the same memq path with an almost empty firmware).
+  - Plant = plant integration wall time per firmware cycle (10 steps at 100 Hz).
+The two-process run is measured without lcm-logger (it would compete for the 2 cores);
+`sil_run.py` runs with it by default.
+"""
+import argparse
+import json
+import subprocess
+import sys
+import shutil
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(build, scenario, out, extra, duration=None):
+    cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), "--build", build, "--out", str(out),
+           "--no-plots", "--no-live-log", "--quiet", *extra, scenario]
+    if duration:
+        cmd[2:2] = ["--duration-s", str(duration)]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.stderr.write(r.stderr)
+        raise SystemExit(f"bench_sil: run failed: {' '.join(cmd)}")
+    return json.loads((out / "run_stats.json").read_text())
+
+
+def per_cycle_us(st, key):
+    return 1e6 * st[key] / max(1, st["cycles"])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default="build")
+    ap.add_argument("--scenario", default="default")
+    ap.add_argument("--duration-s", type=float, help="shorten the runs (default: full scenario)")
+    ap.add_argument("--standin", action="store_true",
+                    help="only the test stand-ins exist yet: measure the harness alone")
+    args = ap.parse_args()
+    tmp = Path(args.build).resolve() / "bench-sil"
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    scn = args.scenario
+    rows = []
+    # Stand-in runs: transport cost alone.  Their scenario file is not interpreted.
+    stand_scn = str(ROOT / "sim" / "scenarios" / f"{scn}.scn")
+    if not Path(stand_scn).exists():
+        stand_scn = str(ROOT / "tests" / "e2e" / "standin.scn")
+    sd = args.duration_s or 3000.0
+    s2 = run(args.build, stand_scn, tmp / "standin2", ["--standin"], sd)
+    s1 = run(args.build, stand_scn, tmp / "standin1", ["--standin", "--single-process"], sd)
+    rtt_us = per_cycle_us(s2, "wall_exchange_s")
+    memq_us = per_cycle_us(s1, "wall_exchange_s")
+    rows.append(("stand-ins, 2 processes (udpm)", s2, None))
+    rows.append(("stand-ins, 1 process (memq)", s1, None))
+    r2 = r1 = None
+    if not args.standin:
+        r2 = run(args.build, scn, tmp / "real2", [], args.duration_s)
+        r1 = run(args.build, scn, tmp / "real1", ["--single-process"], args.duration_s)
+        rows.append((f"{scn}, 2 processes (udpm)", r2, 1000.0))
+        rows.append((f"{scn}, 1 process (memq)", r1, 20000.0))
+
+    print(f"\nSIL benchmark ({'stand-ins only' if args.standin else scn}; outputs in {tmp})")
+    print(f"{'run':34s} {'sim [s]':>9s} {'wall [s]':>9s} {'RTF':>9s} {'target':>8s} "
+          f"{'exch us/cyc':>11s} {'plant us/cyc':>12s}")
+    for name, st, target in rows:
+        print(f"{name:34s} {st['sim_time_s']:9.0f} {st['wall_time_s']:9.3f} "
+              f"{st['real_time_factor']:8.0f}x {(f'{target:.0f}x' if target else '-'):>8s} "
+              f"{per_cycle_us(st, 'wall_exchange_s'):11.2f} {per_cycle_us(st, 'wall_plant_s'):12.2f}")
+    bound = 0.1 / (rtt_us * 1e-6)
+    print(f"\nLCM round trip (udpm, 2 processes, stand-in firmware): {rtt_us:.1f} us per cycle"
+          f" -> round-trip bound 0.1 s / RTT = {bound:.0f}x real time")
+    print(f"memq:// exchange (1 process, stand-in firmware):       {memq_us:.2f} us per cycle")
+    if r1 is not None:
+        fw_us = per_cycle_us(r1, "wall_exchange_s") - memq_us
+        print(f"firmware cycle (real app, derived):                   {fw_us:.2f} us per cycle")
+        print(f"plant (10 steps at 100 Hz):                           "
+              f"{per_cycle_us(r1, 'wall_plant_s'):.2f} us per cycle")
+        print(f"two-process lockstep: {r2['real_time_factor']:.0f}x = "
+              f"{100 * r2['real_time_factor'] / bound:.0f} % of the round-trip bound; "
+              f"targets: 2-process >= 1000x: {'met' if r2['real_time_factor'] >= 1000 else 'NOT met'}, "
+              f"1-process >= 20000x: {'met' if r1['real_time_factor'] >= 20000 else 'NOT met'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

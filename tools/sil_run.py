@@ -1,0 +1,366 @@
+#!/usr/bin/env python3
+"""Run one SIL scenario end to end: the plant process (time authority), the firmware host
+process and an LCM logger, in lockstep over LCM.
+
+By default the three run inside a private network namespace (unshare -n; lo up, multicast
+on lo, 224.0.0.0/4 routed to lo) so LCM's UDP multicast never leaves the process group.
+--host-net uses the host network instead (so lcm-spy can watch live); --single-process runs
+plant and firmware in one executable over LCM's memq:// provider (fastest; no live log).
+
+Outputs in out/<scenario>/:
+  sil_sim.lcmlog  the plant's log, event timestamps = simulated time [us], one copy of every
+                  exchanged message in lockstep order: byte-identical for the same scenario,
+                  seed and firmware (also across transports)
+  sil_live.lcmlog lcm-logger's capture of the live bus (wall-clock timestamps; two-process
+                  runs only); both logs replay with lcm-logplayer
+  sil.csv         main signals every --csv-every firmware cycles (byte-identical like above)
+  run_stats.json  the plant's own accounting; summary.json  the run's figures; *.png  plots
+Exit status: 0 on success; non-zero with a message on a bad scenario, a failed or hung
+process (what was logged so far is kept).
+"""
+import argparse
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIO_DIR = ROOT / "sim" / "scenarios"
+NETNS_ENV = "ADCS_SIL_IN_NETNS"
+NETNS_SETUP = ["ip link set lo up", "ip link set lo multicast on",
+               "ip route add 224.0.0.0/4 dev lo"]
+
+EXIT_MEANING = {
+    1: "internal error",
+    2: "bad option or scenario",
+    3: "the other process stopped answering (lockstep timeout)",
+    4: "could not write the outputs",
+    5: "stopped by a signal",
+    6: "lockstep protocol violation",
+}
+MODE_NAMES = {0: "SAFE", 1: "DETUMBLE", 2: "STABILIZE", 3: "SLEW", 4: "POINT"}
+
+
+class SilError(Exception):
+    """A run that failed, with the message for the user and the exit status."""
+
+    def __init__(self, msg, status=1):
+        super().__init__(msg)
+        self.status = status
+
+
+def log(msg):
+    print(f"[sil_run] {msg}", file=sys.stderr, flush=True)
+
+
+def resolve_scenario(arg):
+    """Name in sim/scenarios or a path -> (name, Path).  Raises SilError(status 2)."""
+    p = Path(arg)
+    if arg.endswith(".scn") or "/" in arg:
+        if not p.is_file():
+            raise SilError(f"scenario file not found: {arg}", 2)
+        return p.stem, p.resolve()
+    cand = SCENARIO_DIR / f"{arg}.scn"
+    if cand.is_file():
+        return arg, cand
+    known = sorted(x.stem for x in SCENARIO_DIR.glob("*.scn"))
+    raise SilError(f"unknown scenario '{arg}'; known: {', '.join(known) or '(none)'} "
+                   f"(or give a path to a .scn file)", 2)
+
+
+def binaries(build, standin, standin_fw=False, single=False):
+    real = Path(build) / "host" / "sil"
+    stand = Path(build) / "host" / "sil-standin"
+    bins = {"plant": (stand if standin else real) / "adcs_plant",
+            "fw": (stand if standin or standin_fw else real) / "adcs_fw",
+            "single": (stand if standin else real) / "adcs_sil1"}
+    need = ["single"] if single else ["plant", "fw"]
+    missing = [str(bins[k]) for k in need if not bins[k].exists()]
+    if missing:
+        raise SilError("not built: " + ", ".join(missing) + " (run make sil / make _sil-bins)")
+    return bins
+
+
+def in_namespace_cmd(argv):
+    """The command that re-runs argv inside a fresh network namespace."""
+    setup = "; ".join(NETNS_SETUP)
+    inner = " ".join(_shq(a) for a in argv)
+    return ["unshare", "-n", "bash", "-c", f"set -e; {setup}; exec {inner}"]
+
+
+def _shq(s):
+    return "'" + str(s).replace("'", "'\\''") + "'"
+
+
+def stop_proc(p, sig=signal.SIGTERM, wait_s=3.0):
+    if p is None or p.poll() is not None:
+        return
+    try:
+        p.send_signal(sig)
+        p.wait(timeout=wait_s)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.wait()
+
+
+def lcm_tool(name):
+    """The lcm wheel's native tool (the .venv/bin wrappers are Python scripts that run it as
+    a child: a signal to the wrapper would orphan the real logger)."""
+    import lcm
+    exe = Path(lcm.__file__).resolve().parent.parent / "bin" / name
+    return exe if exe.exists() else Path(sys.executable).parent / name
+
+
+def wait_logger_idle(path, quiet_s=0.5, max_s=30.0):
+    """lcm-logger receives and writes behind the run: stop it only once its file has stopped
+    growing (it flushes every 100 ms), so the live log holds the end of the run too."""
+    t_end = time.monotonic() + max_s
+    last, since = -1, time.monotonic()
+    while time.monotonic() < t_end:
+        size = path.stat().st_size if path.exists() else 0
+        now = time.monotonic()
+        if size != last:
+            last, since = size, now
+        elif now - since >= quiet_s:
+            return
+        time.sleep(0.05)
+
+
+def describe_rc(who, rc):
+    if rc is None:
+        return f"{who}: still running"
+    if rc < 0:
+        return f"{who}: killed by signal {-rc} ({signal.Signals(-rc).name})"
+    return f"{who}: exit {rc}" + (f" ({EXIT_MEANING[rc]})" if rc in EXIT_MEANING else "")
+
+
+def run_processes(args, name, scn, out, bins):
+    """Start the processes, wait, return (plant_rc, fw_rc, wall_s)."""
+    common = ["--scenario", str(scn), "--out", str(out), "--name", name,
+              "--csv-every", str(args.csv_every), "--timeout-s", str(args.timeout_s)]
+    if args.seed is not None:
+        common += ["--seed", str(args.seed)]
+    if args.duration_s is not None:
+        common += ["--duration-s", str(args.duration_s)]
+    if not args.quiet:
+        common += ["--progress"]
+    t0 = time.monotonic()
+    if args.single_process:
+        rc = subprocess.call([str(bins["single"]), *common])
+        return rc, rc, time.monotonic() - t0
+
+    logger = fw = plant = None
+    live = out / "sil_live.lcmlog"
+    try:
+        if not args.no_live_log:
+            logger = subprocess.Popen([str(lcm_tool("lcm-logger")), "-q", "-f", str(live)],
+                                      stdout=subprocess.DEVNULL)
+            # lcm-logger subscribes right after creating its file: wait for that.
+            for _ in range(300):
+                if live.exists() or logger.poll() is not None:
+                    break
+                time.sleep(0.01)
+            if logger.poll() is not None:
+                raise SilError(f"lcm-logger failed to start ({describe_rc('lcm-logger', logger.returncode)})")
+            time.sleep(0.1)
+        fw_cmd = [str(bins["fw"]), "--scenario", str(scn), *args.fw_arg]
+        fw = subprocess.Popen(fw_cmd, env=dict(os.environ))
+        plant = subprocess.Popen([str(bins["plant"]), *common])
+        plant_rc = plant.wait()
+        if logger is not None:
+            wait_logger_idle(live)
+        try:
+            fw_rc = fw.wait(timeout=5.0 if plant_rc == 0 else 0.5)
+        except subprocess.TimeoutExpired:
+            stop_proc(fw)
+            fw_rc = fw.returncode
+        return plant_rc, fw_rc, time.monotonic() - t0
+    except KeyboardInterrupt:
+        raise SilError("interrupted", 5)
+    finally:
+        stop_proc(plant, signal.SIGINT)
+        stop_proc(fw)
+        stop_proc(logger, signal.SIGTERM)
+
+
+def fw_param(bins, scn, name):
+    """The firmware's effective value of a parameter (defaults + the scenario's fw.*)."""
+    exe = bins["fw"] if bins["fw"].exists() else None
+    if exe is None:
+        return None
+    r = subprocess.run([str(exe), "--scenario", str(scn), "--print-param", name],
+                       capture_output=True, text=True)
+    try:
+        return float(r.stdout.strip()) if r.returncode == 0 else None
+    except ValueError:
+        return None
+
+
+# ---------------------------------------------------------------------------------------
+# Summary from the CSV and the plant's run_stats.json
+def load_csv(path):
+    import numpy as np
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    if not header or header == [""]:
+        return None
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if data.size == 0:
+        return None
+    return {h: data[:, i] for i, h in enumerate(header)}
+
+
+def summarize(csv, stats, name, transport, wall_total_s):
+    import numpy as np
+    s = {
+        "scenario": name,
+        "seed": stats.get("seed"),
+        "transport": transport,
+        "backend": stats.get("backend"),
+        "status": "ok" if stats.get("status") == 0 else "failed",
+        "error": stats.get("error") or None,
+        "sim_time_s": stats.get("sim_time_s"),
+        "wall_time_s": stats.get("wall_time_s"),
+        "real_time_factor": stats.get("real_time_factor"),
+        "wall_time_total_s": round(wall_total_s, 3),
+        "cycles": stats.get("cycles"),
+        "republish": stats.get("republish"),
+        "max_abs_pwm": stats.get("max_abs_pwm"),
+        "max_abs_voltage_V": stats.get("max_abs_voltage_V"),
+        "mode_transitions": [
+            {"t_s": m["t_s"], "from": MODE_NAMES.get(m["from"], m["from"]),
+             "to": MODE_NAMES.get(m["to"], m["to"])} for m in stats.get("mode_transitions", [])],
+        "n_mode_transitions": stats.get("n_mode_transitions"),
+    }
+    if csv is None or len(csv["t_s"]) == 0:
+        s.update(detumble_time_s=None, final_attitude_error_deg=None,
+                 max_attitude_error_last_orbit_deg=None, final_rate_deg_s=None)
+        return s
+    t = csv["t_s"]
+    rate = csv["rate_BO_deg_s"]
+    thr = math.degrees(stats.get("detumble_threshold_rad_s") or 0.0)
+    below = rate < thr
+    # First time after which |omega_rel| stays below the threshold to the end of the run.
+    if thr > 0 and below[-1]:
+        above = np.nonzero(~below)[0]
+        s["detumble_time_s"] = float(t[above[-1] + 1]) if above.size else float(t[0])
+    else:
+        s["detumble_time_s"] = None
+    s["detumble_threshold_deg_s"] = thr
+    u = np.unwrap(csv["u_rad"])
+    period = None
+    if len(t) > 2 and u[-1] != u[0]:
+        period = 2 * math.pi * (t[-1] - t[0]) / (u[-1] - u[0])
+    s["orbit_period_s"] = period
+    s["orbits"] = (t[-1] - t[0]) / period if period else None
+    att = csv["att_err_deg"]
+    s["final_attitude_error_deg"] = float(att[-1])
+    last = t >= (t[-1] - period) if period else np.ones_like(t, dtype=bool)
+    s["max_attitude_error_last_orbit_deg"] = float(att[last].max())
+    s["final_rate_deg_s"] = float(rate[-1])
+    s["initial_rate_deg_s"] = float(rate[0])
+    return s
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("scenario", nargs="?", default="default",
+                    help="scenario name in sim/scenarios (default: default) or a .scn path")
+    ap.add_argument("--build", default="build", help="build directory (default: build)")
+    ap.add_argument("--out", help="output directory (default: out/<scenario>)")
+    ap.add_argument("--seed", type=int, help="override the scenario's noise seed")
+    ap.add_argument("--duration-s", type=float, help="override the scenario's run length")
+    ap.add_argument("--csv-every", type=int, default=10,
+                    help="CSV row every N firmware cycles (default 10 = 1 Hz)")
+    ap.add_argument("--timeout-s", type=float, default=5.0,
+                    help="fail when the firmware does not answer within S s (default 5)")
+    ap.add_argument("--single-process", action="store_true",
+                    help="plant and firmware in one process over memq:// (no live log)")
+    ap.add_argument("--host-net", action="store_true",
+                    help="use the host network (lcm-spy can watch) instead of a namespace")
+    ap.add_argument("--no-live-log", action="store_true", help="do not start lcm-logger")
+    ap.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    ap.add_argument("--standin", action="store_true",
+                    help="TEST ONLY: use the stand-in plant/firmware of tests/e2e")
+    ap.add_argument("--standin-fw", action="store_true",
+                    help="TEST ONLY: the real plant with the stand-in firmware of tests/e2e")
+    ap.add_argument("--fw-arg", action="append", default=[],
+                    help="extra option for adcs_fw (repeatable), e.g. --fw-arg=--drop-every=7")
+    ap.add_argument("--quiet", action="store_true", help="no progress lines")
+    args = ap.parse_args(argv)
+
+    try:
+        if args.csv_every < 1:
+            raise SilError("--csv-every must be >= 1", 2)
+        name, scn = resolve_scenario(args.scenario)
+        if args.standin_fw and args.single_process:
+            raise SilError("--standin-fw works with two processes only", 2)
+        bins = binaries(args.build, args.standin, args.standin_fw, args.single_process)
+        need_ns = not args.single_process and not args.host_net and os.environ.get(NETNS_ENV) != "1"
+        if need_ns:
+            if shutil.which("unshare") is None or shutil.which("ip") is None:
+                raise SilError("unshare/ip not found (util-linux, iproute2); use --host-net or "
+                               "--single-process")
+            env = dict(os.environ, **{NETNS_ENV: "1"})
+            cmd = in_namespace_cmd([sys.executable, str(Path(__file__).resolve()),
+                                    *(argv if argv is not None else sys.argv[1:])])
+            rc = subprocess.call(cmd, env=env)
+            if rc != 0 and not (Path(args.out) if args.out else ROOT / "out" / name).exists():
+                log("could not enter a private network namespace (unshare -n needs root or "
+                    "user namespaces); use --host-net or --single-process")
+            return rc
+
+        out = Path(args.out) if args.out else ROOT / "out" / name
+        out.mkdir(parents=True, exist_ok=True)
+        for stale in ("summary.json", "run_stats.json", "sil.csv", "sil_sim.lcmlog",
+                      "sil_live.lcmlog"):
+            (out / stale).unlink(missing_ok=True)
+        transport = "memq" if args.single_process else (
+            "udpm-host-net" if args.host_net else "udpm-netns")
+        log(f"scenario {name} ({scn}), transport {transport}, outputs in {out}")
+        plant_rc, fw_rc, wall = run_processes(args, name, scn, out, bins)
+
+        stats_path = out / "run_stats.json"
+        stats = json.loads(stats_path.read_text()) if stats_path.exists() else {}
+        if stats:
+            thr = fw_param(bins, scn, "mode.rate_low_deg_s")
+            if thr is not None:
+                stats["detumble_threshold_rad_s"] = math.radians(thr)
+        csv = load_csv(out / "sil.csv") if (out / "sil.csv").exists() else None
+        if stats:
+            summary = summarize(csv, stats, name, transport, wall)
+            (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+            if not args.no_plots and csv is not None:
+                import plot_sil
+                plot_sil.plot_all(csv, out, name)
+        failed = plant_rc != 0 or (not args.single_process and fw_rc not in (0, None))
+        if failed:
+            msgs = [describe_rc("plant", plant_rc)]
+            if not args.single_process:
+                msgs.append(describe_rc("firmware", fw_rc))
+            if stats.get("error"):
+                msgs.append(stats["error"])
+            raise SilError("run FAILED: " + "; ".join(msgs) + f". Kept what was logged in {out}",
+                           plant_rc if plant_rc > 0 else 1)
+        s = json.loads((out / "summary.json").read_text())
+        log(f"done: {s['sim_time_s']:.0f} s simulated at {s['real_time_factor']:.0f}x real time; "
+            f"detumble {s['detumble_time_s']} s, final attitude error "
+            f"{s['final_attitude_error_deg']:.3g} deg, final rate {s['final_rate_deg_s']:.3g} deg/s")
+        print(f"SIL outputs: {out}  (summary.json, sil.csv, sil_sim.lcmlog"
+              f"{', sil_live.lcmlog' if not args.single_process and not args.no_live_log else ''}"
+              f"{', *.png' if not args.no_plots else ''})")
+        return 0
+    except SilError as e:
+        log(str(e))
+        return e.status
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    sys.exit(main())
