@@ -496,3 +496,37 @@ AdcsStatus adcs_app_step_hal(AdcsApp *app, const AdcsHal *hal)
     }
     return first;
 }
+
+static const char *const k_health_names[ADCS_HEALTH_N] = {
+    "cycles", "time_stale", "mag_rejects", "gyro_rejects", "sensor_gaps", "param_swaps", "param_rejects",
+    "cmd_rejects", "law_errors", "bdot_saturated", "magctrl_saturated", "coil_saturated", "wheel_saturated",
+    "mode_events", "est_valid_cycles", "faults"};
+
+static int32_t sat32(uint32_t v) { return v > 0x7FFFFFFFu ? 0x7FFFFFFF : (int32_t)v; }
+
+static uint32_t rejects(const SensCounters *c) { return c->invalid_flag + c->stale + c->nonfinite + c->range; }
+
+void adcs_app_health(const AdcsApp *a, int32_t out[ADCS_HEALTH_N])
+{
+    out[0] = sat32(a->cnt.cycles);
+    out[1] = sat32(a->cnt.time_stale);
+    out[2] = sat32(rejects(&a->mag.cnt));
+    out[3] = sat32(rejects(&a->gyro.cnt));
+    out[4] = sat32(a->mag.cnt.gaps + a->gyro.cnt.gaps);
+    out[5] = sat32(a->cnt.param_swaps);
+    out[6] = sat32(a->cnt.param_rejects);
+    out[7] = sat32(a->cnt.cmd_rejects);
+    out[8] = sat32(a->cnt.law_errors);
+    out[9] = sat32(a->bdot.nSat);
+    out[10] = sat32(a->mc.nSat);
+    out[11] = sat32(a->act.nCoilSat);
+    out[12] = sat32(a->act.nWheelSat);
+    out[13] = sat32(a->modes.n_events);
+    out[14] = sat32(a->cnt.est_valid);
+    out[15] = sat32(a->faults);
+}
+
+const char *adcs_app_health_name(int slot)
+{
+    return (slot >= 0 && slot < ADCS_HEALTH_N) ? k_health_names[slot] : NULL;
+}

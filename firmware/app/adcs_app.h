@@ -143,4 +143,11 @@ void adcs_app_command_mode(AdcsApp *app, uint8_t mode);
 /** Ground: clear the latched actuator fault. */
 void adcs_app_clear_faults(AdcsApp *app);
 
+/** Housekeeping telemetry: ADCS_HEALTH_N counters in a fixed layout (slot names from
+ *  adcs_app_health_name; values saturate at INT32_MAX).  The mode-event ring is read with
+ *  adcs_modes_event(&app->modes, k, &ev). */
+#define ADCS_HEALTH_N 16
+void        adcs_app_health(const AdcsApp *app, int32_t out[ADCS_HEALTH_N]);
+const char *adcs_app_health_name(int slot); /**< NULL outside 0..ADCS_HEALTH_N-1 */
+
 #endif

@@ -74,6 +74,15 @@ START_TEST(test_deterministic_bit_for_bit)
         ck_assert_msg(memcmp(&o1, &o2, sizeof o1) == 0, "outputs differ at cycle %u", k);
     }
     ck_assert(app.mag.cnt.nonfinite > 5);
+    int32_t h[ADCS_HEALTH_N];
+    adcs_app_health(&app, h);
+    ck_assert_int_eq(h[0], 400);
+    ck_assert_int_eq(h[2], (int32_t)app.mag.cnt.nonfinite);
+    ck_assert_str_eq(adcs_app_health_name(2), "mag_rejects");
+    ck_assert_ptr_null(adcs_app_health_name(ADCS_HEALTH_N));
+    for (int i = 0; i < ADCS_HEALTH_N; i++) {
+        ck_assert_ptr_nonnull(adcs_app_health_name(i));
+    }
 }
 END_TEST
 

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "core/control/magctrl.h"
+#include "golden_magctrl.h"
 #include "test_util.h"
 
 /* dcm_BO of a body rotated by +angle about unit axis e (body = O axes at zero angle),
@@ -309,11 +310,40 @@ START_TEST(test_law6_bad_input)
 }
 END_TEST
 
+/* scipy oracle: S from scipy's rotation vector, law (7) in double. */
+START_TEST(test_law7_golden_scipy)
+{
+    MagCtrlParams p = {(float)GOLDEN_MC_KS, (float)GOLDEN_MC_KW, 1.0e9f};
+    MagCtrlState s = {0};
+    for (int k = 0; k < GOLDEN_MC_N; k++) {
+        Mat3f d;
+        for (int r = 0; r < 9; r++) {
+            d.m[r / 3][r % 3] = (float)golden_mc_dcm_bo[9 * k + r];
+        }
+        Vec3f S = magctrl_s_vector(d);
+        for (int i = 0; i < 3; i++) {
+            ck_near(S.v[i], golden_mc_s[3 * k + i], 2e-6);
+        }
+        Vec3f B = v3_make((float)golden_mc_b[3 * k], (float)golden_mc_b[3 * k + 1], (float)golden_mc_b[3 * k + 2]);
+        Vec3f w = v3_make((float)golden_mc_w[3 * k], (float)golden_mc_w[3 * k + 1], (float)golden_mc_w[3 * k + 2]);
+        Vec3f L;
+        bool sat;
+        ck_assert_int_eq(magctrl_update(&s, &p, d, w, B, &L, &sat), ADCS_OK);
+        double ln = sqrt(golden_mc_l[3 * k] * golden_mc_l[3 * k] + golden_mc_l[3 * k + 1] * golden_mc_l[3 * k + 1] +
+                         golden_mc_l[3 * k + 2] * golden_mc_l[3 * k + 2]);
+        for (int i = 0; i < 3; i++) {
+            ck_near(L.v[i], golden_mc_l[3 * k + i], 1e-5 * ln + 1e-9);
+        }
+    }
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("magctrl");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, test_s_is_plus_two_theta);
+    tcase_add_test(tc, test_law7_golden_scipy);
     tcase_add_test(tc, test_torque_opposes_error_normal_to_b);
     tcase_add_test(tc, test_saturation_keeps_direction_and_small_b);
     tcase_add_test(tc, test_law6_gives_commanded_error_dynamics);
