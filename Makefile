@@ -31,3 +31,6 @@ include mk/sim.mk
 include mk/tests.mk
 # Subsystem fragments added by later work (sil, can, flight, pil, report, ...).
 include $(filter-out mk/common.mk mk/firmware.mk mk/sim.mk mk/tests.mk,$(sort $(wildcard mk/*.mk)))
+
+# After every fragment: the targets they appended to ALL_TARGETS.
+_all: $(UNIT_BINS) $(ALL_TARGETS)

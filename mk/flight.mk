@@ -10,6 +10,9 @@ FLIGHT_ELF := $(BUILD)/arm-m4f/adcs_flight_stm32f4.elf
 PIL_ELF    := $(BUILD)/arm-m4f/adcs_pil_mps2.elf
 PIL_HOST   := $(BUILD)/host/pil_host
 
+# The HAL operations the board registers (reached through the AdcsHal function pointers).
+FLIGHT_HAL_OPS := $(addprefix firmware/bsp/stm32f4/board.c:,board_time_us board_read_sensors \
+    board_write_coils board_can_send board_can_recv board_watchdog_kick)
 HAVE_APP := $(wildcard firmware/app/adcs_app.h)
 
 $(FLIGHT_ELF): $(ARM_APP_OBJS) $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(FLIGHT_BSP_SRC)) \
@@ -42,7 +45,7 @@ _flight-m0: $(BUILD)/arm-m0/adcs_core_m0.elf
 _flight-board: $(FLIGHT_ELF)
 	@$(VENV_PY) tools/flight_budget.py --name "flight STM32F405" $<
 	@$(VENV_PY) tools/stack_usage.py $(BUILD)/arm-m4f/obj --root main --root TIM2_IRQHandler \
-	    --limit 8192 --allow-indirect
+	    --root TIM5_IRQHandler --limit 8192 $(foreach f,$(FLIGHT_HAL_OPS),--indirect $(f))
 	@echo "map file: $(FLIGHT_ELF:.elf=.map)"
 
 ifneq ($(HAVE_APP),)

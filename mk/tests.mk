@@ -24,7 +24,6 @@ EXTRA_TESTS ?=
 EXTRA_TEST_DEPS ?=
 
 .PHONY: _all _test _unit
-_all: $(UNIT_BINS) $(ALL_TARGETS)
 
 _unit: $(UNIT_BINS)
 

@@ -40,7 +40,7 @@ def worst(fn, frames, calls, stack, memo, problems):
     if own < 0:
         problems.append(f"dynamic stack in {fn}")
         own = -own
-    if fn == "__indirect_call":
+    if fn == "__indirect_call" and not calls.get(fn):
         problems.append("indirect call: " + (stack[-1] if stack else "?"))
     best, path = 0, []
     stack.append(fn)
@@ -58,11 +58,19 @@ def main():
     ap.add_argument("ci_dir", type=Path, help="directory holding the .ci files")
     ap.add_argument("--root", action="append", default=[], help="entry functions (default main)")
     ap.add_argument("--limit", type=int, default=0, help="fail if the worst case exceeds this [bytes]")
-    ap.add_argument("--allow-indirect", action="store_true", help="do not fail on indirect calls")
+    ap.add_argument("--indirect", action="append", default=[],
+                    help="function an indirect call may reach (e.g. the HAL operations); "
+                         "indirect calls are then bounded by the deepest of them")
     args = ap.parse_args()
     if not args.ci_dir.is_dir():
         ap.error(f"no such directory: {args.ci_dir}")
     frames, calls = load(args.ci_dir)
+    if args.indirect:
+        missing = [f for f in args.indirect if f not in frames]
+        if missing:
+            ap.error("indirect targets not in the call graph: " + ", ".join(missing))
+        calls["__indirect_call"] = set(args.indirect)
+        frames["__indirect_call"] = 0
     if not frames:
         ap.error(f"no .ci call-graph files under {args.ci_dir} (build with -fcallgraph-info=su)")
     roots = args.root or ["main"]
@@ -73,7 +81,7 @@ def main():
         depth, path = worst(r, frames, calls, [], {}, problems)
         worst_all = max(worst_all, depth)
         print(f"stack: worst case from {r}: {depth} bytes via {' -> '.join(path)}")
-    bad = [p for p in problems if not (args.allow_indirect and p.startswith("indirect"))]
+    bad = problems
     for p in sorted(set(bad)):
         print("stack: " + p, file=sys.stderr)
     if args.limit and worst_all > args.limit:

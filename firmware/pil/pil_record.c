@@ -58,7 +58,8 @@ void pil_pack_input(const AdcsSensorInput *in, uint8_t rec[PIL_IN_RECORD_BYTES])
     o += put_vec(rec + o, in->sun_B);
     o += put_vec(rec + o, in->wheel_speed);
     o += put_vec(rec + o, in->coil_current);
-    put_u32(rec + o, in->valid);
+    put_u32(rec + o, in->valid);                        o += 4;
+    for (int k = 0; k < 4; k++) { put_f32(rec + o, in->att_q_BO.q[k]); o += 4; }
 }
 
 void pil_unpack_input(const uint8_t rec[PIL_IN_RECORD_BYTES], AdcsSensorInput *in)
@@ -73,7 +74,8 @@ void pil_unpack_input(const uint8_t rec[PIL_IN_RECORD_BYTES], AdcsSensorInput *i
     o += get_vec(rec + o, &in->sun_B);
     o += get_vec(rec + o, &in->wheel_speed);
     o += get_vec(rec + o, &in->coil_current);
-    in->valid = get_u32(rec + o);
+    in->valid = get_u32(rec + o);                                       o += 4;
+    for (int k = 0; k < 4; k++) { in->att_q_BO.q[k] = get_f32(rec + o); o += 4; }
 }
 
 void pil_pack_output(const AdcsCycleOutput *out, uint32_t cycle_insns,
@@ -94,6 +96,14 @@ void pil_pack_output(const AdcsCycleOutput *out, uint32_t cycle_insns,
     o += put_vec(rec + o, out->omega_BO_est);
     o += put_vec(rec + o, out->gyro_bias_est);
     put_u32(rec + o, out->faults);                                               o += 4;
-    rec[o] = out->att_valid;                                                     o += 4;
+    rec[o] = out->att_valid;
+    rec[o + 1] = out->coil_enable;
+    rec[o + 2] = out->wheel_enable;
+    rec[o + 3] = out->mode_reason;                                               o += 4;
+    rec[o] = (uint8_t)out->coil_seq;
+    rec[o + 1] = (uint8_t)(out->coil_seq >> 8);
+    rec[o + 2] = (uint8_t)out->wheel_seq;
+    rec[o + 3] = (uint8_t)(out->wheel_seq >> 8);                                 o += 4;
+    put_u32(rec + o, out->mode_events);                                          o += 4;
     put_u32(rec + o, cycle_insns);
 }

@@ -9,8 +9,8 @@
 
 #include "app/adcs_io.h"
 
-#define PIL_IN_RECORD_BYTES  76u
-#define PIL_OUT_RECORD_BYTES 100u
+#define PIL_IN_RECORD_BYTES  92u
+#define PIL_OUT_RECORD_BYTES 108u
 
 void pil_pack_input(const AdcsSensorInput *in, uint8_t rec[PIL_IN_RECORD_BYTES]);
 void pil_unpack_input(const uint8_t rec[PIL_IN_RECORD_BYTES], AdcsSensorInput *in);

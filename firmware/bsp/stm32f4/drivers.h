@@ -27,6 +27,9 @@ void TIM2_IRQHandler(void);
 void pwm_init(void);
 void pwm_set(const float duty[3]);  /**< signed duty in [-1, 1] per coil */
 void pwm_off(void);
+/** Switch the coil PWM off after us microseconds (the magnetometer window follows). */
+void coil_off_after_us(uint32_t us);
+void TIM5_IRQHandler(void);
 
 /** Independent watchdog, LSI 32 kHz: reset if not kicked within timeout_ms. */
 void iwdg_init(uint32_t timeout_ms);

@@ -86,5 +86,6 @@
 
 /* IRQ numbers */
 #define IRQ_TIM2 28u
+#define IRQ_TIM5 50u
 
 #endif

@@ -108,6 +108,23 @@ void pwm_off(void)
     }
 }
 
+/* Coils-off window: TIM5 channel 1 compares against the free-running microsecond counter
+ * and switches the coil PWM off when the commanded on-time has elapsed. */
+void coil_off_after_us(uint32_t us)
+{
+    TIM_CCR(TIM5_BASE, 1u) = TIM_CNT(TIM5_BASE) + us;
+    TIM_SR(TIM5_BASE) = ~(1u << 1);
+    TIM_DIER(TIM5_BASE) |= (1u << 1);
+    NVIC_ISER(IRQ_TIM5 / 32u) = 1u << (IRQ_TIM5 % 32u);
+}
+
+void TIM5_IRQHandler(void)
+{
+    TIM_SR(TIM5_BASE) = ~(1u << 1);
+    TIM_DIER(TIM5_BASE) &= ~(1u << 1);
+    pwm_off();
+}
+
 void iwdg_init(uint32_t timeout_ms)
 {
     IWDG_KR = 0x5555u;   /* unlock PR/RLR */
