@@ -44,13 +44,13 @@
     X(mtq_settle_s,     "mtq.settle_s",     "s",        0.0f, 10.0f, 0.02f, "coils-off time before the magnetometer sample") \
     X(mtq_on_frac_max,  "mtq.on_frac_max",  "-",        0.0f, 1.0f, 0.8f, "largest fraction of the period the coils are on") \
     X(mtq_avg_comp,     "mtq.avg_comp",     "-",        0.0f, 1.0f, 1.0f, "1: scale the dipole by period/on_time so the cycle-mean torque is the law's") \
-    X(coil_gain_x,      "coil.gain_x",      "A*m^2/A",  0.1f, 1e4f, 50.0f, "coil x dipole per ampere") \
-    X(coil_gain_y,      "coil.gain_y",      "A*m^2/A",  0.1f, 1e4f, 50.0f, "coil y dipole per ampere") \
-    X(coil_gain_z,      "coil.gain_z",      "A*m^2/A",  0.1f, 1e4f, 50.0f, "coil z dipole per ampere") \
+    X(coil_gain_x,      "coil.gain_x",      "A*m^2/A",  0.1f, 1e4f, 16.0f, "coil x dipole per ampere (plant sim/plant/coils.h)") \
+    X(coil_gain_y,      "coil.gain_y",      "A*m^2/A",  0.1f, 1e4f, 16.0f, "coil y dipole per ampere (plant sim/plant/coils.h)") \
+    X(coil_gain_z,      "coil.gain_z",      "A*m^2/A",  0.1f, 1e4f, 16.0f, "coil z dipole per ampere (plant sim/plant/coils.h)") \
     X(coil_res_x,       "coil.res_x",       "ohm",      0.1f, 1e4f, 25.0f, "coil x resistance") \
     X(coil_res_y,       "coil.res_y",       "ohm",      0.1f, 1e4f, 25.0f, "coil y resistance") \
     X(coil_res_z,       "coil.res_z",       "ohm",      0.1f, 1e4f, 25.0f, "coil z resistance") \
-    X(coil_v_supply,    "coil.v_supply",    "V",        0.5f, 100.0f, 5.0f, "H-bridge supply voltage") \
+    X(coil_v_supply,    "coil.v_supply",    "V",        0.5f, 100.0f, 12.0f, "H-bridge supply voltage") \
     X(coil_duty_max,    "coil.duty_max",    "-",        0.01f, 1.0f, 1.0f, "PWM duty limit") \
     X(coil_deadband,    "coil.deadband",    "-",        0.0f, 0.5f, 0.005f, "|duty| below this is commanded 0") \
     X(coil_m_max,       "coil.m_max",       "A*m^2",    0.01f, 1000.0f, 7.0f, "per-axis dipole limit used by every law (paper 000: 7)") \
