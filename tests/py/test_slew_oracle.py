@@ -29,7 +29,7 @@ int shim_plan(const double *in, double *out)
 {
     slew_params_default(&P);
     P.speed_gain = (float)in[0]; P.u_margin = (float)in[1]; P.brake = (uint8_t)in[2];
-    P.rate_max = (float)in[3]; P.hdot_max = (float)in[4];
+    P.rate_max = (float)in[3]; P.hdot_max = (float)in[4]; P.rotor_coupling = (uint8_t)in[15];
     AdcsStatus st = slew_plan(&P, (float)in[5],
         v3_make((float)in[6], (float)in[7], (float)in[8]),
         v3_make((float)in[9], (float)in[10], (float)in[11]),
@@ -80,9 +80,11 @@ def lib(tmp_path_factory):
 
 class Plan:
     def __init__(self, lib, mu=MU_DEFAULT, margin=0.05, brake=0, rate=0.08, hdot_max=0.0,
-                 phi0=PHI0, e=E_PAPER, h0=H0, inertia=INERTIA):
+                 phi0=PHI0, e=E_PAPER, h0=H0, inertia=INERTIA, coupling=1):
         self.lib = lib
-        a = (ctypes.c_double * 15)(mu, margin, brake, rate, hdot_max, phi0, *e, *h0, *inertia)
+        self.coupling = coupling
+        a = (ctypes.c_double * 16)(mu, margin, brake, rate, hdot_max, phi0, *e, *h0, *inertia,
+                                   coupling)
         o = (ctypes.c_double * 40)()
         self.status = lib.shim_plan(a, o)
         o = np.array(o[:32])
@@ -107,22 +109,31 @@ class Plan:
         return [(b[k], b[k + 1]) for k in range(4) if b[k + 1] > b[k]]
 
 
-def plant_rhs(plan, t_eval_of):
-    """Rigid body + three first-order wheel motors, voltages from the C plan."""
-    inertia, mu_im, tg = plan.inertia, plan.mu_gain * plan.i_m, plan.tg
+def plant_rhs(plan, t_eval_of, physical=True):
+    """Rigid body + three first-order wheel motors, voltages from the C plan.
+    h = I_M Omega (rotor speed relative to the body), I = inertia with the wheels locked.
+    physical: the motor torque tau = (mu I_M U - h)/T_g drives the rotor's ABSOLUTE rate,
+    I_M (Omega' + w'_s) = tau, so (I - I_M) w' = -w x (I w + h) - tau and h' = tau - I_M w'.
+    Otherwise (2.3) literally: h' = tau, I w' = -w x (I w + h) - h'."""
+    inertia, mu_im, tg, i_m = plan.inertia, plan.mu_gain * plan.i_m, plan.tg, plan.i_m
 
     def f(t, x):
         c = x[:9].reshape(3, 3)
         w, h = x[9:12], x[12:15]
         u = plan.ref(t_eval_of(t))["u"]
-        hdot = (mu_im * u - h) / tg
-        wdot = (-np.cross(w, inertia * w + h) - hdot) / inertia
+        tau = (mu_im * u - h) / tg
+        if physical:
+            wdot = (-np.cross(w, inertia * w + h) - tau) / (inertia - i_m)
+            hdot = tau - i_m * wdot
+        else:
+            hdot = tau
+            wdot = (-np.cross(w, inertia * w + h) - hdot) / inertia
         cdot = -np.cross(w[:, None], c, axis=0)  # dC_BN/dt = -[w x] C_BN
         return np.concatenate([cdot.ravel(), wdot, hdot])
     return f
 
 
-def simulate(plan, t_extra=5.0, u_override=None, rtol=1e-9):
+def simulate(plan, t_extra=5.0, u_override=None, rtol=1e-9, physical=True):
     """Integrate segment by segment (U is discontinuous at the switch times)."""
     x = np.concatenate([np.eye(3).ravel(), np.zeros(3), plan.h0])
     wmax_off_axis = 0.0
@@ -131,7 +142,7 @@ def simulate(plan, t_extra=5.0, u_override=None, rtol=1e-9):
 
         def t_in(t, a=a, b=b, eps=eps):
             return min(max(t, a + eps), b - eps) if b - a > 4 * eps else 0.5 * (a + b)
-        rhs = plant_rhs(plan, t_in)
+        rhs = plant_rhs(plan, t_in, physical)
         if u_override is not None:
             rhs = u_override(rhs, a, b)
         sol = solve_ivp(rhs, (a, b), x, method="DOP853", rtol=rtol, atol=rtol * 0.1,
@@ -231,8 +242,9 @@ def test_reference_is_momentum_conservation(lib, brake):
         r = p.ref(t)
         h_true = Rotation.from_rotvec(-p.e * r["phi"]).apply(p.h0) - p.inertia * p.e * r["phid"]
         np.testing.assert_allclose(r["h"], h_true, atol=2e-4)
-        # exact inverse of (2.3) on every segment, coast included
-        np.testing.assert_allclose(r["u"], (p.tg * r["hdot"] + r["h"]) / mu_im, atol=2e-4)
+        # exact inverse of (2.3) on every segment, coast included (+ the rotor's I_M w')
+        tau = r["hdot"] + p.i_m * p.e * r["phidd"]
+        np.testing.assert_allclose(r["u"], (p.tg * tau + r["h"]) / mu_im, atol=2e-4)
     # H' is the derivative of H (central differences inside segments)
     # (dt = 10 ms: the reference is float, t has a 2e-6 s ulp at 20 s)
     for t in np.linspace(0.01, p.T - 0.01, 300):
@@ -287,10 +299,10 @@ def test_zero_coast_voltage_of_the_paper_fails(lib):
             # replace the motor term with U^I = 0 (keep groups II/III exact)
             u = p.ref(t)["u"]
             u_grp1 = -(p.inertia * p.e) * p.w_c / mu_im
-            hdot = (mu_im * (u - u_grp1) - x[12:15]) / p.tg
+            tau = (mu_im * (u - u_grp1) - x[12:15]) / p.tg
             w = x[9:12]
-            d[9:12] = (-np.cross(w, p.inertia * w + x[12:15]) - hdot) / p.inertia
-            d[12:15] = hdot
+            d[9:12] = (-np.cross(w, p.inertia * w + x[12:15]) - tau) / (p.inertia - p.i_m)
+            d[12:15] = tau - p.i_m * d[9:12]
             return d
         return f
     x, _ = simulate(p, u_override=zero_on_coast, rtol=1e-5)
@@ -342,3 +354,22 @@ def test_default_speed_gain_within_wheel_limit(lib):
     assert p.mu_gain * p.u_max <= omega_max * (1 + 1e-6)
     assert np.abs(H0).max() / p.i_m < omega_max  # 133 rad/s, 1273 rpm
     assert p.speed_peak < omega_max
+
+
+def test_rotor_coupling_choice(lib):
+    """(2.3) taken literally ignores that the motor also carries the rotor along with the
+    body (I_M w').  The literal plan is exact on a literal plant, but on the physical
+    gyrostat (the project's plant) it misses; the default plan (rotor_coupling = 1) does not."""
+    lit = Plan(lib, coupling=0)
+    x, _ = simulate(lit, physical=False)
+    err_lit_on_lit = final_error_deg(lit, x)
+    x, _ = simulate(lit, physical=True)
+    err_lit_on_phys = final_error_deg(lit, x)
+    phys = Plan(lib, coupling=1)
+    x, _ = simulate(phys, physical=True)
+    err_phys = final_error_deg(phys, x)
+    print(f"literal (2.3) plan: {err_lit_on_lit:.2e} deg on a literal plant, "
+          f"{err_lit_on_phys:.3f} deg on the gyrostat; coupled plan {err_phys:.2e} deg")
+    assert err_lit_on_lit < 1e-3 and err_phys < 1e-3
+    # small (accel and brake nearly cancel) but 100x the coupled plan's error
+    assert err_lit_on_phys > 0.005 and err_lit_on_phys > 100 * err_phys

@@ -69,6 +69,7 @@ void slew_params_default(SlewParams *p)
     p->hdot_max = 0.0f;
     p->u_margin = 0.05f;
     p->brake = (uint8_t)SLEW_BRAKE_MIRRORED;
+    p->rotor_coupling = 1u;
     p->cycle_dt_s = 0.1f;
     p->k_rate = 0.5f;
     p->k_att = 1.0f;
@@ -97,7 +98,8 @@ AdcsStatus slew_params_check(const SlewParams *p)
     if (!adcs_isfinitef(p->u_margin) || p->u_margin < 0.0f || p->u_margin >= 0.9f) {
         return ADCS_E_PARAM;
     }
-    if (p->brake != (uint8_t)SLEW_BRAKE_MIRRORED && p->brake != (uint8_t)SLEW_BRAKE_BANG) {
+    if ((p->brake != (uint8_t)SLEW_BRAKE_MIRRORED && p->brake != (uint8_t)SLEW_BRAKE_BANG) ||
+        p->rotor_coupling > 1u) {
         return ADCS_E_PARAM;
     }
     if (!pos_finite(p->k_rate) || p->k_rate > 1.0f || !adcs_isfinitef(p->k_att) ||
@@ -178,8 +180,13 @@ static void eval_seg(const SlewPlan *pl, int seg, float t, SlewRef *r)
     r->h_grp_B[2] = h3;
     r->h_B = v3_add(v3_add(pl->h0_B, h1), v3_add(h2, h3));
     r->hdot_B = v3_add(h1d, v3_add(h2d, h3d));
+    /* The motor also accelerates the rotor with the body: I_M (Omega' + w'_s). */
+    r->tau_motor_B = r->hdot_B;
+    if (pl->rotor_coupling != 0u) {
+        r->tau_motor_B = v3_add(r->hdot_B, v3_scale(pl->e_B, pl->wheel_inertia * phidd));
+    }
     /* Exact inverse of (2.3). */
-    r->u_ff_V = v3_scale(v3_add(v3_scale(r->hdot_B, pl->tau), r->h_B), 1.0f / pl->mu_im);
+    r->u_ff_V = v3_scale(v3_add(v3_scale(r->tau_motor_B, pl->tau), r->h_B), 1.0f / pl->mu_im);
 }
 
 static int seg_of(const SlewPlan *pl, float t)
@@ -296,7 +303,7 @@ static bool plan_feasible(const SlewParams *p, SlewPlan *pl)
                 u_pk = (u > u_pk) ? u : u_pk;
                 w_pk = (w > w_pk) ? w : w_pk;
                 if (!(u <= pl->u_lim_V * (1.0f + SLEW_U_SLACK)) || !(w <= p->wheel_speed_max) ||
-                    (p->hdot_max > 0.0f && !(adcs_fabsf(r.hdot_B.v[i]) <= p->hdot_max))) {
+                    (p->hdot_max > 0.0f && !(adcs_fabsf(r.tau_motor_B.v[i]) <= p->hdot_max))) {
                     ok = false;
                 }
             }
@@ -335,6 +342,8 @@ AdcsStatus slew_plan(const SlewParams *p, float phi0, Vec3f e_B, Vec3f h0_B, Vec
     pl->tau = p->motor_tau_s;
     pl->mu_im = p->speed_gain * p->wheel_inertia;
     pl->brake = p->brake;
+    pl->rotor_coupling = p->rotor_coupling;
+    pl->wheel_inertia = p->wheel_inertia;
     pl->u_max_full = p->u_max_V;
     pl->u_lim_V = p->u_max_V * (1.0f - p->u_margin);
     if (!adcs_isfinitef(phi0) || !v3_is_finite(e_B) || !v3_is_finite(h0_B) ||
@@ -631,10 +640,13 @@ AdcsStatus slew_update(SlewState *s, const SlewParams *p, const SlewInput *in, S
     /* Zero-order-hold exact inverse of (2.3): constant U over dt takes H to
      * a H + (1 - a) mu I_M U, a = exp(-dt/T_g); aim at H_meas + dH_ref + dH_fb. */
     float g = -pl->mu_im * expm1f(-p->cycle_dt_s / pl->tau);
+    /* With rotor coupling the motor must also carry the rotor along with the body. */
+    float kc = (pl->rotor_coupling != 0u) ? pl->wheel_inertia : 0.0f;
     bool sat = false;
     for (int i = 0; i < 3; i++) {
         float u = h_meas.v[i] / pl->mu_im +
-                  (r1.h_B.v[i] - r0.h_B.v[i] + dh_fb.v[i]) / g;
+                  (r1.h_B.v[i] - r0.h_B.v[i] + kc * (r1.omega_B.v[i] - r0.omega_B.v[i]) +
+                   dh_fb.v[i]) / g;
         out->wheel_voltage_V[i] = clamp_sat(u, umax, &sat);
         s->u_prev_V[i] = out->wheel_voltage_V[i];
     }

@@ -12,7 +12,9 @@
  *  i.e. H0 held fixed in inertial space while the body turns (momentum conservation).
  *  R = [gamma nu mu] (columns, body components of xi1 xi2 xi3); R^-1 = R^T.
  *  Voltages are the exact inverse of (2.3) on every segment: U = (T_g H' + H)/(mu I_M);
- *  the coast and the initial voltages are NOT zero (they hold H).
+ *  the coast and the initial voltages are NOT zero (they hold H).  (2.3) holds for a body at
+ *  rest; the motor torque really drives the rotor's absolute rate, so with rotor_coupling
+ *  (default) H' is replaced by the motor torque H' + I_M w' (0.4 % in the example).
  *
  *  Sign notes where physics overrides the paper (tests/unit/fw/test_slew.c shows each):
  *  - (2.4) writes H_I = -mu I_M U_ms (1 - e^-t/Tg) with U = +U_ms, which contradicts (2.3);
@@ -68,6 +70,9 @@ typedef struct {
     float hdot_max;        /**< [N*m] wheel torque limit; 0 = not limited (the paper's model) */
     float u_margin;        /**< [-] fraction of U_ms kept free for feedback when planning */
     uint8_t brake;         /**< SlewBrake */
+    uint8_t rotor_coupling; /**< 1: the motor torque drives the rotor's absolute rate,
+                                 tau_m = H' + I_M w'_s (physics, the plant's gyrostat);
+                                 0: (2.3) literally, T_g H' + H = mu I_M U (body at rest) */
     float cycle_dt_s;      /**< [s] control period (zero-order hold of the voltage) */
     float k_rate;          /**< [-] fraction of the body-rate error removed per cycle, (0, 1] */
     float k_att;           /**< [1/s] attitude-error to rate-command gain */
@@ -105,6 +110,8 @@ typedef struct {
     Vec3f h0_xi;        /**< [N*m*s] H0 in the xi frame (H0_xi3 = 0) */
     /* group I profile */
     uint8_t brake;      /**< SlewBrake used */
+    uint8_t rotor_coupling; /**< SlewParams.rotor_coupling used */
+    float wheel_inertia; /**< [kg*m^2] I_M */
     float frac;         /**< [-] acceleration voltage fraction f of U_ms */
     float w_inf;        /**< [rad/s] asymptotic rate at f U_ms: mu I_M f U_ms / D */
     float w_c;          /**< [rad/s] peak (= coast) rate */
@@ -131,7 +138,8 @@ typedef struct {
     Vec3f h_B;          /**< [N*m*s] total wheel momentum (groups I+II+III incl. H0) */
     Vec3f hdot_B;       /**< [N*m] its rate */
     Vec3f h_grp_B[3];   /**< [N*m*s] groups I, II, III (II and III relative to H0) */
-    Vec3f u_ff_V;       /**< [V] exact inverse of (2.3) */
+    Vec3f tau_motor_B;  /**< [N*m] motor torque on the rotors: H' (+ I_M w' with coupling) */
+    Vec3f u_ff_V;       /**< [V] exact inverse of (2.3): (T_g tau_motor + H) / (mu I_M) */
     int   segment;
 } SlewRef;
 

@@ -85,6 +85,7 @@ END_TEST
 START_TEST(test_group1_sign_and_major_axis_voltage)
 {
     SlewParams p = params();
+    p.rotor_coupling = 0; /* the paper's (2.2)-(2.4) literally */
     SlewPlan pl = plan_example(&p, v3_zero()); /* H0 = 0: group I alone */
     ck_assert_int_eq(pl.status, ADCS_OK);
     ck_near(pl.frac, 1.0 - p.u_margin, 1e-3); /* only the feedback margin is kept */
@@ -97,6 +98,18 @@ START_TEST(test_group1_sign_and_major_axis_voltage)
         ck_near(r.u_ff_V.v[i], -pl.frac * p.u_max_V * pl.beta_B.v[i] / pl.beta_B.v[2], 2e-4);
     }
     ck_near(r.u_ff_V.v[2], -pl.frac * p.u_max_V, 2e-4);
+    /* With rotor coupling the motor also accelerates the rotor with the body: + T_g w' / mu. */
+    p.rotor_coupling = 1;
+    SlewPlan pc = plan_example(&p, v3_zero());
+    SlewRef rc;
+    slew_reference(&pc, 0.5f * pc.t1, &rc);
+    float mu_im = p.speed_gain * p.wheel_inertia;
+    for (int i = 0; i < 3; i++) {
+        float u_literal = (p.motor_tau_s * rc.hdot_B.v[i] + rc.h_B.v[i]) / mu_im;
+        ck_near(rc.u_ff_V.v[i] - u_literal,
+                p.motor_tau_s * rc.phi_ddot * pc.e_B.v[i] / p.speed_gain, 2e-4);
+    }
+    ck_assert(p.motor_tau_s * rc.phi_ddot * fabsf(pc.e_B.v[2]) / p.speed_gain > 0.01f);
     /* Body momentum I w = I e phi' equals minus the wheels': total momentum stays zero. */
     Vec3f k = v3_add(v3_make(50.0f * r.omega_B.v[0], 70.0f * r.omega_B.v[1],
                              90.0f * r.omega_B.v[2]), r.h_B);
@@ -303,22 +316,24 @@ typedef struct {
     double q[4], w[3], h[3];
 } Plant;
 typedef struct {
-    double I[3], mu_im, tg;
+    double I[3], mu_im, tg, i_m;
     double u[3];
 } PlantPar;
 
 static void plant_deriv(const PlantPar *pp, const Plant *x, Plant *d)
 {
-    double k[3], hd[3];
+    /* h = I_M Omega (relative); the motor torque drives the rotor's absolute rate:
+     * (I - I_M) w' = -w x (I w + h) - tau,  h' = tau - I_M w'  (as sim/plant's gyrostat). */
+    double k[3], tau[3];
     for (int i = 0; i < 3; i++) {
         k[i] = pp->I[i] * x->w[i] + x->h[i];
-        hd[i] = (pp->mu_im * pp->u[i] - x->h[i]) / pp->tg;
+        tau[i] = (pp->mu_im * pp->u[i] - x->h[i]) / pp->tg;
     }
     double wxk[3] = {x->w[1] * k[2] - x->w[2] * k[1], x->w[2] * k[0] - x->w[0] * k[2],
                      x->w[0] * k[1] - x->w[1] * k[0]};
     for (int i = 0; i < 3; i++) {
-        d->h[i] = hd[i];
-        d->w[i] = (-wxk[i] - hd[i]) / pp->I[i];
+        d->w[i] = (-wxk[i] - tau[i]) / (pp->I[i] - pp->i_m);
+        d->h[i] = tau[i] - pp->i_m * d->w[i];
     }
     /* d/dt q = 1/2 q (x) [0, w] (the firmware's convention, pinned in test_math.c) */
     const double *q = x->q, *w = x->w;
@@ -382,7 +397,7 @@ static LoopResult run_loop(double inertia_scale, const double w0[3], bool use_at
 
     PlantPar pp = {{50 * inertia_scale, 70 * inertia_scale, 90 * inertia_scale},
                    (double)p.speed_gain * (double)p.wheel_inertia, (double)p.motor_tau_s,
-                   {0, 0, 0}};
+                   (double)p.wheel_inertia, {0, 0, 0}};
     Plant x = {{q0.q[0], q0.q[1], q0.q[2], q0.q[3]}, {w0[0], w0[1], w0[2]}, {20.0, 0, 0}};
     LoopResult res = {0, 0, 0, -1, 0};
     int n_cycles = (int)((pl.T + 15.0f) / p.cycle_dt_s);
@@ -453,7 +468,7 @@ START_TEST(test_closed_loop_nominal)
     /* the zero-order-hold feedforward alone already lands the nominal slew */
     ck_assert_msg(ff.err_deg < 0.05, "feedforward only %g deg", ff.err_deg);
     LoopResult r = run_loop(1.0, w0, true);
-    printf("slew closed loop nominal: final error %.4f deg, |w| %.2e rad/s, done at %.1f s, "
+    printf("slew closed loop nominal: final error %.2e deg, |w| %.2e rad/s, done at %.1f s, "
            "peak |U| %.2f V\n", r.err_deg, r.w_end, r.t_done, r.u_peak);
     ck_assert_msg(r.err_deg < 0.05, "final error %g deg", r.err_deg);
     ck_assert(r.w_end < 1e-4);
@@ -468,7 +483,7 @@ START_TEST(test_closed_loop_perturbed_needs_feedback)
     const double w0[3] = {1.7e-3, -1.7e-3, 1.7e-3};
     LoopResult fb = run_loop(1.08, w0, true);
     LoopResult ff = run_loop(1.08, w0, false);
-    printf("slew closed loop, inertia +8%%, 0.1 deg/s tumble: %.4f deg with feedback "
+    printf("slew closed loop, inertia +8%%, 0.1 deg/s tumble: %.2e deg with feedback "
            "(done at %.1f s, %u saturated cycles), %.3f deg feedforward only\n",
            fb.err_deg, fb.t_done, (unsigned)fb.saturated, ff.err_deg);
     ck_assert_msg(fb.err_deg < 0.1, "with feedback %g deg", fb.err_deg);
