@@ -143,6 +143,12 @@ void plant_config_defaults(PlantConfig *c)
     coil_sense_params_defaults(&c->coil_sense);
 
     c->stand_enabled = false;
+    stand_params_default(&c->stand);
+    c->stand_lat_rad = STAND_MOSCOW_LAT_DEG * PLANT_PI / 180.0;
+    c->stand_lon_rad = STAND_MOSCOW_LON_DEG * PLANT_PI / 180.0;
+    c->stand_alt_m = 150.0;
+    c->stand_b_T = STAND_FIELD_T;
+    c->stand_decl_rad = STAND_DECLINATION_DEG * PLANT_PI / 180.0;
     c->att_init = PLANT_ATT_EULER_YZX;
     c->q_BO0[0] = 1.0;
     c->rate_frame = PLANT_RATE_REL_ORBIT;
@@ -218,6 +224,21 @@ int plant_config_check(const PlantConfig *c, char *err, int err_len)
         (c->wheel_h0[0] != 0.0 || c->wheel_h0[1] != 0.0 || c->wheel_h0[2] != 0.0)) {
         CFG_FAIL("init: wheel momentum given but the spacecraft has no wheels");
     }
+    if (c->stand_enabled) {
+        const double v[] = {c->stand_lat_rad, c->stand_lon_rad, c->stand_alt_m, c->stand_b_T,
+                            c->stand_decl_rad, c->stand_phi0_rad, c->stand_phidot0_rad_s};
+        if (!finite_n(v, 7) || fabs(c->stand_lat_rad) > 0.5 * PLANT_PI || !(c->stand_b_T > 0.0)) {
+            CFG_FAIL("stand: site, field or initial state out of range");
+        }
+        if (c->physics.inertia_B[1][2] != 0.0) {
+            CFG_FAIL("stand: the stand model has no J_yz product of inertia (set it to 0)");
+        }
+        double n = sqrt(c->stand.n_B[0] * c->stand.n_B[0] + c->stand.n_B[1] * c->stand.n_B[1] +
+                        c->stand.n_B[2] * c->stand.n_B[2]);
+        if (!(fabs(n - 1.0) <= 1e-6)) {
+            CFG_FAIL("stand: suspension axis must be a unit vector (norm %g)", n);
+        }
+    }
     if (!(isfinite(c->dt_s) && c->dt_s > 0.0 && c->dt_s <= 1.0)) {
         CFG_FAIL("run: plant step %g s outside (0, 1]", c->dt_s);
     }
@@ -236,6 +257,183 @@ static void dcm_BN_of(const Plant *p, double d[3][3])
     dq_to_dcm(p->st.q_BN, d);
 }
 
+/* ---------------------------------------------------------------- test stand */
+/* Body from lab (NED) at phi = 0: n points up, body x's horizontal projection points north
+ * (stand.h); columns are the images of N, E, D. */
+static void stand_dcm_bl0(const double n[3], double d[3][3])
+{
+    double x[3] = {1.0, 0.0, 0.0};
+    if (fabs(n[0]) > 1.0 - 1e-9) { /* n along x: body y as the reference (as stand.c) */
+        x[0] = 0.0;
+        x[1] = 1.0;
+    }
+    double c = x[0] * n[0] + x[1] * n[1] + x[2] * n[2], e1[3], e2[3];
+    for (int i = 0; i < 3; i++) {
+        e1[i] = x[i] - c * n[i];
+    }
+    double en = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+    for (int i = 0; i < 3; i++) {
+        e1[i] /= en;
+    }
+    dv3_cross(e1, n, e2); /* east = down x north = (-n) x e1 */
+    for (int i = 0; i < 3; i++) {
+        d[i][0] = e1[i];
+        d[i][1] = e2[i];
+        d[i][2] = -n[i];
+    }
+}
+
+/* dcm_BL(phi): the body turned by +phi about n, so lab vectors turn by -phi in body axes. */
+static void stand_dcm_bl(const Plant *p, double phi, double d[3][3])
+{
+    const double *n = p->cfg.stand.n_B;
+    double c = cos(phi), s = -sin(phi), r[3][3];
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            double nx = 0.0; /* [n x] */
+            if (i == 0 && j == 1) nx = -n[2];
+            if (i == 0 && j == 2) nx = n[1];
+            if (i == 1 && j == 0) nx = n[2];
+            if (i == 1 && j == 2) nx = -n[0];
+            if (i == 2 && j == 0) nx = -n[1];
+            if (i == 2 && j == 1) nx = n[0];
+            r[i][j] = (i == j ? c : 0.0) + s * nx + (1.0 - c) * n[i] * n[j];
+        }
+    }
+    m3_mul(CM(r), CM(p->stand_dcm_BL0), d);
+}
+
+static int stand_init(Plant *p, char *err, int err_len)
+{
+    const PlantConfig *c = &p->cfg;
+    StandParams *sp = &p->cfg.stand;
+    sp->j_x = c->physics.inertia_B[0][0];
+    sp->j_y = c->physics.inertia_B[1][1];
+    sp->j_z = c->physics.inertia_B[2][2];
+    sp->j_xy = -c->physics.inertia_B[0][1];
+    sp->j_xz = -c->physics.inertia_B[0][2];
+    sp->coil = c->physics.coils[0];
+    sp->l_max_Am2 = c->physics.coils[0].m_max_Am2;
+    sp->coil_dynamics = true;
+    if (c->field_model == GEOMAG_IGRF) { /* loaded by plant_init */
+        stand_site_field(&p->field, c->stand_lat_rad, c->stand_lon_rad, c->stand_alt_m,
+                         c->stand_b_T, c->stand_decl_rad, sp->b_L_T, NULL);
+    }
+    PhysStatus ps = stand_params_check(sp);
+    if (ps != PHYS_OK) {
+        snprintf(err, (size_t)err_len, "stand: %s", phys_status_str(ps));
+        return -1;
+    }
+    stand_dcm_bl0(sp->n_B, p->stand_dcm_BL0);
+    stand_state_init(&p->stand_st, sp, c->stand_phi0_rad, c->stand_phidot0_rad_s);
+    p->in.supply_V = c->supply_V;
+    mag_reset(&p->mag, c->seed);
+    gyro_reset(&p->gyro, c->seed);
+    sun_reset(&p->sun, c->seed);
+    tach_reset(&p->tach, c->seed);
+    coil_sense_reset(&p->coil_sense, c->seed);
+    return 0;
+}
+
+static void stand_inputs(const Plant *p, StandInputs *in)
+{
+    memset(in, 0, sizeof *in);
+    in->coil_duty = p->in.coil_duty[0];
+    in->supply_V = p->in.supply_V;
+}
+
+/* Body rate in body axes: the turn plus the Earth's rotation (the lab is not inertial; a
+ * gyro sees 15 deg/h). */
+static void stand_omega_B(const Plant *p, double phidot, double phi, double w_B[3],
+                          bool with_earth)
+{
+    for (int i = 0; i < 3; i++) {
+        w_B[i] = phidot * p->cfg.stand.n_B[i];
+    }
+    if (with_earth) {
+        double d[3][3], we_L[3] = {EARTH_OMEGA_RAD_S * cos(p->cfg.stand_lat_rad), 0.0,
+                                   -EARTH_OMEGA_RAD_S * sin(p->cfg.stand_lat_rad)}, we_B[3];
+        stand_dcm_bl(p, phi, d);
+        dm3_mulv(CM(d), we_L, we_B);
+        for (int i = 0; i < 3; i++) {
+            w_B[i] += we_B[i];
+        }
+    }
+}
+
+static int stand_plant_step(Plant *p)
+{
+    StandInputs in;
+    stand_inputs(p, &in);
+    double w0[3], w1[3];
+    stand_omega_B(p, p->stand_st.phidot_rad_s, p->stand_st.phi_rad, w0, true);
+    PhysStatus s = stand_step(&p->stand_st, &p->cfg.stand, &in, p->cfg.dt_s);
+    if (s != PHYS_OK) {
+        p->step_errors++;
+        return -1;
+    }
+    stand_omega_B(p, p->stand_st.phidot_rad_s, p->stand_st.phi_rad, w1, true);
+    for (int k = 0; k < 3; k++) {
+        p->gyro_angle_B[k] += 0.5 * (w0[k] + w1[k]) * p->cfg.dt_s;
+    }
+    p->gyro_since_s += p->cfg.dt_s;
+    p->step_count++;
+    return 0;
+}
+
+static void stand_sample_sensors(Plant *p, PlantSensors *o)
+{
+    const double t = plant_time(p);
+    double b_B[3], i_A[3] = {p->stand_st.coil_current_A, 0.0, 0.0};
+    stand_field_B(&p->cfg.stand, p->stand_st.phi_rad, b_B);
+    mag_sample(&p->cfg.mag, &p->mag, t, b_B, i_A, o->mag_B, &o->mag_valid);
+    double w[3], dt_g = p->cfg.dt_s;
+    if (p->gyro_since_s > 0.0) {
+        dt_g = p->gyro_since_s;
+        for (int k = 0; k < 3; k++) {
+            w[k] = p->gyro_angle_B[k] / dt_g;
+        }
+    } else {
+        stand_omega_B(p, p->stand_st.phidot_rad_s, p->stand_st.phi_rad, w, true);
+    }
+    gyro_sample(&p->cfg.gyro, &p->gyro, t, dt_g, w, o->gyro_B, &o->gyro_valid);
+    memset(p->gyro_angle_B, 0, sizeof p->gyro_angle_B);
+    p->gyro_since_s = 0.0;
+    double s_B[3] = {1.0, 0.0, 0.0};
+    sun_sample(&p->cfg.sun, &p->sun, t, s_B, true, o->sun_B, &o->sun_valid); /* indoors */
+    double zero[3] = {0.0, 0.0, 0.0};
+    tach_sample(&p->cfg.tach, &p->tach, t, zero, o->wheel_speed, &o->wheel_valid);
+    coil_sense_sample(&p->cfg.coil_sense, &p->coil_sense, i_A, o->coil_current);
+    o->coil_temp_C[0] = p->stand_st.coil_temp_C;
+    o->coil_temp_C[1] = o->coil_temp_C[2] = p->cfg.stand.coil.t_amb_C;
+    o->supply_V = p->in.supply_V;
+}
+
+static void stand_truth(const Plant *p, PlantTruth *o)
+{
+    const StandParams *sp = &p->cfg.stand;
+    double d[3][3];
+    stand_dcm_bl(p, p->stand_st.phi_rad, d);
+    dcm_to_quat(CM(d), o->q_BN);
+    memcpy(o->q_BO, o->q_BN, sizeof o->q_BO);
+    dcm_to_euler_yzx(CM(d), o->euler_yzx);
+    stand_omega_B(p, p->stand_st.phidot_rad_s, p->stand_st.phi_rad, o->omega_BO_B, false);
+    memcpy(o->omega_BN_B, o->omega_BO_B, sizeof o->omega_BN_B);
+    stand_field_B(sp, p->stand_st.phi_rad, o->b_B);
+    StandInputs in;
+    stand_inputs(p, &in);
+    o->dipole_B[0] = stand_coil_dipole(sp, &in, &p->stand_st);
+    o->coil_current[0] = p->stand_st.coil_current_A;
+    dv3_cross(o->dipole_B, o->b_B, o->torque_mag_B);
+    /* momentum J omega (relative to the lab), in lab axes */
+    double J[3][3] = {{sp->j_x, -sp->j_xy, -sp->j_xz}, {-sp->j_xy, sp->j_y, 0.0},
+                      {-sp->j_xz, 0.0, sp->j_z}}, h_B[3];
+    dm3_mulv(CM(J), o->omega_BO_B, h_B);
+    dm3_tmulv(CM(d), h_B, o->h_total_N);
+    o->energy_J = stand_energy(sp, &p->stand_st);
+    o->eclipse = true; /* no sun indoors */
+}
+
 int plant_init(Plant *p, const PlantConfig *c, char *err, int err_len)
 {
     if (p == NULL || c == NULL) {
@@ -243,10 +441,6 @@ int plant_init(Plant *p, const PlantConfig *c, char *err, int err_len)
         return -1;
     }
     if (plant_config_check(c, err, err_len) != 0) {
-        return -1;
-    }
-    if (c->stand_enabled) {
-        snprintf(err, (size_t)err_len, "stand: the test-stand plant is not wired in yet");
         return -1;
     }
     memset(p, 0, sizeof *p);
@@ -268,6 +462,9 @@ int plant_init(Plant *p, const PlantConfig *c, char *err, int err_len)
         p->field.kind = c->field_model;
     }
 
+    if (c->stand_enabled) {
+        return stand_init(p, err, err_len);
+    }
     OrbitSample os;
     double b_N[3];
     field_at(p, 0.0, &os, b_N);
@@ -385,6 +582,9 @@ static void held_field(Plant *p, double t_hold, double b_N[3], double r_N[3])
 
 int plant_step(Plant *p)
 {
+    if (p->cfg.stand_enabled) {
+        return stand_plant_step(p);
+    }
     const double dt = p->cfg.dt_s;
     const double t0 = plant_time(p);
     double t_hold = p->cfg.field_hold == PLANT_HOLD_MIDPOINT ? t0 + 0.5 * dt : t0;
@@ -413,6 +613,10 @@ void plant_sample_sensors(Plant *p, PlantSensors *o)
     const double t = plant_time(p);
     memset(o, 0, sizeof *o);
     o->t_s = t;
+    if (p->cfg.stand_enabled) {
+        stand_sample_sensors(p, o);
+        return;
+    }
 
     OrbitSample os;
     double b_N[3], b_B[3], dcm_BN[3][3];
@@ -458,6 +662,10 @@ void plant_truth(const Plant *p, PlantTruth *o)
     const double t = plant_time(p);
     memset(o, 0, sizeof *o);
     o->t_s = t;
+    if (p->cfg.stand_enabled) {
+        stand_truth(p, o);
+        return;
+    }
     OrbitSample os;
     PhysicsInputs in = p->in;
     field_at(p, t, &os, in.b_N);

@@ -21,6 +21,7 @@
 #include "plant/physics.h"
 #include "plant/plant.h"
 #include "plant/sensors.h"
+#include "plant/stand.h"
 
 #define PLANT_PATH_MAX 256
 
@@ -53,8 +54,22 @@ struct PlantConfig {
     TachParams      tach;
     CoilSenseParams coil_sense;
 
-    /* ground test stand (paper 000, eq. 10-12) instead of the orbiting body */
+    /* Ground test stand (paper 000, eq. 10-12) instead of the orbiting body.  The stand takes
+     * its inertia from physics.inertia_B (J_yz must be 0), its coil from physics.coils[0]
+     * (body x) and the supply above; the site field is IGRF's inclination at the site with the
+     * paper's |B| and declination when field_model is IGRF, else stand_params_default's.
+     * In stand mode the "orbital" frame of PlantTruth is the lab frame L (NED), the gyro sees
+     * phi' n plus the Earth's rotation, the sun sensor is invalid (indoors) and init.* keys
+     * other than the stand's are not used. */
     bool            stand_enabled;
+    StandParams     stand;           /**< axis n, model, damping (rest filled by plant_init) */
+    double          stand_lat_rad;   /**< [rad] geodetic latitude of the site */
+    double          stand_lon_rad;   /**< [rad] east longitude */
+    double          stand_alt_m;     /**< [m] height */
+    double          stand_b_T;       /**< [T] |B| at the site (paper: 51 uT) */
+    double          stand_decl_rad;  /**< [rad] magnetic declination (paper: 7 deg) */
+    double          stand_phi0_rad;  /**< [rad] initial turn angle */
+    double          stand_phidot0_rad_s; /**< [rad/s] initial turn rate */
 
     /* initial state */
     PlantAttInit    att_init;
@@ -75,6 +90,8 @@ struct Plant {
     PhysicsState   st;
     PhysicsInputs  in;             /**< inputs of the last step (duty, voltages, field...) */
     PhysicsOutputs out;            /**< observables after the last step */
+    StandState     stand_st;
+    double         stand_dcm_BL0[3][3]; /**< body from lab at phi = 0 */
     MagState       mag;
     GyroState      gyro;
     SunState       sun;

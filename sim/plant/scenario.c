@@ -81,7 +81,7 @@ typedef enum { D_PC, D_RC } KDest;
 typedef enum {
     SP_NONE, SP_ALTITUDE, SP_DURATION, SP_EULER, SP_QBO, SP_OMEGA_BO, SP_OMEGA_BN,
     SP_INERTIA_DIAG, SP_INERTIA_PROD, SP_FIELD_MODEL, SP_FIELD_HOLD, SP_SEED, SP_NMAX,
-    SP_FAULT_KIND
+    SP_FAULT_KIND, SP_STAND_MODEL
 } KSpecial;
 
 typedef struct {
@@ -99,6 +99,7 @@ typedef struct {
 
 static const char *const W_FIELD[] = {"paper_dipole", "tilted_dipole", "igrf", NULL};
 static const char *const W_HOLD[] = {"midpoint", "start", NULL};
+static const char *const W_STAND[] = {"exact", "paper", NULL};
 static const char *const W_FAULT[] = {"none", "stuck", "dropout", "nan", "spike", "bias_jump",
                                       NULL};
 
@@ -199,6 +200,19 @@ static const KeyDef KEYS[] = {
     {"coil_sense.lsb", T_NUM, U_CURRENT, 1, 0, 10, PC(coil_sense.lsb_A), 0, SP_NONE, NULL},
 
     {"stand.enabled", T_BOOL, U_NONE, 1, 0, 0, PC(stand_enabled), 0, SP_NONE, NULL},
+    {"stand.model", T_WORD, U_NONE, 1, 0, 0, PC(stand.model), 0, SP_STAND_MODEL, NULL},
+    {"stand.axis", T_NUM, U_DIMLESS, 3, -1, 1, PC(stand.n_B), 0, SP_NONE, NULL},
+    {"stand.damping", T_NUM, U_VISC, 1, 0, 10, PC(stand.c_damp_Nms), 0, SP_NONE, NULL},
+    {"stand.omega0", T_NUM, U_RATE, 1, 1e-6, 1, PC(stand.omega0_rad_s), 0, SP_NONE, NULL},
+    {"stand.latitude", T_NUM, U_ANGLE, 1, -SCN_PI / 2, SCN_PI / 2, PC(stand_lat_rad), 0, SP_NONE,
+     NULL},
+    {"stand.longitude", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(stand_lon_rad), 0, SP_NONE,
+     NULL},
+    {"stand.altitude", T_NUM, U_LENGTH, 1, -500, 1e4, PC(stand_alt_m), 0, SP_NONE, NULL},
+    {"stand.field", T_NUM, U_FIELD, 1, 1e-6, 1e-3, PC(stand_b_T), 0, SP_NONE, NULL},
+    {"stand.declination", T_NUM, U_ANGLE, 1, -SCN_PI, SCN_PI, PC(stand_decl_rad), 0, SP_NONE, NULL},
+    {"stand.phi0", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(stand_phi0_rad), 0, SP_NONE, NULL},
+    {"stand.phidot0", T_NUM, U_RATE, 1, -10, 10, PC(stand_phidot0_rad_s), 0, SP_NONE, NULL},
 };
 #define N_KEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 
@@ -604,7 +618,8 @@ static int apply_key(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int n
         return 0;
     }
     /* T_WORD */
-    const char *const *words = k->sp == SP_FIELD_MODEL ? W_FIELD : W_HOLD;
+    const char *const *words =
+        k->sp == SP_FIELD_MODEL ? W_FIELD : (k->sp == SP_STAND_MODEL ? W_STAND : W_HOLD);
     int idx = word_index(words, tok[0]);
     if (idx < 0) {
         char wl[128];
@@ -614,6 +629,8 @@ static int apply_key(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int n
     if (k->sp == SP_FIELD_MODEL) {
         c->pc.field_model = idx == 0 ? GEOMAG_PAPER_DIPOLE
                                      : (idx == 1 ? GEOMAG_TILTED_DIPOLE : GEOMAG_IGRF);
+    } else if (k->sp == SP_STAND_MODEL) {
+        c->pc.stand.model = idx == 0 ? STAND_EXACT : STAND_PAPER;
     } else {
         c->pc.field_hold = idx == 0 ? PLANT_HOLD_MIDPOINT : PLANT_HOLD_START;
     }
@@ -1052,6 +1069,9 @@ int scenario_write(const char *path, const PlantConfig *pc, const RunConfig *rc)
             continue;
         case SP_FIELD_HOLD:
             fprintf(f, "%s = %s\n", k->key, W_HOLD[pc->field_hold == PLANT_HOLD_START ? 1 : 0]);
+            continue;
+        case SP_STAND_MODEL:
+            fprintf(f, "%s = %s\n", k->key, W_STAND[pc->stand.model == STAND_PAPER ? 1 : 0]);
             continue;
         case SP_SEED:
             fprintf(f, "%s = %llu -\n", k->key, (unsigned long long)rc->seed);

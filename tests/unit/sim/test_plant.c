@@ -474,8 +474,9 @@ START_TEST(test_bad_inputs)
     ck_assert_ptr_nonnull(strstr(err, "q_BO"));
     base_config(&c);
     c.stand_enabled = true;
+    c.physics.inertia_B[1][2] = c.physics.inertia_B[2][1] = 0.1;
     ck_assert_int_eq(plant_init(&plant, &c, err, (int)sizeof err), -1);
-    ck_assert_ptr_nonnull(strstr(err, "stand"));
+    ck_assert_ptr_nonnull(strstr(err, "J_yz"));
 }
 END_TEST
 
@@ -500,6 +501,72 @@ START_TEST(test_nan_commands_rejected)
 }
 END_TEST
 
+START_TEST(test_stand_mode)
+{
+    PlantConfig c;
+    base_config(&c);
+    c.stand_enabled = true;
+    c.physics.wheels_present = false;
+    memset(c.physics.inertia_B, 0, sizeof c.physics.inertia_B);
+    for (int k = 0; k < 3; k++) {
+        c.physics.inertia_B[k][k] = 0.59;
+    }
+    c.physics.coils[0].m_max_Am2 = 1.66;
+    c.stand.n_B[0] = 0.1; /* an axis a little off body y, as a real suspension */
+    c.stand.n_B[1] = sqrt(1.0 - 0.01 - 0.0025);
+    c.stand.n_B[2] = 0.05;
+    c.stand_phi0_rad = 0.1;
+    c.stand_phidot0_rad_s = 0.0051;
+    init_ok(&plant, &c);
+    PlantSensors s;
+    PlantTruth t0, t;
+    plant_truth(&plant, &t0);
+    double e_L[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int cyc = 0; cyc < 200; cyc++) {
+        plant_sample_sensors(&plant, &s);
+        plant_truth(&plant, &t);
+        /* field: the constant lab field seen through the body attitude the truth reports */
+        double b_L[3] = {0, 0, 0}, up_N[3];
+        for (int i = 0; i < 3; i++) {
+            double col[3];
+            body_to_inertial(t.q_BN, e_L[i], col); /* row i of dcm_BL as a lab vector */
+            for (int j = 0; j < 3; j++) {
+                b_L[j] += col[j] * t.b_B[i];
+            }
+        }
+        for (int j = 0; j < 3; j++) {
+            ck_near(b_L[j], plant.cfg.stand.b_L_T[j], 1e-15);
+            ck_near(s.mag_B[j], t.b_B[j], 1e-15); /* coil off, ideal magnetometer */
+        }
+        body_to_inertial(t.q_BN, c.stand.n_B, up_N);
+        ck_near(up_N[2], -1.0, 1e-12); /* the suspension axis points up (-D) */
+        /* gyro: the turn plus the Earth's rotation, 7.29e-5 rad/s */
+        double d[3];
+        for (int k = 0; k < 3; k++) {
+            d[k] = s.gyro_B[k] - t.omega_BN_B[k];
+        }
+        ck_near(norm3(d), EARTH_OMEGA_RAD_S, 1e-9);
+        ck_assert(!s.sun_valid);
+        for (int k = 0; k < 10; k++) {
+            ck_assert_int_eq(plant_step(&plant), 0);
+        }
+    }
+    /* coil off, no damping: the exact stand model keeps phi' and the energy */
+    plant_truth(&plant, &t);
+    ck_near(t.energy_J, t0.energy_J, 1e-12 * t0.energy_J);
+    ck_near(norm3(t.omega_BN_B), 0.0051, 1e-12);
+    /* coil on: the torque about n changes the rate */
+    double duty[3] = {1.0, 0.0, 0.0};
+    plant_set_coil_duty(&plant, duty);
+    for (int k = 0; k < 1000; k++) {
+        plant_step(&plant);
+    }
+    plant_truth(&plant, &t);
+    ck_assert(fabs(t.dipole_B[0]) > 1.0 && fabs(t.dipole_B[0]) <= 1.66);
+    ck_assert(fabs(norm3(t.omega_BN_B) - 0.0051) > 1e-4);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("sim_plant");
@@ -515,6 +582,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_field_hold_accuracy);
     tcase_add_test(tc, test_bad_inputs);
     tcase_add_test(tc, test_nan_commands_rejected);
+    tcase_add_test(tc, test_stand_mode);
     suite_add_tcase(s, tc);
     return s;
 }
