@@ -13,3 +13,8 @@ ifneq ($(and $(HAVE_APP),$(SIL_REAL)),)
 EXTRA_TEST_DEPS += $(PIL_DEPS)
 EXTRA_TESTS += pil_short=$(VENV_PY)\ tools/pil.py\ --build\ $(BUILD)\ --work\ $(BUILD)/pil-short\ --duration-s\ 600
 endif
+
+.PHONY: bench-pil
+bench-pil: $(PIL_DEPS)
+	@$(VENV_PY) tools/bench_pil.py --build $(BUILD)
+_bench: bench-pil
