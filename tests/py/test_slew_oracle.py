@@ -373,3 +373,22 @@ def test_rotor_coupling_choice(lib):
     assert err_lit_on_lit < 1e-3 and err_phys < 1e-3
     # small (accel and brake nearly cancel) but 100x the coupled plan's error
     assert err_lit_on_phys > 0.005 and err_lit_on_phys > 100 * err_phys
+
+
+def test_printed_gamma_formula_does_not_give_the_papers_gamma():
+    """(2.10)'s closed form as printed (C = -(a3 v2 v3 - a2 v3^2 + a1 v2 v3 - v1^2 a2) /
+    (a3 v2^2 - a2 v3 v2 + a3 v1^2 - a1 v1), gamma3 = [1 + C^2 + ((C v2 + v3)/v1)^2]^-1/2,
+    gamma2 = C gamma3) does not reproduce the paper's own gamma = (0.58, 0.47, 0.66); the
+    constraints (2.10) themselves do (for e_H0 = x: C = gamma2/gamma3 = v2/v3).  The planner
+    solves (2.10) directly (rejection of H0 from e) and never divides by v1."""
+    a1, a2, a3 = 1.0, 0.0, 0.0
+    v1, v2, v3 = E_PAPER
+    C = -(a3 * v2 * v3 - a2 * v3 ** 2 + a1 * v2 * v3 - v1 ** 2 * a2) / (
+        a3 * v2 ** 2 - a2 * v3 * v2 + a3 * v1 ** 2 - a1 * v1)
+    g3 = (1 + C ** 2 + ((C * v2 + v3) / v1) ** 2) ** -0.5
+    g_printed = np.array([(-C * g3 * v2 - g3 * v3) / v1, C * g3, g3])
+    assert np.abs(np.abs(g_printed) - [0.58, 0.47, 0.66]).max() > 0.2
+    C_ok = v2 / v3
+    g3 = (1 + C_ok ** 2 + ((C_ok * v2 + v3) / v1) ** 2) ** -0.5
+    g_ok = np.array([(-C_ok * g3 * v2 - g3 * v3) / v1, C_ok * g3, g3])
+    np.testing.assert_allclose(g_ok, [0.58, 0.47, 0.66], atol=0.006)
