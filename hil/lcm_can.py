@@ -83,3 +83,58 @@ def from_lcm(m):
     return can.Message(timestamp=m.t_us / 1e6, arbitration_id=m.id, is_extended_id=m.extended,
                        is_remote_frame=m.rtr, is_error_frame=m.error, dlc=m.dlc,
                        data=bytes(m.data[:m.dlc]) if not m.rtr else None)
+
+
+class LcmBus:
+    """A minimal python-can-like bus over the LCM CAN channel: send(), recv(timeout),
+    shutdown().  Frames carrying this bus's own sender id are not delivered back."""
+
+    def __init__(self, channel=DEFAULT_CHANNEL, url=None, sender=SENDER_TCU):
+        import lcm
+        if "@" in channel:
+            channel, url = channel.split("@", 1)
+        try:
+            self.lc = lcm.LCM(url) if url else lcm.LCM()
+        except (RuntimeError, OSError) as e:
+            raise SystemExit(f"cannot open LCM {url or '(default)'}: {e}") from e
+        self.channel, self.sender = channel, sender
+        self.seq = 0
+        self.queue = []
+        self.rx_errors = 0
+        self.cls = can_frame_t()
+        self.sub = self.lc.subscribe(channel, self._on)
+        self.t0 = None
+
+    def _on(self, ch, data):
+        try:
+            m = self.cls.decode(data)
+        except ValueError:
+            self.rx_errors += 1
+            return
+        if m.sender == self.sender:
+            return
+        msg = from_lcm(m)
+        if msg is None:
+            self.rx_errors += 1
+            return
+        self.queue.append(msg)
+
+    def send(self, msg, timeout=None):
+        import time
+        m = to_lcm(msg, self.sender, self.seq, t_us=int(time.monotonic() * 1e6))
+        self.seq += 1
+        self.lc.publish(self.channel, m.encode())
+
+    def recv(self, timeout=None):
+        import time
+        t_end = time.monotonic() + (timeout or 0.0)
+        while not self.queue:
+            left = t_end - time.monotonic()
+            if self.lc.handle_timeout(max(0, int(left * 1000))) <= 0 and left <= 0:
+                break
+            if time.monotonic() >= t_end and not self.queue:
+                break
+        return self.queue.pop(0) if self.queue else None
+
+    def shutdown(self):
+        self.lc.unsubscribe(self.sub)

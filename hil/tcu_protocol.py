@@ -123,8 +123,15 @@ class Protocol:
 
 
 def open_bus(interface: str, channel: str, bitrate: int | None = None, **kw):
-    """python-can bus from CLI options, with a clear message when it cannot be opened."""
+    """python-can bus from CLI options, with a clear message when it cannot be opened.
+    interface "lcm" is the SIL's LCM-carried CAN channel (channel = CHANNEL[@lcm-url])."""
     import can
+    if interface == "lcm":
+        try:
+            from hil.lcm_can import LcmBus
+        except ImportError:
+            from lcm_can import LcmBus
+        return LcmBus(channel or "CAN_TCU", sender=kw.get("sender", 1))
     opts = dict(kw)
     if bitrate and interface not in ("virtual",):
         opts["bitrate"] = bitrate
@@ -138,7 +145,8 @@ def open_bus(interface: str, channel: str, bitrate: int | None = None, **kw):
 
 def add_bus_args(ap, default_interface="virtual", default_channel="tcu"):
     ap.add_argument("--interface", "-i", default=default_interface,
-                    help="python-can interface: slcan, socketcan, virtual, pcan, ... "
+                    help="python-can interface: slcan, socketcan, virtual, pcan, ..., or lcm "
+                         "(the SIL's LCM CAN channel, channel CAN_TCU[@url]) "
                          f"(default {default_interface})")
     ap.add_argument("--channel", "-c", default=default_channel,
                     help="channel: /dev/ttyACM0 or a pty for slcan, vcan0/can0 for socketcan "

@@ -1,0 +1,81 @@
+"""SIL transport: the firmware-side process with the LCM CAN backend against the TCU
+emulator on the LCM channel, two processes inside a private network namespace (LCM udpm
+stays inside), with lcm-logger recording: every frame either side sent is in the log and
+decodes with the DBC."""
+import json
+import os
+import shutil
+import signal
+import subprocess
+from pathlib import Path
+
+import lcm
+import pytest
+from conftest import BUILD, ROOT
+
+from hil import lcm_can
+from hil.tcu_protocol import Protocol
+
+DRIVER = BUILD / "host/can/can_tcu_driver"
+
+SCRIPT = r"""
+set -e
+ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
+D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"
+"$LOGGER" -q -c CAN_TCU "$D/can.lcmlog" & LOG=$!
+"$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 20 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
+for i in $(seq 200); do grep -q ready "$D/emu.err" && break; sleep 0.05; done
+sleep 0.2
+"$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 > "$D/fw.json"
+sleep 0.3
+kill $EMU; wait $EMU || true
+kill -INT $LOG; wait $LOG || true
+"""
+
+
+def test_lcm_can_two_processes_logged(tmp_path):
+    import sys
+    if not DRIVER.exists():
+        pytest.fail(f"{DRIVER} not built")
+    if shutil.which("unshare") is None or subprocess.run(
+            ["unshare", "-n", "true"], capture_output=True).returncode != 0:
+        pytest.skip("cannot create a private network namespace (unshare -n) for LCM udpm")
+    # the real logger binary (the venv's lcm-logger is a Python wrapper around it)
+    logger = Path(lcm.__file__).resolve().parent.parent / "bin/lcm-logger"
+    assert logger.exists(), logger
+    (tmp_path / "run.sh").write_text(SCRIPT)
+    with open(tmp_path / "out.txt", "w") as out:
+        proc = subprocess.Popen(["unshare", "-n", "bash", str(tmp_path / "run.sh"),
+                                 str(tmp_path), sys.executable, str(DRIVER), str(logger)],
+                                cwd=ROOT, stdout=out, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+        try:
+            rc = proc.wait(timeout=90)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)  # the whole group: nothing left behind
+            proc.wait()
+            pytest.fail("LCM SIL CAN run did not finish in 90 s: " +
+                        (tmp_path / "out.txt").read_text())
+    assert rc == 0, (tmp_path / "out.txt").read_text()
+    fw = json.loads((tmp_path / "fw.json").read_text())
+    emu = json.loads((tmp_path / "emu.json").read_text().strip().splitlines()[-1])
+    assert fw["healthy"] and fw["counters"]["rx_ok"] > 100
+    assert fw["counters"]["rx_bad_id"] == 0  # own frames are not looped back
+    assert emu["accepted"] >= 38 and emu["rejected"] == 0
+    assert emu["last_command"]["duty"] == pytest.approx([0.5, -0.25, 0.75], abs=0.00025)
+    # the log holds every frame, and each decodes and passes the E2E checks
+    cls = lcm_can.can_frame_t()
+    by_sender = {lcm_can.SENDER_ADCS: [], lcm_can.SENDER_TCU: []}
+    for ev in lcm.EventLog(str(tmp_path / "can.lcmlog"), "r"):
+        if ev.channel == "CAN_TCU":
+            m = cls.decode(ev.data)
+            by_sender[m.sender].append(m)
+    assert len(by_sender[lcm_can.SENDER_ADCS]) == fw["counters"]["tx_frames"] == 160
+    assert len(by_sender[lcm_can.SENDER_TCU]) >= fw["counters"]["rx_ok"]
+    for sender, frames in by_sender.items():
+        p = Protocol()  # per direction: counters are per message and sender
+        seqs = [m.seq for m in frames]
+        assert seqs == list(range(seqs[0], seqs[0] + len(seqs)))  # nothing lost or reordered
+        for m in frames:
+            d = p.check(m.id, bytes(m.data[:m.dlc]))
+            assert d.ok, (sender, hex(m.id), d.error)
