@@ -61,6 +61,7 @@ $(BUILD)/$(1)/can/can_tcu_driver: $(BUILD)/$(1)/obj/firmware/bsp/host/can_tcu_dr
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 # Check suites that need the TCU model or the host backends get them on their link line.
 $(BUILD)/$(1)/tests/sim/test_tcu_model: $(BUILD)/$(1)/lib/libtcu_model.a
+$(BUILD)/$(1)/tests/fw/test_proto_slcan: $(BUILD)/$(1)/obj/firmware/bsp/host/can_slcan.o
 endef
 $(foreach v,$(VARIANTS),$(eval $(call CAN_RULES,$(v))))
 
