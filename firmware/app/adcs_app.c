@@ -54,8 +54,11 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->slewP.done_att_rad = p->slew_done_deg * DEG;
     d->slewP.done_rate = p->slew_done_rate;
     d->inertia_B = v3_make(p->sc_j_xx, p->sc_j_yy, p->sc_j_zz);
-    Quatf qt = {{p->slew_q0, p->slew_q1, p->slew_q2, p->slew_q3}};
-    (void)q_normalize(qt, &d->q_TO);
+    Vec3f axis;
+    if (v3_normalize(v3_make(p->slew_axis_x, p->slew_axis_y, p->slew_axis_z), &axis) != ADCS_OK) {
+        axis = v3_make(1.0f, 0.0f, 0.0f);
+    }
+    d->q_TO = q_from_axis_angle(axis, p->slew_angle_deg * DEG);
 
     est_params_default(&d->estP);
     d->estP.orbit.a_m = p->orbit_sma_m;
@@ -111,6 +114,11 @@ static AdcsStatus validate_set(const AdcsParams *p, AdcsParamError *err)
         return ADCS_E_PARAM;
     }
     return ADCS_OK;
+}
+
+AdcsStatus adcs_app_validate_params(const AdcsParams *params, AdcsParamError *err)
+{
+    return validate_set(params, err);
 }
 
 AdcsStatus adcs_app_init(AdcsApp *app, const AdcsParams *params)

@@ -10,7 +10,7 @@
  *   3. mode manager (firmware/app/adcs_modes.h)
  *   4. control law of the mode: SAFE off; DETUMBLE B-dot; STABILIZE law (7);
  *      SLEW: paper 001 eigenaxis slew (firmware/core/slew) planned on entry from the
- *      estimate to the slew.q* target (frame R = O), coils off so the plan's momentum
+ *      estimate to the slew.axis_x/y/z, slew.angle_deg target (frame R = O), coils off so the plan's momentum
  *      bookkeeping holds; POINT: law (6) on the wheels about the same target + magnetic
  *      unloading
  *   5. actuator commands (coil duty within the coils-off window, wheel voltage by the exact
@@ -122,6 +122,9 @@ typedef struct {
     AdcsAppCounters cnt;
 } AdcsApp;
 
+/** Full check of a set: the table (adcs_params_validate) and every module's own parameter
+ *  check on the derived values; *err names the offending parameter. */
+AdcsStatus adcs_app_validate_params(const AdcsParams *params, AdcsParamError *err);
 /** Validates `params` and starts in SAFE.  An invalid set is refused: the defaults are
  *  used instead, ADCS_FAULT_PARAMS is raised and the status returned. */
 AdcsStatus adcs_app_init(AdcsApp *app, const AdcsParams *params);

@@ -134,10 +134,10 @@ AdcsStatus adcs_params_validate(const AdcsParams *p, AdcsParamError *err)
     if (!(m1 > 0.0f) || !(m2 > 0.0f) || !(m3_det(J) > 0.0f)) {
         return fail(err, ADCS_E_PARAM, "sc.j_xy", p->sc_j_xy, "inertia tensor not positive definite");
     }
-    float qn = sqrtf(p->slew_q0 * p->slew_q0 + p->slew_q1 * p->slew_q1 + p->slew_q2 * p->slew_q2 +
-                     p->slew_q3 * p->slew_q3);
-    if (qn < 0.99f || qn > 1.01f) {
-        return fail(err, ADCS_E_PARAM, "slew.q0", p->slew_q0, "target quaternion not unit (|q| in [0.99, 1.01])");
+    float an = sqrtf(p->slew_axis_x * p->slew_axis_x + p->slew_axis_y * p->slew_axis_y +
+                     p->slew_axis_z * p->slew_axis_z);
+    if (!(an > 0.1f)) {
+        return fail(err, ADCS_E_PARAM, "slew.axis_x", p->slew_axis_x, "target axis has no direction (norm < 0.1)");
     }
     if (p->wheel_mu * p->wheel_u_max > 1.5f * p->wheel_speed_max) {
         /* a full-voltage steady state far beyond the speed limit means mu or a limit is wrong */

@@ -79,16 +79,16 @@
     X(unload_h_z,       "unload.h_z",       "N*m*s",    -100.0f, 100.0f, 0.0f, "target wheel momentum z") \
     X(unload_deadband,  "unload.deadband",  "N*m*s",    0.0f, 100.0f, 0.01f, "|dh| below this: no unloading") \
     X(wheel_i_m,        "wheel.i_m",        "kg*m^2",   1e-6f, 10.0f, 0.15f, "wheel axial inertia I_M (paper 001: 0.15)") \
-    X(wheel_t_g,        "wheel.t_g",        "s",        0.0f, 100.0f, 3.33f, "motor time constant T_g (paper 001: 3.33)") \
+    X(wheel_t_g,        "wheel.t_g",        "s",        0.01f, 100.0f, 3.33f, "motor time constant T_g (paper 001: 3.33)") \
     X(wheel_mu,         "wheel.mu",         "rad/s/V",  0.01f, 1e4f, 26.17994f, "speed gain mu (6000 rpm no-load at 24 V; paper 001 omits it)") \
     X(wheel_u_max,      "wheel.u_max",      "V",        0.1f, 48.0f, 24.0f, "voltage limit U_ms (paper 001: 24)") \
     X(wheel_speed_max,  "wheel.speed_max",  "rad/s",    1.0f, 2e4f, 628.3185f, "wheel speed limit (6000 rpm)") \
     X(slew_rate_max,    "slew.rate_max",    "rad/s",    1e-4f, 1.0f, 0.08f, "slew rate limit phi'_m (paper 001: 0.08)") \
-    X(slew_q0,          "slew.q0",          "-",        -1.0f, 1.0f, 1.0f, "slew target q_BO scalar part") \
-    X(slew_q1,          "slew.q1",          "-",        -1.0f, 1.0f, 0.0f, "slew target q_BO x") \
-    X(slew_q2,          "slew.q2",          "-",        -1.0f, 1.0f, 0.0f, "slew target q_BO y") \
-    X(slew_q3,          "slew.q3",          "-",        -1.0f, 1.0f, 0.0f, "slew target q_BO z") \
-    X(slew_u_margin,    "slew.u_margin",    "-",        0.0f, 0.9f, 0.05f, "voltage fraction kept for feedback when planning") \
+    X(slew_axis_x,      "slew.axis_x",      "-",        -1.0f, 1.0f, 1.0f, "slew/point target: Euler axis x (body rotated about it from O; normalized)") \
+    X(slew_axis_y,      "slew.axis_y",      "-",        -1.0f, 1.0f, 0.0f, "target Euler axis y") \
+    X(slew_axis_z,      "slew.axis_z",      "-",        -1.0f, 1.0f, 0.0f, "target Euler axis z") \
+    X(slew_angle_deg,   "slew.angle_deg",   "deg",      -180.0f, 180.0f, 0.0f, "target rotation angle from O about the axis (paper 001 example: 100)") \
+    X(slew_u_margin,    "slew.u_margin",    "-",        0.0f, 0.85f, 0.05f, "voltage fraction kept for feedback when planning") \
     X(slew_k_rate,      "slew.k_rate",      "-",        0.01f, 1.0f, 0.5f, "fraction of the rate error removed per cycle") \
     X(slew_k_att,       "slew.k_att",       "1/s",      0.0f, 10.0f, 1.0f, "attitude error to rate command gain") \
     X(slew_done_deg,    "slew.done_deg",    "deg",      0.01f, 30.0f, 0.2f, "slew done when the attitude error is below") \

@@ -430,9 +430,11 @@ START_TEST(test_app_slew_then_point_with_unloading)
     ck_assert_int_eq(adcs_params_set(&prm, "sc.j_zz", 90.0f, &err), ADCS_OK);
     /* target: 60 deg about the paper's Euler axis (-0.8, 0.33, 0.47), normalized */
     double e[3] = {-0.8, 0.33, 0.47}, en = norm(e), th = 60.0 * PI / 180.0;
-    const char *qn[4] = {"slew.q0", "slew.q1", "slew.q2", "slew.q3"};
     double qt[4] = {cos(th / 2), sin(th / 2) * e[0] / en, sin(th / 2) * e[1] / en, sin(th / 2) * e[2] / en};
-    for (int i = 0; i < 4; i++) ck_assert_int_eq(adcs_params_set(&prm, qn[i], (float)qt[i], &err), ADCS_OK);
+    ck_assert_int_eq(adcs_params_set(&prm, "slew.axis_x", -0.8f, &err), ADCS_OK);
+    ck_assert_int_eq(adcs_params_set(&prm, "slew.axis_y", 0.33f, &err), ADCS_OK);
+    ck_assert_int_eq(adcs_params_set(&prm, "slew.axis_z", 0.47f, &err), ADCS_OK);
+    ck_assert_int_eq(adcs_params_set(&prm, "slew.angle_deg", 60.0f, &err), ADCS_OK);
     ck_assert_int_eq(adcs_params_validate(&prm, &err), ADCS_OK);
     ck_assert_int_eq(adcs_app_init(&app, &prm), ADCS_OK);
     /* body aligned with O, at rest in O */

@@ -83,9 +83,9 @@ START_TEST(test_cross_checks_named)
     ck_assert_int_eq(adcs_params_validate(&p, &e), ADCS_E_PARAM);
     ck_assert_str_eq(e.name, "bdot.law");
     adcs_params_default(&p);
-    p.slew_q1 = 0.5f;
+    p.slew_axis_x = 0.0f; /* zero axis */
     ck_assert_int_eq(adcs_params_validate(&p, &e), ADCS_E_PARAM);
-    ck_assert_str_eq(e.name, "slew.q0");
+    ck_assert_str_eq(e.name, "slew.axis_x");
     adcs_params_default(&p);
     p.orbit_ecc = 0.5f;
     ck_assert_int_eq(adcs_params_validate(&p, &e), ADCS_E_PARAM);
@@ -151,6 +151,12 @@ START_TEST(test_app_staged_swap_and_rejection_keeps_old)
     ck_near(app.active.coil_deadband, 0.005, 1e-9);
     adcs_app_cycle(&app, &in, &out);
     ck_assert(out.faults & ADCS_FAULT_PARAMS);
+    /* Module-level check through the app: a table-valid set the slew module refuses. */
+    adcs_params_default(&p);
+    ck_assert_int_eq(adcs_app_validate_params(&p, &e), ADCS_OK);
+    p.wheel_t_g = 0.0f; /* the slew planner needs T_g > 0: the table says so by name */
+    ck_assert_int_eq(adcs_app_validate_params(&p, &e), ADCS_E_RANGE);
+    ck_assert_str_eq(e.name, "wheel.t_g");
 }
 END_TEST
 
