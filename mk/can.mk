@@ -78,7 +78,8 @@ FUZZ_CC          ?= clang
 CAN_FUZZ_SMOKE_S ?= 20
 CAN_FUZZ_SECONDS ?= 300
 CAN_FUZZ_BIN     := $(BUILD)/can/fuzz_tcu_decode
-CAN_FUZZ_SRC     := tests/fuzz/fuzz_tcu_decode.c $(FW_PROTO_SRC) $(CAN_TCU_SRC) firmware/bsp/host/can_slcan.c
+CAN_FUZZ_SRC     := tests/fuzz/fuzz_tcu_decode.c $(FW_PROTO_SRC) sim/tcu/tcu_model.c sim/tcu/tcu_sim_dbc.c \
+                    firmware/bsp/host/can_slcan.c
 CAN_FUZZ_RUN      = $(CAN_FUZZ_BIN) -print_final_stats=1 -artifact_prefix=$(BUILD)/can/fuzz_artifacts/ \
                     $(BUILD)/can/fuzz_corpus
 

@@ -7,7 +7,10 @@
 
 #include "golden_can.h"
 #include "proto/tcu_link.h"
+#include "plant/plant.h"
+#include "plant/plant_config.h"
 #include "tcu/tcu_model.h"
+#include "tcu/tcu_plant.h"
 #include "test_util.h"
 
 static TcuModelParams P;
@@ -300,6 +303,66 @@ START_TEST(test_closed_loop_with_firmware_link)
 }
 END_TEST
 
+START_TEST(test_sil_pattern_with_real_plant)
+{
+    /* Firmware link -> frames -> TCU model -> plant coils, and plant sensors -> TCU telemetry
+     * -> firmware; then the firmware goes silent and the coils must die out by themselves. */
+    static PlantConfig pc;
+    static Plant plant;
+    char err[256];
+    plant_config_defaults(&pc);
+    ck_assert_msg(plant_init(&plant, &pc, err, (int)sizeof(err)) == 0, "%s", err);
+    TcuLinkParams lp;
+    tcu_link_params_default(&lp);
+    TcuLinkState ls;
+    tcu_link_reset(&ls);
+    TcuCoilCmdMsg cmd = {{1.0f, 0.0f, 0.0f}, {true, false, false}, 0.08f};
+    double m_on = 0.0, m_end = 1.0;
+    double cur_err = 0.0;
+    int cycles = 0;
+    while (plant_time(&plant) < 3.0 - 1e-9) {
+        double t = plant_time(&plant);
+        uint64_t t_us = (uint64_t)(t * 1e6 + 0.5);
+        bool cycle = fmod(t + 1e-9, 0.1) < 0.005;
+        bool firmware_alive = t < 1.5;
+        if (cycle) {
+            PlantSensors s;
+            plant_sample_sensors(&plant, &s);
+            TcuModelMeas meas;
+            tcu_plant_meas(&s, &meas);
+            TcuSimFrame rx[8];
+            size_t m = tcu_model_step(&M, t, &meas, rx, 8u);
+            for (size_t i = 0; i < m; i++) {
+                CanFrame f = to_fw(&rx[i]);
+                (void)tcu_link_rx(&ls, &lp, &f, t_us);
+                if (rx[i].id == 0x200u && firmware_alive && t > 0.25) {
+                    cur_err = fmax(cur_err, fabs(ls.current.current_A[0] - s.coil_current[0]));
+                }
+            }
+            if (firmware_alive) {
+                CanFrame tx[TCU_LINK_MAX_TX];
+                size_t n = tcu_link_cycle(&ls, &lp, t_us, &cmd, NULL, 1u, tx, TCU_LINK_MAX_TX);
+                for (size_t i = 0; i < n; i++) {
+                    TcuSimFrame sf = to_sim(&tx[i]);
+                    ck_assert_int_eq(tcu_model_rx(&M, &sf, t), TCU_SIM_OK);
+                }
+                cycles++;
+            }
+        }
+        tcu_plant_apply(&M, &plant);
+        ck_assert_int_eq(plant_step(&plant), 0);
+        PlantTruth tr;
+        plant_truth(&plant, &tr);
+        if (t > 1.0 && t < 1.5) m_on = fmax(m_on, fabs(tr.dipole_B[0]));
+        if (t > 2.9) m_end = fabs(tr.dipole_B[0]);
+    }
+    ck_assert_int_ge(cycles, 14);
+    ck_assert_msg(m_on > 1.0, "coil X dipole while commanded: %g A m^2", m_on);
+    ck_assert_msg(m_end < 1e-3 * m_on, "coil X still at %g A m^2 after the firmware stopped", m_end);
+    ck_assert_msg(cur_err < 1.0e-4, "telemetry current differs from the plant's by %g A", cur_err);
+}
+END_TEST
+
 START_TEST(test_params_check)
 {
     ck_assert_int_eq(tcu_model_params_check(&P), 0);
@@ -325,6 +388,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_overcurrent_latches_until_clear);
     tcase_add_test(tc, test_wheel_voltage_saturates_and_times_out);
     tcase_add_test(tc, test_closed_loop_with_firmware_link);
+    tcase_add_test(tc, test_sil_pattern_with_real_plant);
     tcase_add_test(tc, test_params_check);
     suite_add_tcase(s, tc);
     return s;
