@@ -65,6 +65,8 @@ START_TEST(test_deterministic_bit_for_bit)
     init(&app2);
     for (uint32_t k = 0; k < 400; k++) {
         AdcsSensorInput in = sample(k);
+        in.valid |= ADCS_IN_SUN; /* the MEKF (TRIAD init, updates, gating) runs too */
+        in.sun_B = v3_make((float)cos(0.01 * k), (float)sin(0.01 * k), 0.3f);
         if (k % 37 == 5) {
             in.mag_B.v[1] = NAN; /* a few rejections on the way */
         }
@@ -202,6 +204,60 @@ START_TEST(test_actuator_fault_latches_safe)
 }
 END_TEST
 
+static AdcsSensorInput wheel_sample(uint32_t k)
+{
+    AdcsSensorInput in = sample(k);
+    in.gyro_B = v3_zero();
+    in.mag_B = v3_make(2e-5f, -1e-5f, 3e-5f);
+    in.wheel_speed = v3_make(10.0f, 0.0f, 0.0f);
+    in.att_q_BO = q_identity();
+    in.valid = ADCS_IN_MAG | ADCS_IN_GYRO | ADCS_IN_WHEELS | ADCS_IN_ATT_EXT;
+    return in;
+}
+
+START_TEST(test_slew_and_point_commands)
+{
+    AdcsParams p;
+    adcs_params_default(&p);
+    p.slew_angle_deg = 30.0f;
+    ck_assert_int_eq(adcs_app_init(&app, &p), ADCS_OK);
+    AdcsCycleOutput out;
+    AdcsSensorInput in = wheel_sample(0);
+    adcs_app_cycle(&app, &in, &out);
+    adcs_app_command_mode(&app, ADCS_MODE_SLEW);
+    in = wheel_sample(1);
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SLEW);
+    ck_assert(app.slew.started);
+    ck_assert_uint_eq(out.wheel_enable, 1);
+    ck_assert_uint_eq(out.coil_enable, 0); /* no magnetic torque inside the planned slew */
+    for (int i = 0; i < 3; i++) {
+        ck_assert(fabsf(out.wheel_voltage[i]) <= 24.0f);
+    }
+    /* major axis x (e = x): the first cycle accelerates hard */
+    ck_assert(fabsf(out.wheel_voltage[0]) > 1.0f);
+    /* Wheels lost: SLEW falls back to STABILIZE (attitude still valid), wheels unpowered. */
+    in = wheel_sample(2);
+    in.valid &= ~ADCS_IN_WHEELS;
+    for (uint32_t k = 2; k < 2 + 60; k++) { /* > sens.loss_s */
+        in = wheel_sample(k);
+        in.valid &= ~ADCS_IN_WHEELS;
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_STABILIZE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_WHEELS_LOST);
+    ck_assert_uint_eq(out.wheel_enable, 0);
+    ck_near(out.wheel_voltage[0], 0.0, 0.0);
+    /* POINT holds with law (6): the wheel voltage holds H (coast voltage is not zero). */
+    adcs_app_command_mode(&app, ADCS_MODE_POINT);
+    in = wheel_sample(100);
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_POINT);
+    ck_assert_uint_eq(out.wheel_enable, 1);
+    ck_assert(out.wheel_voltage[0] > 0.2f); /* ~ H / (mu I_M) = 1.5 / 3.93 V plus the law's part */
+}
+END_TEST
+
 /* ---- fake HAL ---- */
 typedef struct {
     uint32_t k, reads, coil_writes, wheel_writes, out_writes, kicks;
@@ -273,6 +329,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_mag_loss_falls_back_to_safe);
     tcase_add_test(tc, test_ground_command_needs_attitude);
     tcase_add_test(tc, test_actuator_fault_latches_safe);
+    tcase_add_test(tc, test_slew_and_point_commands);
     tcase_add_test(tc, test_step_hal);
     suite_add_tcase(s, tc);
     return s;
