@@ -1001,6 +1001,34 @@ const ScnFwParam *scenario_fw_find(const RunConfig *rc, const char *name)
     return NULL;
 }
 
+void scenario_list_keys(FILE *f)
+{
+    fprintf(f, "%-28s %-5s %-40s %s\n", "key", "count", "units (first = SI)", "range (SI)");
+    for (int i = 0; i < N_KEYS; i++) {
+        const KeyDef *k = &KEYS[i];
+        char ul[160];
+        if (k->type == T_NUM || k->type == T_INT) {
+            unit_list(k->uc, ul, sizeof ul);
+            fprintf(f, "%-28s %-5d %-40s [%g, %g]\n", k->key, k->count, ul, k->min, k->max);
+        } else {
+            const char *what = k->type == T_BOOL ? "true | false" : (k->type == T_PATH ? "path" : "");
+            if (k->type == T_WORD) {
+                word_list(k->sp == SP_FIELD_MODEL ? W_FIELD
+                                                  : (k->sp == SP_STAND_MODEL ? W_STAND : W_HOLD),
+                          ul, sizeof ul);
+                what = ul;
+            }
+            fprintf(f, "%-28s %-5d %-40s\n", k->key, 1, what);
+        }
+    }
+    fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.kind", "1", "stuck | dropout | nan | spike | bias_jump");
+    fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.start", "1", "s (time units)");
+    fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.duration", "1", "s (default: to the end)");
+    fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.value", "3", "mag: T, gyro: rad/s, sun: -, tach: rad/s");
+    fprintf(f, "%-28s %-5s %s\n", "fw.<name>", "-", "verbatim text for the firmware's parameter table");
+    fprintf(f, "%-28s %-5s %s\n", "include", "1", "path relative to the including file");
+}
+
 /* ---------------------------------------------------------------- writer */
 static const void *cdest(const PlantConfig *pc, const RunConfig *rc, const KeyDef *k)
 {

@@ -25,6 +25,7 @@
 #define SIM_SCENARIO_H
 
 #include <stdint.h>
+#include <stdio.h>
 
 #include "plant/plant_config.h"
 
@@ -63,6 +64,10 @@ int scenario_parse_text(const char *text, const char *fname, PlantConfig *pc, Ru
                         char *err, int err_len);
 /** Looks up a firmware override by name (without "fw."); NULL if absent. */
 const ScnFwParam *scenario_fw_find(const RunConfig *rc, const char *name);
+
+/** Prints the key table (name, count, units with the SI one first, range in SI) to f: the
+ *  reference of the format, e.g. for a runner's --list-keys. */
+void scenario_list_keys(FILE *f);
 
 /** Writes a scenario file that reproduces pc/rc (every table key, SI units): used by the
  *  round-trip test and to record what a run really used.  Returns 0 or -1. */

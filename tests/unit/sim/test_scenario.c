@@ -92,6 +92,21 @@ START_TEST(test_error_paths)
 }
 END_TEST
 
+START_TEST(test_list_keys)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    ck_assert_ptr_nonnull(f);
+    scenario_list_keys(f);
+    fclose(f);
+    ck_assert_ptr_nonnull(strstr(buf, "orbit.altitude"));
+    ck_assert_ptr_nonnull(strstr(buf, "m, km"));
+    ck_assert_ptr_nonnull(strstr(buf, "paper_dipole, tilted_dipole, igrf"));
+    free(buf);
+}
+END_TEST
+
 START_TEST(test_missing_file)
 {
     memset(&pc, 0xAB, sizeof pc);
@@ -328,6 +343,7 @@ Suite *adcs_test_suite(void)
     TCase *tc = tcase_create("scenario");
     tcase_add_test(tc, test_error_paths);
     tcase_add_test(tc, test_missing_file);
+    tcase_add_test(tc, test_list_keys);
     tcase_add_test(tc, test_units_and_values);
     tcase_add_test(tc, test_fw_passthrough);
     tcase_add_test(tc, test_include_and_override);
