@@ -25,7 +25,8 @@ typedef struct Plant Plant;             /* defined in plant/plant_config.h */
 typedef struct {
     double  t_s;              /**< [s] sample time (plant time) */
     double  mag_B[3];         /**< [T] magnetometer (includes coil pollution, noise, faults) */
-    double  gyro_B[3];        /**< [rad/s] gyro, inertial body rate + errors */
+    double  gyro_B[3];        /**< [rad/s] gyro: inertial body rate averaged since the previous
+                                   sample (an integrating gyro) + errors */
     double  sun_B[3];         /**< [-] coarse sun sensor unit vector */
     double  wheel_speed[3];   /**< [rad/s] tachometers */
     double  coil_current[3];  /**< [A] coil current sense (reported by the TCU) */
