@@ -20,7 +20,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->gyroP.check = (SensCheckParams){p->gyro_range_rad_s, 0.0f, p->sens_max_gap_s};
     d->gyroP.bias_B = v3_make(p->gyro_bias_x, p->gyro_bias_y, p->gyro_bias_z);
     d->gyroP.tau_s = p->gyro_tau_s;
-    d->winP = (CoilWindowParams){p->cycle_period_s, p->mtq_settle_s, p->mtq_on_frac_max};
+    d->winP = (CoilWindowParams){p->mtq_period_s, p->mtq_settle_s, p->mtq_on_frac_max};
     d->bdotP = (BdotParams){adcs_params_bdot_gain(p), p->bdot_tau_s, p->coil_m_max, p->bdot_deadband,
                             (uint8_t)p->bdot_law, (uint8_t)p->bdot_sat_mode};
     d->mcP = (MagCtrlParams){p->magctrl_k_s, p->magctrl_k_w, p->coil_m_max};
@@ -214,7 +214,19 @@ static void safe_output(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *
 static void sensors_step(AdcsApp *a, const AdcsSensorInput *in, Vec3f *h_B, bool *wheels_ok)
 {
     uint64_t t = in->t_us;
-    (void)mag_proc_update(&a->mag, &a->d.magP, in->mag_B, (in->valid & ADCS_IN_MAG) != 0u, t);
+    /* Coils-off window: the sample is clean once the coils have been off for settle_s. */
+    uint64_t settle_us = (uint64_t)(uint32_t)(a->active.mtq_settle_s * 1.0e6f + 0.5f);
+    bool clean = !a->coils_ever_on || (t >= a->t_coils_off_us && t - a->t_coils_off_us >= settle_us);
+    a->mag_fresh = false;
+    if (clean) {
+        a->mtq_phase = 0u; /* a new magnetic period starts with this sample */
+        a->mag_fresh = mag_proc_update(&a->mag, &a->d.magP, in->mag_B, (in->valid & ADCS_IN_MAG) != 0u, t) == ADCS_OK;
+    } else {
+        a->mtq_phase++;
+        if ((in->valid & ADCS_IN_MAG) != 0u) {
+            a->cnt.mag_polluted++;
+        }
+    }
     (void)gyro_proc_update(&a->gyro, &a->d.gyroP, in->gyro_B, (in->valid & ADCS_IN_GYRO) != 0u, t);
     if (a->mag.valid) {
         a->t_mag_ok_us = t;
@@ -266,7 +278,7 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
     ei.mag_B = a->mag.b_B;
     ei.gyro_B = v3_sub(in->gyro_B, a->d.gyroP.bias_B);
     ei.sun_B = in->sun_B;
-    ei.valid = (a->mag.valid ? EST_IN_MAG : 0u) | (a->gyro.valid ? EST_IN_GYRO : 0u) |
+    ei.valid = (a->mag_fresh ? EST_IN_MAG : 0u) | (a->gyro.valid ? EST_IN_GYRO : 0u) |
                ((in->valid & ADCS_IN_SUN) != 0u && v3_is_finite(in->sun_B) ? EST_IN_SUN : 0u);
     (void)estimator_update(&a->est, &a->d.estP, &ei, &a->estOut);
     *diverged = (a->estOut.faults & EST_FAULT_DIVERGED) != 0u;
@@ -372,22 +384,29 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         }
     }
 
-    /* 4. control law */
-    Vec3f m = v3_zero(), hdot = v3_zero();
+    /* 4. control law.  The magnetic laws run once per magnetic period, on its clean
+     * sample; their dipole is held over the period (a new mode starts with zero). */
+    if (a->modes.entered || a->mtq_phase == 0u) {
+        a->m_hold_B = v3_zero(); /* new mode or new period: nothing held until the law runs */
+    }
+    Vec3f m = a->m_hold_B, hdot = v3_zero();
     bool coils_on = false, wheels_on = false, sat = false, wheels_by_slew = false;
+    bool fresh = a->mag_fresh;
     AdcsStatus lst = ADCS_OK;
     switch (mode) {
     case ADCS_MODE_DETUMBLE:
-        if (a->mag.valid) {
+        if (fresh) {
             lst = bdot_update(&a->bdot, &a->d.bdotP, a->mag.b_B, t, a->mag.gap, &m, &sat);
             if (lst == ADCS_E_STATE) {
-                lst = ADCS_OK; /* priming the derivative: zero dipole this cycle */
+                lst = ADCS_OK; /* priming the derivative: zero dipole this period */
             }
         }
         coils_on = true;
         break;
     case ADCS_MODE_STABILIZE:
-        lst = a->mag.valid ? magctrl_update(&a->mc, &a->d.mcP, dcm_BO, w_BO, a->mag.b_B, &m, &sat) : ADCS_OK;
+        if (fresh) {
+            lst = magctrl_update(&a->mc, &a->d.mcP, dcm_BO, w_BO, a->mag.b_B, &m, &sat);
+        }
         coils_on = true;
         break;
     case ADCS_MODE_SLEW:
@@ -396,6 +415,7 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
             (void)slew_update(&a->slew, &a->d.slewP, &si, &a->slewOut);
             wheels_by_slew = true;
             wheels_on = true;
+            m = v3_zero(); /* no magnetic torque inside the planned slew */
             break;
         }
         /* no plan (refused): hold with law (6) until the mode manager moves to POINT */
@@ -407,18 +427,21 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         Vec3f M;
         lst = ideal_law_torque(&a->d.ilP, dcm_BT, w_BO, w0_T, v3_zero(), &M, &sat);
         a->torque_wheel_B = M;
-        if (a->mag.valid) {
+        if (fresh) {
             (void)unload_update(&a->ul, &a->d.ulP, h_B, a->mag.b_B, &m, &sat);
         }
-        /* Wheels make M and absorb the unloading torque: dH/dt = -M - w x H + m x B. */
+        /* Wheels make M and absorb the unloading torque while the coils are on:
+         * dH/dt = -M - w x H + m x B. */
         Vec3f w_BN = v3_add(w_BO, m3_mulv(dcm_BO, w0_O));
-        Vec3f tau_m = a->mag.valid ? v3_cross(m, a->mag.b_B) : v3_zero();
+        float on_c = coil_window_cycle_on_time(&a->d.winP, a->active.cycle_period_s, a->mtq_phase);
+        Vec3f tau_m = v3_scale(v3_cross(m, a->mag.b_B), on_c / a->active.cycle_period_s);
         hdot = v3_add(v3_sub(v3_scale(M, -1.0f), v3_cross(w_BN, h_B)), tau_m);
         coils_on = true;
         wheels_on = true;
         break;
     }
     default:
+        m = v3_zero();
         break;
     }
     if (lst != ADCS_OK) {
@@ -427,15 +450,22 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         m = v3_zero();
         hdot = v3_zero();
     }
+    a->m_hold_B = m;
     a->m_law_B = m;
 
     /* 5. actuators: coils inside the window, mean-torque compensation, then the limit */
-    float on = coil_window_on_time(&a->d.winP);
-    if (a->active.mtq_avg_comp > 0.5f && on > 0.0f) {
-        m = v3_scale(m, a->d.winP.period_s / on);
+    float on_total = coil_window_on_time(&a->d.winP);
+    float on = coil_window_cycle_on_time(&a->d.winP, a->active.cycle_period_s, a->mtq_phase);
+    if (a->active.mtq_avg_comp > 0.5f && on_total > 0.0f) {
+        m = v3_scale(m, a->d.winP.period_s / on_total);
         (void)dipole_saturate(&m, a->active.coil_m_max, BDOT_SAT_SCALE);
     }
-    (void)coil_command(&a->act, &a->d.coilP, m, on, coils_on && on > 0.0f, &a->coil);
+    bool drive = coils_on && on > 0.0f && v3_norm(m) > 0.0f;
+    (void)coil_command(&a->act, &a->d.coilP, m, on, drive, &a->coil);
+    if (a->coil.enable != 0u) {
+        a->coils_ever_on = true;
+        a->t_coils_off_us = t + (uint64_t)(uint32_t)(on * 1.0e6f + 0.5f);
+    }
     if (wheels_by_slew) {
         (void)wheel_command_voltage(&a->act, &a->d.wheelP, a->slewOut.wheel_voltage_V, wheels_on && wheels_ok,
                                     &a->wheel);

@@ -3,7 +3,10 @@
  *
  *  Per cycle (adcs_app_cycle, pure: no HAL, no clock other than in->t_us):
  *   0. parameter swap at the boundary (a staged set validated by adcs_app_set_param)
- *   1. sensors: validate / calibrate / filter magnetometer and gyro; wheel and TCU checks
+ *   1. sensors: validate / calibrate / filter magnetometer and gyro; wheel and TCU checks;
+ *      the magnetometer is used only when the coils have been off for mtq.settle_s, which
+ *      starts a magnetic period (mtq.period_s): the magnetic laws run on that sample and
+ *      their dipole is held, coils on for the window's cycles, then off until the next one
  *   2. attitude: the MEKF of firmware/core/estimation (q_BO, omega_BO_B, bias, validity);
  *      an external attitude (ADCS_IN_ATT_EXT: star tracker, or SIL truth) takes precedence
  *      when present and finite
@@ -56,6 +59,7 @@ typedef struct {
     uint32_t att_ext_used;    /**< cycles on the external attitude */
     uint32_t est_valid;       /**< cycles with a valid MEKF estimate */
     uint32_t slew_done;
+    uint32_t mag_polluted;    /**< magnetometer samples not used: coils on or not settled */
 } AdcsAppCounters;
 
 /** Module parameters derived from one AdcsParams set. */
@@ -112,6 +116,12 @@ typedef struct {
     uint64_t t_mismatch_us;
     Vec3f    i_cmd_prev;       /**< [A] coil currents commanded last cycle */
     bool     coils_were_on;
+    /* magnetic period (coils-off window): see firmware/core/sensors/sensors.h */
+    uint32_t mtq_phase;        /**< firmware cycles since the period's clean sample */
+    uint64_t t_coils_off_us;   /**< [us] when the coils last switched off */
+    bool     coils_ever_on;
+    bool     mag_fresh;        /**< this cycle's magnetometer sample was clean and accepted */
+    Vec3f    m_hold_B;         /**< [A*m^2] the period's dipole (law output), held over its cycles */
     uint8_t  cmd_mode;         /**< pending ground mode command, ADCS_MODE_NONE if none */
     uint32_t faults;           /**< ADCS_FAULT_* of the last cycle */
 

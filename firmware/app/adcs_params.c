@@ -109,8 +109,11 @@ AdcsStatus adcs_params_validate(const AdcsParams *p, AdcsParamError *err)
         }
     }
     /* Cross-checks. */
-    if (!(p->mtq_settle_s < p->cycle_period_s)) {
-        return fail(err, ADCS_E_PARAM, "mtq.settle_s", p->mtq_settle_s, "must be shorter than cycle.period_s");
+    if (!(p->mtq_period_s >= p->cycle_period_s)) {
+        return fail(err, ADCS_E_PARAM, "mtq.period_s", p->mtq_period_s, "must be at least cycle.period_s");
+    }
+    if (!(p->mtq_settle_s < p->mtq_period_s)) {
+        return fail(err, ADCS_E_PARAM, "mtq.settle_s", p->mtq_settle_s, "must be shorter than mtq.period_s");
     }
     if (!(p->mode_rate_high_deg_s > p->mode_rate_low_deg_s)) {
         return fail(err, ADCS_E_PARAM, "mode.rate_high_deg_s", p->mode_rate_high_deg_s,
@@ -119,8 +122,9 @@ AdcsStatus adcs_params_validate(const AdcsParams *p, AdcsParamError *err)
     if (!(p->coil_deadband < p->coil_duty_max)) {
         return fail(err, ADCS_E_PARAM, "coil.deadband", p->coil_deadband, "must be below coil.duty_max");
     }
-    if (!(p->sens_max_gap_s > p->cycle_period_s)) {
-        return fail(err, ADCS_E_PARAM, "sens.max_gap_s", p->sens_max_gap_s, "must exceed cycle.period_s");
+    if (!(p->sens_max_gap_s > 1.5f * p->mtq_period_s)) {
+        return fail(err, ADCS_E_PARAM, "sens.max_gap_s", p->sens_max_gap_s,
+                    "must exceed 1.5 mtq.period_s (the magnetometer is read once per magnetic period)");
     }
     Mat3f S = {{{p->mag_s11, p->mag_s12, p->mag_s13}, {p->mag_s21, p->mag_s22, p->mag_s23},
                 {p->mag_s31, p->mag_s32, p->mag_s33}}};

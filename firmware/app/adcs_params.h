@@ -19,7 +19,7 @@
 /* X(field, "name", "units", min, max, default, "what it is") */
 #define ADCS_PARAM_TABLE(X) \
     X(cycle_period_s,   "cycle.period_s",   "s",        0.01f, 60.0f, 0.1f, "control cycle period") \
-    X(sens_max_gap_s,   "sens.max_gap_s",   "s",        0.01f, 600.0f, 1.0f, "gap between accepted samples that re-primes filters and derivatives") \
+    X(sens_max_gap_s,   "sens.max_gap_s",   "s",        0.01f, 600.0f, 3.0f, "gap between accepted samples that re-primes filters and derivatives") \
     X(sens_loss_s,      "sens.loss_s",      "s",        0.05f, 3600.0f, 5.0f, "no valid sample for this long = sensor lost") \
     X(mag_bias_x,       "mag.bias_x",       "T",        -1e-4f, 1e-4f, 0.0f, "magnetometer offset x") \
     X(mag_bias_y,       "mag.bias_y",       "T",        -1e-4f, 1e-4f, 0.0f, "magnetometer offset y") \
@@ -41,9 +41,10 @@
     X(gyro_bias_z,      "gyro.bias_z",      "rad/s",    -0.1f, 0.1f, 0.0f, "gyro bias z") \
     X(gyro_tau_s,       "gyro.tau_s",       "s",        0.0f, 100.0f, 0.0f, "gyro low-pass time constant (0 = off)") \
     X(gyro_range_rad_s, "gyro.range_rad_s", "rad/s",    0.01f, 20.0f, 2.0f, "largest accepted |rate component|") \
-    X(mtq_settle_s,     "mtq.settle_s",     "s",        0.0f, 10.0f, 0.02f, "coils-off time before the magnetometer sample") \
-    X(mtq_on_frac_max,  "mtq.on_frac_max",  "-",        0.0f, 1.0f, 0.8f, "largest fraction of the period the coils are on") \
-    X(mtq_avg_comp,     "mtq.avg_comp",     "-",        0.0f, 1.0f, 1.0f, "1: scale the dipole by period/on_time so the cycle-mean torque is the law's") \
+    X(mtq_period_s,     "mtq.period_s",     "s",        0.01f, 60.0f, 1.0f, "magnetic period: clean magnetometer sample, coils on, coils off (>= cycle.period_s)") \
+    X(mtq_settle_s,     "mtq.settle_s",     "s",        0.0f, 10.0f, 0.1f, "coils-off time before the magnetometer sample (>= 5 L/R of the rods: 20 ms)") \
+    X(mtq_on_frac_max,  "mtq.on_frac_max",  "-",        0.0f, 1.0f, 0.9f, "largest fraction of the period the coils are on") \
+    X(mtq_avg_comp,     "mtq.avg_comp",     "-",        0.0f, 1.0f, 1.0f, "1: scale the dipole by period/on-time so the period-mean torque is the law's") \
     X(coil_gain_x,      "coil.gain_x",      "A*m^2/A",  0.1f, 1e4f, 16.0f, "coil x dipole per ampere (plant sim/plant/coils.h)") \
     X(coil_gain_y,      "coil.gain_y",      "A*m^2/A",  0.1f, 1e4f, 16.0f, "coil y dipole per ampere (plant sim/plant/coils.h)") \
     X(coil_gain_z,      "coil.gain_z",      "A*m^2/A",  0.1f, 1e4f, 16.0f, "coil z dipole per ampere (plant sim/plant/coils.h)") \

@@ -173,3 +173,12 @@ bool coil_window_sample_clean(const CoilWindowParams *p, float on_time_s, float 
 {
     return dt_s >= on_time_s + p->settle_s && dt_s <= p->period_s;
 }
+
+float coil_window_cycle_on_time(const CoilWindowParams *p, float cycle_s, uint32_t phase)
+{
+    float left = coil_window_on_time(p) - (float)phase * cycle_s;
+    if (!(left > 0.0f)) {
+        return 0.0f;
+    }
+    return left < cycle_s ? left : cycle_s;
+}

@@ -13,10 +13,13 @@
  *  Low-pass: y += a (x - y), a = dt / (tau + dt) (first-order, backward Euler; tau = 0
  *  passes the sample through).
  *
- *  Coils-off window: each cycle the coils are driven for on_time_s from the start of
- *  the period and are off for the rest; the magnetometer is sampled at the end of the
- *  off part, at least settle_s after switch-off (coil current decay L/R plus the
- *  sensor's own sampling time), so the coils' own field does not reach the reading.
+ *  Coils-off window: a magnetic period (period_s, one or several firmware cycles) starts
+ *  with a clean magnetometer sample; the coils are then driven for
+ *  on = min(on_frac_max * period, period - settle) and are off for the rest, so the next
+ *  sample is taken at least settle_s after switch-off (coil current decay, ~5 L/R, plus
+ *  the sensor's own sampling time) and the coils' own field does not reach the reading.
+ *  With period = cycle the window lies inside every cycle; with period = N cycles the
+ *  coils are on for whole cycles 0..k and off for the last ones (10 Hz wheels, 1 Hz coils).
  */
 #ifndef ADCS_SENSORS_H
 #define ADCS_SENSORS_H
@@ -99,7 +102,7 @@ AdcsStatus gyro_proc_update(GyroProcState *s, const GyroProcParams *p, Vec3f raw
 
 /* ---------------------------------------------------------------- coils-off window */
 typedef struct {
-    float period_s;    /**< [s] control cycle period */
+    float period_s;    /**< [s] magnetic period (>= the firmware cycle) */
     float settle_s;    /**< [s] coils-off time needed before the magnetometer sample */
     float on_frac_max; /**< [-] largest fraction of the period the coils may be on */
 } CoilWindowParams;
@@ -110,5 +113,8 @@ float coil_window_on_time(const CoilWindowParams *p);
 /** True when a sample taken dt_s after the period start is in the clean (coils-off,
  *  settled) part of the period, given the on-time used in that period. */
 bool coil_window_sample_clean(const CoilWindowParams *p, float on_time_s, float dt_s);
+/** On-time [s] inside firmware cycle `phase` (0 = the cycle that starts the magnetic
+ *  period) of length cycle_s: the part of [0, on) that falls in [phase, phase+1) cycle_s. */
+float coil_window_cycle_on_time(const CoilWindowParams *p, float cycle_s, uint32_t phase);
 
 #endif

@@ -49,7 +49,7 @@ START_TEST(test_boot_safe_then_detumble_commands)
     ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
     ck_assert_uint_eq(out.mode_reason, ADCS_REASON_SAFE_HOLD_DONE);
     ck_assert_uint_eq(out.coil_enable, 1);
-    ck_near(out.coil_on_time_s, 0.08, 1e-6); /* min(0.8 * 0.1, 0.1 - 0.02) */
+    ck_near(out.coil_on_time_s, 0.1, 1e-6); /* a whole 0.1 s cycle inside the 0.9 s window */
     ck_assert(v3_norm(out.dipole_B) > 0.1f);
     /* Mean torque over the cycle (on 80 %) brakes the spin about z. */
     Vec3f T = v3_cross(out.dipole_B, in.mag_B);
@@ -75,7 +75,8 @@ START_TEST(test_deterministic_bit_for_bit)
         adcs_app_cycle(&app2, &in, &o2);
         ck_assert_msg(memcmp(&o1, &o2, sizeof o1) == 0, "outputs differ at cycle %u", k);
     }
-    ck_assert(app.mag.cnt.nonfinite > 5);
+    ck_assert(app.mag.cnt.nonfinite >= 1);
+    ck_assert(app.cnt.mag_polluted > 200); /* DETUMBLE: read once per magnetic period */
     int32_t h[ADCS_HEALTH_N];
     adcs_app_health(&app, h);
     ck_assert_int_eq(h[0], 400);
@@ -92,18 +93,19 @@ START_TEST(test_stale_time_gives_safe_output)
 {
     init(&app);
     AdcsCycleOutput out;
-    for (uint32_t k = 0; k < 120; k++) {
+    uint32_t k = 0;
+    for (; k < 125; k++) {
         AdcsSensorInput in = sample(k);
         adcs_app_cycle(&app, &in, &out);
     }
-    ck_assert_uint_eq(out.coil_enable, 1);
-    AdcsSensorInput in = sample(119); /* repeated */
+    ck_assert_uint_eq(out.coil_enable, 1); /* phase 3 of the 10-cycle magnetic period */
+    AdcsSensorInput in = sample(k - 1); /* repeated */
     adcs_app_cycle(&app, &in, &out);
     ck_assert(out.faults & ADCS_FAULT_TIME);
     ck_assert_uint_eq(out.coil_enable, 0);
     ck_near(out.pwm_duty[0], 0.0, 0.0);
     ck_assert_uint_eq(app.cnt.time_stale, 1);
-    in = sample(120);
+    in = sample(k);
     adcs_app_cycle(&app, &in, &out);
     ck_assert(!(out.faults & ADCS_FAULT_TIME));
     ck_assert_uint_eq(out.coil_enable, 1);
@@ -124,7 +126,10 @@ START_TEST(test_mag_loss_falls_back_to_safe)
         AdcsSensorInput in = sample(k);
         in.mag_B.v[0] = NAN;
         adcs_app_cycle(&app, &in, &out);
-        ck_near(out.pwm_duty[0], 0.0, 0.0); /* no field: zero dipole */
+        if (k >= 130) {
+            ck_near(out.pwm_duty[0], 0.0, 0.0); /* no clean field since: zero dipole */
+            ck_assert_uint_eq(out.coil_enable, 0);
+        }
     }
     ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
     for (; k < 120 + 52; k++) {
@@ -135,7 +140,7 @@ START_TEST(test_mag_loss_falls_back_to_safe)
     ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
     ck_assert_uint_eq(out.mode_reason, ADCS_REASON_MAG_LOST);
     ck_assert(out.faults & ADCS_FAULT_MAG_LOST);
-    ck_assert_uint_eq(app.mag.cnt.nonfinite, 49);
+    ck_assert_uint_eq(app.mag.cnt.nonfinite, 48); /* k = 120 in the coils-on part; clean from 121 on */
     ck_assert(app.mag.cnt.invalid_flag >= 2);
 }
 END_TEST
@@ -310,11 +315,14 @@ START_TEST(test_step_hal)
     ck_assert_uint_eq(f.out.mode, ADCS_MODE_DETUMBLE);
     ck_assert_uint_eq(f.coil.enable, 1);
     ck_assert_uint_eq(f.coil.seq, f.out.coil_seq);
-    f.fail_read = true; /* a failed read: nothing trusted, still a cycle and a kick */
-    ck_assert_int_eq(adcs_app_step_hal(&app, &hal), ADCS_E_INVALID);
-    ck_assert_uint_eq(f.kicks, 121);
+    f.fail_read = true; /* failed reads: nothing trusted, still cycles and kicks */
+    for (int i = 0; i < 11; i++) {
+        ck_assert_int_eq(adcs_app_step_hal(&app, &hal), ADCS_E_INVALID);
+    }
+    ck_assert_uint_eq(f.kicks, 131);
+    /* the period's dipole may finish; the next period has no clean field: coils off */
+    ck_assert_uint_eq(f.coil.enable, 0);
     ck_near(f.coil.duty[0], 0.0, 0.0);
-    ck_near(f.coil.duty[1], 0.0, 0.0);
 }
 END_TEST
 

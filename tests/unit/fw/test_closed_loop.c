@@ -498,6 +498,73 @@ START_TEST(test_app_slew_then_point_with_unloading)
 }
 END_TEST
 
+/* ---- 6: 10 Hz firmware, 1 Hz magnetic period, coil pollution of the magnetometer ----
+ * The in-test magnetometer reads B + C m_coil(t): the rods' own field at the sensor,
+ * C = 1.5 uT per A m^2 (10 uT at 7 A m^2, a rod ~0.5 m away), with the coil current
+ * decaying with L/R = 20 ms after switch-off.  Returns |w| after t_end. */
+static double run_app_detumble_polluted(float period_s, float settle_s, double t_end, double *w0)
+{
+    Plant p;
+    plant_init(&p, 16.0, 20.0, 24.0);
+    const double w = 2.0 * PI / 180.0, tau_coil = 0.020, c_poll = 1.5e-6, dt = 0.1;
+    p.w[0] = p.w[1] = p.w[2] = w;
+    *w0 = norm(p.w);
+    AdcsParams prm;
+    adcs_params_default(&prm);
+    prm.sc_j_xx = 16.0f;
+    prm.sc_j_yy = 20.0f;
+    prm.sc_j_zz = 24.0f;
+    prm.mtq_period_s = period_s;
+    prm.mtq_settle_s = settle_s;
+    AdcsParamError err;
+    ck_assert_int_eq(adcs_params_validate(&prm, &err), ADCS_OK);
+    ck_assert_int_eq(adcs_app_init(&app, &prm), ADCS_OK);
+    double m_last[3] = {0, 0, 0}, t_off = -1e9;
+    for (uint32_t k = 0; p.t < t_end; k++) {
+        AdcsSensorInput in;
+        memset(&in, 0, sizeof in);
+        in.seq = k;
+        in.t_us = (uint64_t)llround(p.t * 1e6) + 1000000u;
+        double bB[3], decay = exp(-(p.t - t_off) / tau_coil);
+        field_B(&p, p.q, p.t, bB);
+        for (int i = 0; i < 3; i++) bB[i] += c_poll * m_last[i] * decay;
+        in.mag_B = v3f(bB);
+        in.gyro_B = v3f(p.w);
+        in.valid = ADCS_IN_MAG | ADCS_IN_GYRO;
+        AdcsCycleOutput out;
+        adcs_app_cycle(&app, &in, &out);
+        double m[3] = {0, 0, 0}, zero[3] = {0, 0, 0};
+        double on = out.coil_enable ? out.coil_on_time_s : 0.0;
+        if (out.coil_enable) {
+            for (int i = 0; i < 3; i++) m[i] = out.pwm_duty[i] * prm.coil_v_supply / prm.coil_res_x * prm.coil_gain_x;
+        }
+        if (on > 0) {
+            step(&p, on, m);
+            for (int i = 0; i < 3; i++) m_last[i] = m[i];
+            t_off = p.t;
+        }
+        if (dt - on > 1e-9) step(&p, dt - on, zero);
+    }
+    return norm(p.w);
+}
+
+START_TEST(test_app_detumble_10hz_coils_off_window)
+{
+    Plant tmp;
+    plant_init(&tmp, 1, 1, 1);
+    double T = 2 * PI / tmp.w0, w0;
+    double w_win = run_app_detumble_polluted(1.0f, 0.1f, 1.5 * T, &w0);
+    double w_none = run_app_detumble_polluted(0.1f, 0.0f, 1.5 * T, &w0);
+    printf("closed_loop: app 10 Hz, polluted magnetometer: |w| %.3f -> %.4f deg/s with the 1 s period / "
+           "0.1 s coils-off window (factor %.1f); %.4f deg/s sampling 10 ms after switch-off\n",
+           w0 * 180 / PI, w_win * 180 / PI, w0 / w_win, w_none * 180 / PI);
+    fflush(stdout);
+    ck_assert_msg(w0 / w_win > 10.0, "window: rate only fell by %.2f", w0 / w_win);
+    ck_assert_msg(w_none > 2.0 * w_win, "no-window run not worse: %.4f vs %.4f deg/s", w_none * 180 / PI,
+                  w_win * 180 / PI);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("closed_loop");
@@ -510,6 +577,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_law7_wrong_sign_is_unstable);
     tcase_add_test(tc, test_app_detumble_then_stabilize);
     tcase_add_test(tc, test_app_slew_then_point_with_unloading);
+    tcase_add_test(tc, test_app_detumble_10hz_coils_off_window);
     suite_add_tcase(s, tc);
     return s;
 }

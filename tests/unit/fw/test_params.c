@@ -67,7 +67,7 @@ START_TEST(test_cross_checks_named)
     ck_assert_int_eq(adcs_params_validate(&p, &e), ADCS_E_PARAM);
     ck_assert_str_eq(e.name, "mode.rate_high_deg_s");
     adcs_params_default(&p);
-    p.mtq_settle_s = 0.2f; /* longer than the 0.1 s period */
+    p.mtq_settle_s = 1.5f; /* longer than the 1 s magnetic period */
     ck_assert_int_eq(adcs_params_validate(&p, &e), ADCS_E_PARAM);
     ck_assert_str_eq(e.name, "mtq.settle_s");
     adcs_params_default(&p);

@@ -130,6 +130,18 @@ START_TEST(test_coil_window)
     ck_near(coil_window_on_time(&p), 0.5, 1e-6);
     p.settle_s = 1.5f;
     ck_assert_int_eq(coil_window_params_check(&p), ADCS_E_PARAM);
+    /* 1 s magnetic period over 0.1 s cycles, 0.1 s settle: on in cycles 0..8, off in 9 */
+    CoilWindowParams q = {1.0f, 0.1f, 0.9f};
+    float total = 0.0f;
+    for (uint32_t k = 0; k < 12; k++) {
+        float c = coil_window_cycle_on_time(&q, 0.1f, k);
+        ck_near(c, k < 9 ? 0.1 : 0.0, 1e-6);
+        total += c;
+    }
+    ck_near(total, 0.9, 1e-5);
+    q.on_frac_max = 0.45f; /* partial last cycle */
+    ck_near(coil_window_cycle_on_time(&q, 0.1f, 4), 0.05, 1e-6);
+    ck_near(coil_window_cycle_on_time(&q, 0.1f, 5), 0.0, 0.0);
 }
 END_TEST
 
