@@ -44,6 +44,11 @@ CanBackend *can_socketcan_open(const char *ifname, char *err, size_t errlen);
 CanBackend *can_lcm_open(const char *channel, const char *url, int sender, char *err,
                          size_t errlen);
 
+/** Same over an LCM instance the caller owns and pumps (lcm_t *, e.g. the single-process
+ *  SIL's memq:// instance): recv() then only returns frames already dispatched to it. */
+CanBackend *can_lcm_attach(void *lcm, const char *channel, int sender, char *err,
+                           size_t errlen);
+
 /* SLCAN line codec, exposed for tests and the fuzzer. */
 #define SLCAN_MAX_LINE 32 /**< "T" + 8 id + 1 dlc + 16 data + "\r" + NUL fits */
 /** Writes the frame as an SLCAN line with its '\r'; returns the length or CAN_BE_EINVAL. */

@@ -16,6 +16,7 @@
 typedef struct {
     CanBackend base;
     lcm_t     *lcm;
+    int        owns_lcm;   /* 0 when attached to the caller's instance (memq single process) */
     char       channel[64];
     int8_t     sender;
     int32_t    seq;
@@ -84,7 +85,7 @@ static int lc_send(CanBackend *b, const CanFrame *f)
 static int lc_recv(CanBackend *b, CanFrame *f)
 {
     LcmCan *s = (LcmCan *)b;
-    if (s->count == 0u) {
+    if (s->count == 0u && s->owns_lcm) { /* an attached instance is pumped by its owner */
         /* drain what is already there, never wait */
         for (int i = 0; i < 64 && lcm_handle_timeout(s->lcm, 0) > 0; i++) {
         }
@@ -113,8 +114,24 @@ static void lc_close(CanBackend *b)
 {
     LcmCan *s = (LcmCan *)b;
     adcs_can_frame_t_unsubscribe(s->lcm, s->sub);
-    lcm_destroy(s->lcm);
+    if (s->owns_lcm) {
+        lcm_destroy(s->lcm);
+    }
     free(s);
+}
+
+static CanBackend *lcm_setup(LcmCan *s, const char *channel, int sender)
+{
+    strcpy(s->channel, channel);
+    s->sender = (int8_t)sender;
+    s->sub = adcs_can_frame_t_subscribe(s->lcm, s->channel, on_frame, s);
+    s->base.kind = "lcm";
+    s->base.send = lc_send;
+    s->base.recv = lc_recv;
+    s->base.fd = lc_fd;
+    s->base.set_time = lc_set_time;
+    s->base.close = lc_close;
+    return &s->base;
 }
 
 CanBackend *can_lcm_open(const char *channel, const char *url, int sender, char *err,
@@ -136,14 +153,22 @@ CanBackend *can_lcm_open(const char *channel, const char *url, int sender, char 
         free(s);
         return NULL;
     }
-    strcpy(s->channel, channel);
-    s->sender = (int8_t)sender;
-    s->sub = adcs_can_frame_t_subscribe(s->lcm, s->channel, on_frame, s);
-    s->base.kind = "lcm";
-    s->base.send = lc_send;
-    s->base.recv = lc_recv;
-    s->base.fd = lc_fd;
-    s->base.set_time = lc_set_time;
-    s->base.close = lc_close;
-    return &s->base;
+    s->owns_lcm = 1;
+    return lcm_setup(s, channel, sender);
+}
+
+CanBackend *can_lcm_attach(void *lcm, const char *channel, int sender, char *err,
+                           size_t errlen)
+{
+    if (lcm == NULL || channel == NULL || channel[0] == '\0' || strlen(channel) >= 64u) {
+        snprintf(err, errlen, "lcm: attach needs an LCM instance and a channel name");
+        return NULL;
+    }
+    LcmCan *s = calloc(1, sizeof(*s));
+    if (s == NULL) {
+        snprintf(err, errlen, "lcm: out of memory");
+        return NULL;
+    }
+    s->lcm = lcm;
+    return lcm_setup(s, channel, sender);
 }
