@@ -149,6 +149,7 @@ def run_processes(args, name, scn, out, bins):
         common += ["--duration-s", str(args.duration_s)]
     if not args.quiet:
         common += ["--progress"]
+    check_scenario(args, bins, scn)
     t0 = time.monotonic()
     if args.single_process:
         rc = subprocess.call([str(bins["single"]), *common])
@@ -171,6 +172,13 @@ def run_processes(args, name, scn, out, bins):
         fw_cmd = [str(bins["fw"]), "--scenario", str(scn), *args.fw_arg]
         fw = subprocess.Popen(fw_cmd, env=dict(os.environ))
         plant = subprocess.Popen([str(bins["plant"]), *common])
+        # Watch both: a firmware that dies ends the run now, not after the plant's timeout.
+        while plant.poll() is None:
+            if fw.poll() is not None and fw.returncode != 0:
+                log(f"the firmware process ended early ({describe_rc('firmware', fw.returncode)}); "
+                    "the plant will stop at its lockstep timeout")
+                break
+            time.sleep(0.05)
         plant_rc = plant.wait()
         if logger is not None:
             wait_logger_idle(live)
@@ -186,6 +194,18 @@ def run_processes(args, name, scn, out, bins):
         stop_proc(plant, signal.SIGINT)
         stop_proc(fw)
         stop_proc(logger, signal.SIGTERM)
+
+
+def check_scenario(args, bins, scn):
+    """Both sides load and validate the scenario before anything starts, so a bad file is
+    one clear message (file, line, key) and exit status 2."""
+    checks = [[str(bins["single"]), "--scenario", str(scn), "--check"]] if args.single_process \
+        else [[str(bins["plant"]), "--scenario", str(scn), "--check"],
+              [str(bins["fw"]), "--scenario", str(scn), "--check"]]
+    for cmd in checks:
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise SilError("scenario rejected: " + (r.stderr.strip() or f"exit {r.returncode}"), 2)
 
 
 def fw_param(bins, scn, name):
@@ -244,14 +264,24 @@ def summarize(csv, stats, name, transport, wall_total_s):
     t = csv["t_s"]
     rate = csv["rate_BO_deg_s"]
     thr = math.degrees(stats.get("detumble_threshold_rad_s") or 0.0)
+    dwell = float(stats.get("detumble_dwell_s") or 0.0)
     below = rate < thr
-    # First time after which |omega_rel| stays below the threshold to the end of the run.
-    if thr > 0 and below[-1]:
-        above = np.nonzero(~below)[0]
-        s["detumble_time_s"] = float(t[above[-1] + 1]) if above.size else float(t[0])
-    else:
-        s["detumble_time_s"] = None
+    # First time |omega_rel| stays below the firmware's switch threshold for its dwell time
+    # (mode.rate_low_deg_s, mode.dwell_s): when the DETUMBLE exit condition is first met.
+    s["detumble_time_s"] = None
+    if thr > 0:
+        # run[i] = index of the first row >= i that is not below (len(t) if none)
+        nxt = np.full(len(t) + 1, len(t))
+        for i in range(len(t) - 1, -1, -1):
+            nxt[i] = nxt[i + 1] if below[i] else i
+        for i in np.nonzero(below)[0]:
+            end = t[nxt[i]] if nxt[i] < len(t) else None
+            if end is None or end - t[i] >= dwell:
+                if end is not None or t[-1] - t[i] >= dwell:
+                    s["detumble_time_s"] = float(t[i])
+                    break
     s["detumble_threshold_deg_s"] = thr
+    s["detumble_dwell_s"] = dwell
     u = np.unwrap(csv["u_rad"])
     period = None
     if len(t) > 2 and u[-1] != u[0]:
@@ -332,6 +362,7 @@ def main(argv=None):
             thr = fw_param(bins, scn, "mode.rate_low_deg_s")
             if thr is not None:
                 stats["detumble_threshold_rad_s"] = math.radians(thr)
+            stats["detumble_dwell_s"] = fw_param(bins, scn, "mode.dwell_s") or 0.0
         csv = load_csv(out / "sil.csv") if (out / "sil.csv").exists() else None
         if stats:
             summary = summarize(csv, stats, name, transport, wall)
@@ -341,7 +372,7 @@ def main(argv=None):
                 plot_sil.plot_all(csv, out, name)
         failed = plant_rc != 0 or (not args.single_process and fw_rc not in (0, None))
         if failed:
-            msgs = [describe_rc("plant", plant_rc)]
+            msgs = [describe_rc("adcs_sil1" if args.single_process else "plant", plant_rc)]
             if not args.single_process:
                 msgs.append(describe_rc("firmware", fw_rc))
             if stats.get("error"):

@@ -10,6 +10,7 @@ typedef struct {
     const char *scenario_path;
     const char *lcm_url;
     int         tlm_every;
+    int         check;      /**< --check: validate the scenario, run nothing */
     SilRunOverrides ov;
     SilLockstepParams lp;
     SilRunOptions opt;

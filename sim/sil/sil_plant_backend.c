@@ -45,7 +45,7 @@ void silp_sample(adcs_sensor_sample_t *s)
     f3(s->gyro_B, ps.gyro_B);
     f3(s->sun_B, ps.sun_B);
     f3(s->wheel_speed, ps.wheel_speed);
-    f3(s->coil_current, ps.coil_current);
+    f3(s->coil_current, ps.coil_current); /* replaced by the run loop's on-time mean */
     f3(s->coil_temp_C, ps.coil_temp_C);
     s->supply_V = (float)ps.supply_V;
     /* Coil current comes straight from the plant until the CAN path carries TCU telemetry. */
@@ -77,6 +77,16 @@ int silp_step(char *err, size_t errlen)
     snprintf(err, errlen, "plant: the physics refused the step at t = %.3f s (state non-finite?)",
              plant_time(&g_plant));
     return -1;
+}
+
+void silp_coil_current(double i_A[3])
+{
+    if (g_pc.stand_enabled) {
+        i_A[0] = g_plant.stand_st.coil_current_A;
+        i_A[1] = i_A[2] = 0.0;
+    } else {
+        memcpy(i_A, g_plant.st.coil_current, 3 * sizeof(double));
+    }
 }
 
 void silp_truth(adcs_truth_t *t)

@@ -40,6 +40,8 @@ void silp_apply(const adcs_cycle_output_t *o);
 void silp_coils_off(void);
 /** Integrate one plant step (plant_dt_s).  Returns 0, or -1 with a message in err. */
 int  silp_step(char *err, size_t errlen);
+/** [A] true coil currents now (the stand-in TCU averages them over the on-time). */
+void silp_coil_current(double i_A[3]);
 /** Ground truth at the current plant time. */
 void silp_truth(adcs_truth_t *t);
 const char *silp_name(void);  /**< "plant" or "standin" */

@@ -19,6 +19,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs_plant: %s\n", err);
         return SIL_EXIT_USAGE;
     }
+    if (a.check) {
+        silp_close();
+        return SIL_EXIT_OK;
+    }
     lcm_t *lcm = lcm_create(a.lcm_url);
     if (!lcm) {
         fprintf(stderr, "adcs_plant: cannot create LCM (url %s); is multicast routed on lo?\n",

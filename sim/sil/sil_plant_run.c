@@ -121,6 +121,8 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     adcs_truth_t truth;
     long k;
     int last_mode = -1;
+    long n_on = 0;
+    double i_on_sum[3] = {0.0, 0.0, 0.0};
     for (k = 0; k < n_cycles; k++) {
         if (stop && *stop) {
             snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)t_now_us);
@@ -128,6 +130,11 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
             break;
         }
         silp_sample(&s);
+        /* TCU telemetry as the firmware expects it: the mean coil current over the previous
+         * cycle's on-time (0 when the coils stayed off).  Stands in for the TCU model of the
+         * CAN path until that one reports it in frames. */
+        for (int j = 0; j < 3; j++)
+            s.coil_current[j] = n_on > 0 ? (float)(i_on_sum[j] / (double)n_on) : 0.0f;
         s.seq = (int32_t)k;
         s.flags = 0;
         s.t_us = k * period_us; /* exact: the firmware's clock has no float drift */
@@ -172,10 +179,25 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         const double w2 = sil_wall_s();
         /* Coils on for the commanded on-time, then off (TCU automatic stop). */
         const double on_s = (double)out.coil_on_time_s;
+        /* Mean coil current over the on-time, trapezoid over the plant steps. */
         long i;
+        double i_prev[3];
+        silp_coil_current(i_prev);
+        n_on = 0;
+        i_on_sum[0] = i_on_sum[1] = i_on_sum[2] = 0.0;
         for (i = 0; i < n_sub; i++) {
-            if ((double)i * run->plant_dt_s >= on_s - 1e-9) silp_coils_off();
+            const int on = (double)i * run->plant_dt_s < on_s - 1e-9;
+            if (!on) silp_coils_off();
             if (silp_step(err, errlen) != 0) break;
+            if (on) {
+                double i_A[3];
+                silp_coil_current(i_A);
+                for (int j = 0; j < 3; j++) {
+                    i_on_sum[j] += 0.5 * (i_prev[j] + i_A[j]);
+                    i_prev[j] = i_A[j];
+                }
+                n_on++;
+            }
         }
         st->wall_plant_s += sil_wall_s() - w2;
         if (i < n_sub) {

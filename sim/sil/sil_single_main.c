@@ -34,6 +34,11 @@ int main(int argc, char **argv)
         silp_close();
         return SIL_EXIT_USAGE;
     }
+    if (a.check) {
+        fwb_close();
+        silp_close();
+        return SIL_EXIT_OK;
+    }
     lcm_t *lcm = lcm_create("memq://");
     static HostLink hl;
     if (!lcm || host_link_init(&hl, lcm, a.tlm_every) != 0) {

@@ -112,6 +112,11 @@ int silp_step(char *err, size_t errlen)
     return 0;
 }
 
+void silp_coil_current(double i_A[3])
+{
+    for (int i = 0; i < 3; i++) i_A[i] = g.m[i] / 7.0 * 0.48;
+}
+
 void silp_truth(adcs_truth_t *t)
 {
     double bo[3];

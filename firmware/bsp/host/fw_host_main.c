@@ -31,6 +31,7 @@ static void usage(FILE *f)
             "  --scenario FILE  apply the scenario's fw.* parameters\n"
             "  --tlm-every N    telemetry every N cycles (default 10, 0 = off)\n"
             "  --silence-s S    exit with an error after S s without a sample (default 10)\n"
+            "  --check          load and validate the parameters (after --scenario), exit\n"
             "  --print-param P  print parameter P's effective value (after --scenario), exit\n"
             "  --drop-every N   fault injection: withhold the first answer to every Nth sample\n"
             "  --dup-every N    fault injection: send every Nth answer twice\n");
@@ -39,6 +40,7 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     const char *url = NULL, *scenario = NULL, *print_param = NULL;
+    int check = 0;
     long tlm_every = 10, drop_every = 0, dup_every = 0;
     double silence_s = 10.0;
     for (int i = 1; i < argc; i++) {
@@ -51,6 +53,8 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--lcm-url") && v) {
             url = v;
             i++;
+        } else if (!strcmp(a, "--check")) {
+            check = 1;
         } else if (!strcmp(a, "--print-param") && v) {
             print_param = v;
             i++;
@@ -91,6 +95,10 @@ int main(int argc, char **argv)
     if (fwb_open(scenario, err, sizeof err) != 0) {
         fprintf(stderr, "adcs_fw: %s\n", err);
         return 2;
+    }
+    if (check) {
+        fwb_close();
+        return 0;
     }
     if (print_param) {
         float value = 0.0f;

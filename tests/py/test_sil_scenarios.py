@@ -1,0 +1,140 @@
+"""SIL end to end with the real plant (sim/plant) and the real firmware (firmware/app):
+every scenario of sim/scenarios, two processes in lockstep over LCM inside a private network
+namespace (sil_run.py's default); the long `default` acceptance run in single-process mode.
+Truth comes from the scenario text (parsed here, independently of sim/plant/scenario.c) and
+from physics (B-dot removes rotational energy)."""
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "e2e"))
+import silutil as su  # noqa: E402
+
+SCN_DIR = su.ROOT / "sim" / "scenarios"
+SCENARIOS = sorted(p.stem for p in SCN_DIR.glob("*.scn"))
+HAVE_REAL = su.real_bin("adcs_plant").exists() and su.real_bin("adcs_fw").exists()
+pytestmark = pytest.mark.skipif(not HAVE_REAL, reason="real SIL binaries not built "
+                                "(needs sim/plant and firmware/app; make _sil-bins)")
+
+UNIT = {"rad": 1.0, "deg": math.pi / 180, "1/s": 1.0, "rad/s": 1.0, "deg/s": math.pi / 180,
+        "N*m*s": 1.0, "kg*m^2": 1.0}
+
+
+def scn_value(name, key):
+    """A vector key of a scenario file, in SI, parsed from the text (None if absent)."""
+    for line in (SCN_DIR / f"{name}.scn").read_text().splitlines():
+        line = line.split("#", 1)[0].strip()
+        m = re.match(rf"{re.escape(key)}\s*=\s*(.+)$", line)
+        if m:
+            *nums, unit = m.group(1).split()
+            return np.array([float(x) for x in nums]) * UNIT[unit]
+    return None
+
+
+def csv(out):
+    return np.genfromtxt(Path(out) / "sil.csv", delimiter=",", names=True)
+
+
+@pytest.fixture(scope="module")
+def short_runs(tmp_path_factory):
+    """Every scenario for 120 s, two processes in a namespace: {name: (returncode, out, stderr)}."""
+    res = {}
+    for name in SCENARIOS:
+        out = tmp_path_factory.mktemp(name)
+        r = su.sil_run("--out", out, "--duration-s", 120, "--no-plots", name, timeout=600)
+        res[name] = (r.returncode, out, r.stderr)
+    return res
+
+
+KNOWN_BAD = {}  # name -> reason, for a scenario that is known not to run yet
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(
+    strict=True, reason=KNOWN_BAD[n])) if n in KNOWN_BAD else n for n in SCENARIOS])
+def test_scenario_runs_two_process_and_starts_where_the_file_says(short_runs, name):
+    rc, out, err = short_runs[name]
+    assert rc == 0, err
+    s = su.summary(out)
+    assert s["transport"] == "udpm-netns" and s["status"] == "ok"
+    assert s["sim_time_s"] == pytest.approx(120.0) and s["cycles"] == 1200
+    d = csv(out)
+    assert len(d) == 120  # one row per second
+    e0 = scn_value(name, "init.euler_yzx")
+    if e0 is not None:
+        got = np.array([d["alpha_rad"][0], d["beta_rad"][0], d["gamma_rad"][0]])
+        assert got == pytest.approx(e0, rel=1e-8, abs=1e-12)
+    for key, col in (("init.omega_BO", "omega_BO"), ("init.omega_BN", "omega_BN")):
+        w0 = scn_value(name, key)
+        if w0 is not None:
+            got = np.array([d[f"{col}_{c}_rad_s"][0] for c in "xyz"])
+            assert got == pytest.approx(w0, rel=1e-8, abs=1e-15)
+    h0 = scn_value(name, "init.wheel_momentum")
+    if h0 is not None:
+        got = np.array([d[f"h_wheel_{c}_Nms"][0] for c in "xyz"])
+        assert got == pytest.approx(h0, rel=1e-8, abs=1e-12)
+
+
+def _bdot_energy_check(tmp_path, scenario):
+    r = su.sil_run("--out", tmp_path, "--duration-s", 900, "--no-plots", scenario, timeout=600)
+    assert r.returncode == 0, r.stderr
+    d = csv(tmp_path)
+    mode = d["fw_mode"]
+    i_det = int(np.argmax(mode == 1))
+    assert mode[i_det] == 1, "the firmware never entered DETUMBLE"
+    assert np.all(mode[i_det:] == 1)
+    # Body rotational energy 1/2 w.J.w (J from the scenario file), sampled in DETUMBLE.
+    j = scn_value("default", "body.inertia")
+    w = np.stack([d[f"omega_BN_{c}_rad_s"] for c in "xyz"], axis=1)
+    e = 0.5 * (w ** 2 * j).sum(axis=1)
+    assert e[-1] < 0.85 * e[i_det], (e[i_det], e[-1])
+    rate = d["rate_BO_deg_s"]
+    assert rate[-1] < rate[i_det] - 0.1
+
+
+def test_default_bdot_removes_rotational_energy(tmp_path):
+    _bdot_energy_check(tmp_path, "default")
+
+
+def test_real_run_byte_identical_across_transports_and_seed_matters(tmp_path):
+    a, b, c = tmp_path / "a", tmp_path / "b", tmp_path / "c"
+    for out, extra in ((a, []), (b, ["--single-process"]), (c, ["--single-process", "--seed", 2])):
+        r = su.sil_run("--out", out, "--duration-s", 60, "--no-plots", "--no-live-log",
+                       *extra, "default")
+        assert r.returncode == 0, r.stderr
+    for name in ("sil.csv", "sil_sim.lcmlog"):
+        assert (b / name).read_bytes() == (a / name).read_bytes(), name
+        assert (c / name).read_bytes() != (a / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("line,expect", [
+    ("fw.magctrl.k_s = 99 N*m", "fw.magctrl.k_s = 99 N*m: refused by the firmware"),
+    ("fw.magctrl.k_s = 0.001 N*m*s", "unit 'N*m' expected, got 'N*m*s'"),
+    ("fw.no.such.param = 1 -", "fw.no.such.param: no such firmware parameter"),
+])
+def test_bad_firmware_parameter_fails_with_file_and_line(tmp_path, line, expect):
+    scn = tmp_path / "bad.scn"
+    scn.write_text(f"include = {SCN_DIR / 'default.scn'}\n{line}\n")
+    r = su.sil_run("--out", tmp_path / "o", "--duration-s", 1, "--no-plots", scn)
+    assert r.returncode == 2, r.stderr
+    assert f"{scn}:2:" in r.stderr and expect in r.stderr
+    assert "scenario rejected" in r.stderr
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "the shipped default does not yet detumble in 1.5 orbits and point within 5 deg "
+    "(see the last run's summary.json; owners: firmware gains / scenario)"))
+def test_default_full_run_detumbles_within_1_5_orbits_and_points_within_5_deg(tmp_path):
+    r = su.sil_run("--out", tmp_path, "--single-process", "default", timeout=900)
+    assert r.returncode == 0, r.stderr
+    s = su.summary(tmp_path)
+    assert s["orbits"] == pytest.approx(4.0, abs=1e-3)
+    assert s["detumble_time_s"] is not None
+    assert s["detumble_time_s"] <= 1.5 * s["orbit_period_s"]
+    assert s["final_attitude_error_deg"] < 5.0
+    for png in ("attitude_vs_u.png", "wheels.png", "modes.png", "actuators.png"):
+        assert (tmp_path / png).stat().st_size > 10000
