@@ -197,6 +197,9 @@ static void swap_params(AdcsApp *a, uint64_t t_us)
         (void)estimator_reset(&a->est, &a->d.estP);
     }
     a->cnt.param_swaps++;
+    a->tt_done = false; /* a new set may carry a new time-tagged command */
+    a->tt_tries = 0u;
+    a->tt_next_us = 0u;
     adcs_modes_log(&a->modes, t_us, ADCS_REASON_PARAMS);
 }
 
@@ -359,12 +362,26 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
     /* 3. slew outcome of the previous cycle */
     bool slew_done = a->modes.mode == ADCS_MODE_SLEW && a->slew.started && a->slewOut.done;
 
+    /* Time-tagged (stored) mode command: issued at mode.tt_t_s, retried while refused. */
+    bool tt_now = false;
+    float tt_s = a->active.mode_tt_t_s;
+    uint64_t tt_us = (uint64_t)(uint32_t)tt_s * 1000000u + (uint64_t)(uint32_t)((tt_s - floorf(tt_s)) * 1.0e6f);
+    if (!a->tt_done && a->active.mode_tt_mode >= 0.0f && a->cmd_mode == ADCS_MODE_NONE && t >= tt_us &&
+        t >= a->tt_next_us) {
+        a->cmd_mode = (uint8_t)a->active.mode_tt_mode;
+        a->tt_tries++;
+        a->tt_next_us = t + 10000000u;
+        tt_now = true;
+    }
     AdcsModeInputs mi = {t, a->gyro.valid ? v3_norm(a->gyro.omega_B) : -1.0f, mag_ok, gyro_ok, wheels_ok,
                          att_valid, diverged, a->act_fault, slew_done, a->slew_failed, a->cmd_mode};
     uint32_t nev = a->modes.n_events;
     uint8_t mode = adcs_modes_update(&a->modes, &a->d.modeP, &mi);
     if (a->cmd_mode != ADCS_MODE_NONE && a->modes.n_events > nev && a->modes.last_reason == ADCS_REASON_CMD_REFUSED) {
         a->cnt.cmd_rejects++;
+    }
+    if (tt_now && (a->modes.last_reason == ADCS_REASON_GROUND_CMD || a->tt_tries >= 10u)) {
+        a->tt_done = true;
     }
     a->cmd_mode = ADCS_MODE_NONE;
     a->slew_failed = false;
@@ -436,6 +453,19 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         float on_c = coil_window_cycle_on_time(&a->d.winP, a->active.cycle_period_s, a->mtq_phase);
         Vec3f tau_m = v3_scale(v3_cross(m, a->mag.b_B), on_c / a->active.cycle_period_s);
         hdot = v3_add(v3_sub(v3_scale(M, -1.0f), v3_cross(w_BN, h_B)), tau_m);
+        /* Momentum tracking: integrate the wanted momentum and steer the measured one onto
+         * it, so bearing friction and motor-model error do not become a body torque that the
+         * PD law would only balance with a standing attitude error. */
+        if (a->modes.entered) {
+            a->h_ref_B = h_B;
+        }
+        Vec3f eh = v3_sub(a->h_ref_B, h_B);
+        float lim = a->active.wheel_h_err_max;
+        for (int i = 0; i < 3; i++) {
+            eh.v[i] = adcs_clampf(eh.v[i], -lim, lim);
+        }
+        a->h_ref_B = v3_add(v3_add(h_B, eh), v3_scale(hdot, a->active.cycle_period_s));
+        hdot = v3_add(hdot, v3_scale(eh, a->active.wheel_k_h));
         coils_on = true;
         wheels_on = true;
         break;

@@ -123,12 +123,16 @@ typedef struct {
     bool     mag_fresh;        /**< this cycle's magnetometer sample was clean and accepted */
     Vec3f    m_hold_B;         /**< [A*m^2] the period's dipole (law output), held over its cycles */
     uint8_t  cmd_mode;         /**< pending ground mode command, ADCS_MODE_NONE if none */
+    uint8_t  tt_tries;         /**< time-tagged command attempts made (mode.tt_*) */
+    bool     tt_done;          /**< time-tagged command accepted or given up */
+    uint64_t tt_next_us;       /**< [us] next attempt */
     uint32_t faults;           /**< ADCS_FAULT_* of the last cycle */
 
     CoilCommand  coil;         /**< last commands (what the HAL writes) */
     WheelCommand wheel;
     Vec3f        m_law_B;      /**< [A*m^2] dipole from the law, before window compensation */
     Vec3f        torque_wheel_B; /**< [N*m] law (6) torque (POINT/SLEW) */
+    Vec3f        h_ref_B;        /**< [N*m*s] wheel momentum the POINT loop integrates and tracks */
     AdcsAppCounters cnt;
 } AdcsApp;
 

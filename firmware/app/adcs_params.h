@@ -84,6 +84,8 @@
     X(wheel_mu,         "wheel.mu",         "rad/s/V",  0.01f, 1e4f, 26.17994f, "speed gain mu (6000 rpm no-load at 24 V; paper 001 omits it)") \
     X(wheel_u_max,      "wheel.u_max",      "V",        0.1f, 48.0f, 24.0f, "voltage limit U_ms (paper 001: 24)") \
     X(wheel_speed_max,  "wheel.speed_max",  "rad/s",    1.0f, 2e4f, 628.3185f, "wheel speed limit (6000 rpm)") \
+    X(wheel_k_h,        "wheel.k_h",        "1/s",      0.0f, 10.0f, 0.5f, "momentum tracking gain: rejects bearing friction and motor-model error (0 = open loop)") \
+    X(wheel_h_err_max,  "wheel.h_err_max",  "N*m*s",    0.001f, 100.0f, 0.5f, "momentum tracking error clamp (anti wind-up)") \
     X(slew_rate_max,    "slew.rate_max",    "rad/s",    1e-4f, 1.0f, 0.08f, "slew rate limit phi'_m (paper 001: 0.08)") \
     X(slew_axis_x,      "slew.axis_x",      "-",        -1.0f, 1.0f, 1.0f, "slew/point target: Euler axis x (body rotated about it from O; normalized)") \
     X(slew_axis_y,      "slew.axis_y",      "-",        -1.0f, 1.0f, 0.0f, "target Euler axis y") \
@@ -103,6 +105,8 @@
     X(mode_auto,        "mode.auto",        "-",        0.0f, 1.0f, 1.0f, "1: autonomous transitions; 0: ground commands only (faults still fall back)") \
     X(mode_safe_hold_s, "mode.safe_hold_s", "s",        0.0f, 36000.0f, 10.0f, "time in SAFE after boot before DETUMBLE (auto)") \
     X(mode_est_loss_s,  "mode.est_loss_s",  "s",        0.0f, 36000.0f, 30.0f, "attitude invalid this long in STABILIZE/SLEW/POINT = divergence") \
+    X(mode_tt_mode,     "mode.tt_mode",     "-",        -1.0f, 4.0f, -1.0f, "time-tagged mode command (AdcsMode 0..4; -1 = none), e.g. a stored SLEW") \
+    X(mode_tt_t_s,      "mode.tt_t_s",      "s",        0.0f, 1e9f, 0.0f, "on-board time of the time-tagged command; retried every 10 s (10 tries) if refused") \
     X(orbit_sma_m,      "orbit.sma_m",      "m",        6.5e6f, 5e7f, 6.921e6f, "semi-major axis (paper 000: 550 km altitude)") \
     X(orbit_ecc,        "orbit.ecc",        "-",        0.0f, 0.9f, 0.0f, "eccentricity") \
     X(orbit_inc_deg,    "orbit.inc_deg",    "deg",      0.0f, 180.0f, 90.0f, "inclination") \

@@ -263,6 +263,40 @@ START_TEST(test_slew_and_point_commands)
 }
 END_TEST
 
+START_TEST(test_time_tagged_mode_command)
+{
+    AdcsParams p;
+    adcs_params_default(&p);
+    p.mode_tt_mode = (float)ADCS_MODE_STABILIZE;
+    p.mode_tt_t_s = 3.0f; /* on-board clock: sample(k) is at 1 + 0.1 k s */
+    p.mode_auto = 0.0f;
+    ck_assert_int_eq(adcs_app_init(&app, &p), ADCS_OK);
+    AdcsCycleOutput out;
+    uint32_t k = 0;
+    for (; k < 20; k++) { /* t < 3 s: nothing */
+        AdcsSensorInput in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+        ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    }
+    /* at 3 s: refused (no attitude), retried 10 s later with an attitude: accepted */
+    AdcsSensorInput in = sample(k++);
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_CMD_REFUSED);
+    for (; k < 200; k++) {
+        in = sample(k);
+        in.valid |= ADCS_IN_ATT_EXT;
+        in.att_q_BO = q_identity();
+        adcs_app_cycle(&app, &in, &out);
+        if (k < 120) {
+            ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+        }
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_STABILIZE);
+    ck_assert_uint_eq(app.tt_tries, 2);
+    ck_assert(app.tt_done);
+}
+END_TEST
+
 /* ---- fake HAL ---- */
 typedef struct {
     uint32_t k, reads, coil_writes, wheel_writes, out_writes, kicks;
@@ -338,6 +372,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_ground_command_needs_attitude);
     tcase_add_test(tc, test_actuator_fault_latches_safe);
     tcase_add_test(tc, test_slew_and_point_commands);
+    tcase_add_test(tc, test_time_tagged_mode_command);
     tcase_add_test(tc, test_step_hal);
     suite_add_tcase(s, tc);
     return s;

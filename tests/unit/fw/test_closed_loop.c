@@ -33,6 +33,7 @@ typedef struct {
     double h[3]; /* [N m s] wheel momentum relative to the body */
     double u[3]; /* [V] motor voltage, held over the cycle */
     double i_m, t_g, mu;
+    double c_v, tau_c; /* bearing friction: c_v Omega + tau_c tanh(Omega / 0.5) (sim/plant defaults) */
 } Plant;
 
 static void cross(const double a[3], const double b[3], double o[3])
@@ -136,7 +137,9 @@ static void deriv(const Plant *p, const double q[4], const double w[3], const do
     field_B(p, q, t, bB);
     cross(m, bB, T);
     for (int i = 0; i < 3; i++) {
-        dh[i] = p->t_g > 0 ? (p->mu * p->i_m * p->u[i] - h[i]) / p->t_g : 0.0;
+        double om = p->i_m > 0 ? h[i] / p->i_m : 0.0;
+        double fr = p->c_v * om + p->tau_c * tanh(om / 0.5);
+        dh[i] = p->t_g > 0 ? (p->mu * p->i_m * p->u[i] - h[i]) / p->t_g - fr : 0.0;
         K[i] = p->J[i] * w[i] + h[i]; /* total momentum; J with the wheels locked */
     }
     cross(w, K, wk);
@@ -414,14 +417,16 @@ START_TEST(test_app_detumble_then_stabilize)
 END_TEST
 
 /* ---- 5: wheels: ground-commanded paper 001 slew, then POINT with magnetic unloading ---- */
-START_TEST(test_app_slew_then_point_with_unloading)
+static double run_slew_point(float k_h)
 {
     Plant p;
     plant_init(&p, 50.0, 70.0, 90.0); /* paper 001's I */
     p.i_m = 0.15;
     p.t_g = 3.33;
     p.mu = 26.17994;
-    p.h[0] = 2.0; /* initial wheel momentum: the slew starts with H0 != 0 */
+    p.c_v = 2e-5;
+    p.tau_c = 2e-3;
+    p.h[0] = 20.0; /* paper 001's H0 = 20 N m s: the slew starts with H0 != 0 */
     AdcsParams prm;
     adcs_params_default(&prm);
     AdcsParamError err;
@@ -435,6 +440,7 @@ START_TEST(test_app_slew_then_point_with_unloading)
     ck_assert_int_eq(adcs_params_set(&prm, "slew.axis_y", 0.33f, &err), ADCS_OK);
     ck_assert_int_eq(adcs_params_set(&prm, "slew.axis_z", 0.47f, &err), ADCS_OK);
     ck_assert_int_eq(adcs_params_set(&prm, "slew.angle_deg", 60.0f, &err), ADCS_OK);
+    prm.wheel_k_h = k_h;
     ck_assert_int_eq(adcs_params_validate(&prm, &err), ADCS_OK);
     ck_assert_int_eq(adcs_app_init(&app, &prm), ADCS_OK);
     /* body aligned with O, at rest in O */
@@ -485,16 +491,31 @@ START_TEST(test_app_slew_then_point_with_unloading)
     q2dcm(qt, TO);
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) BT[i][j] = BO[i][0] * TO[j][0] + BO[i][1] * TO[j][1] + BO[i][2] * TO[j][2];
-    printf("closed_loop: slew 60 deg (H0 = 2 N m s): done at %.1f s, peak |U| %.2f V; POINT at 1500 s: "
-           "error %.3f deg, |w_rel| %.1e, |h| %.3f -> %.3f N m s\n",
-           T_slew, umax, angle_of(BT) * 180 / PI, norm(wrel), h_point0, norm(p.h));
+    printf("closed_loop: slew 60 deg (H0 = 20 N m s, bearing friction), wheel.k_h %.1f: done at %.1f s, peak |U| "
+           "%.2f V; POINT at 1500 s: error %.3f deg, |w_rel| %.1e, |h| %.3f -> %.3f N m s\n",
+           (double)k_h, T_slew, umax, angle_of(BT) * 180 / PI, norm(wrel), h_point0, norm(p.h));
     fflush(stdout);
     ck_assert_msg(T_slew > 0 && T_slew < 120.0, "slew not done (%.1f)", T_slew);
     ck_assert(umax <= 24.0);
     ck_assert_uint_eq(out.mode, ADCS_MODE_POINT);
-    ck_assert_msg(angle_of(BT) < 0.5 * PI / 180.0, "pointing error %.3f deg", angle_of(BT) * 180 / PI);
     ck_assert_msg(norm(p.h) < h_point0 - 0.05, "no unloading: %.3f -> %.3f", h_point0, norm(p.h));
     ck_assert_uint_eq(app.cnt.slew_done, 1);
+    return angle_of(BT);
+}
+
+START_TEST(test_app_slew_then_point_with_unloading)
+{
+    double e = run_slew_point(0.5f); /* default wheel.k_h */
+    ck_assert_msg(e < 0.1 * PI / 180.0, "pointing error %.3f deg", e * 180 / PI);
+}
+END_TEST
+
+/* Without momentum tracking the bearing friction (~5 mN m at 133 rad/s) is a body torque that
+ * the PD law (6) balances only with a standing attitude error. */
+START_TEST(test_point_without_momentum_tracking_has_standing_error)
+{
+    double e = run_slew_point(0.0f);
+    ck_assert_msg(e > 2.0 * PI / 180.0, "expected a standing error, got %.3f deg", e * 180 / PI);
 }
 END_TEST
 
@@ -577,6 +598,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_law7_wrong_sign_is_unstable);
     tcase_add_test(tc, test_app_detumble_then_stabilize);
     tcase_add_test(tc, test_app_slew_then_point_with_unloading);
+    tcase_add_test(tc, test_point_without_momentum_tracking_has_standing_error);
     tcase_add_test(tc, test_app_detumble_10hz_coils_off_window);
     suite_add_tcase(s, tc);
     return s;
