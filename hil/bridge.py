@@ -7,8 +7,9 @@ and any python-can bus, both ways, so the standard tools can watch or join a SIL
   python -m can.logger -i udp_multicast -c 239.74.163.2 -f run.asc
   cantools monitor -b udp_multicast -c 239.74.163.2 firmware/proto/tcu.dbc
 
-(or -i socketcan -c vcan0 where the kernel has vcan, or -i slcan -c <pty> with
-hil/ptypair.py).  Frames the bridge itself put on LCM (sender = BRIDGE) are not echoed back.
+(udp_multicast needs the msgpack package; or -i socketcan -c vcan0 where the kernel has
+vcan; or, with no extra package and no kernel CAN, a pty pair from hil/ptypair.py:
+bridge.py -i slcan -c <pty A>, python -m can.logger -i slcan -c <pty B> -f run.log).  Frames the bridge itself put on LCM (sender = BRIDGE) are not echoed back.
 """
 from __future__ import annotations
 
@@ -101,7 +102,8 @@ def main(argv=None):
             br.forward_can(0.05)
 
     th = threading.Thread(target=can_side, daemon=True)
-    th.start()
+    if args.direction != "lcm-to-can":  # (an idle spinning thread would starve LCM)
+        th.start()
     print(f"bridge: LCM {args.lcm_channel} <-> {args.interface}:{args.channel}",
           file=sys.stderr, flush=True)
     t_end = time.monotonic() + args.duration if args.duration > 0 else None
@@ -110,7 +112,8 @@ def main(argv=None):
             lc.handle_timeout(50)
     finally:
         stop.set()
-        th.join(timeout=1)
+        if th.is_alive():
+            th.join(timeout=1)
         print(f"bridge: {br.to_can} frames to CAN, {br.to_lcm} to LCM, {br.dropped} dropped",
               file=sys.stderr)
         bus.shutdown()

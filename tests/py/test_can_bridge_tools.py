@@ -1,0 +1,75 @@
+"""A standard python-can tool watching a SIL-style run: firmware-side process and TCU
+emulator on the LCM CAN channel, hil/bridge.py forwarding it onto an SLCAN pty, and
+`python -m can.logger` on the other end of the pty.  Every command frame the firmware sent
+must be in the tool's log and decode with the DBC.  Private network namespace, bounded."""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+
+import can
+import pytest
+from conftest import BUILD, ROOT
+
+from hil.tcu_protocol import Protocol
+
+DRIVER = BUILD / "host/can/can_tcu_driver"
+
+# Background jobs of a non-interactive shell ignore SIGINT, and Python then installs no
+# KeyboardInterrupt handler: restore it so can.logger closes its file cleanly on SIGINT.
+LOGGER = ("import signal, runpy; signal.signal(signal.SIGINT, signal.default_int_handler); "
+          "runpy.run_module('can.logger', run_name='__main__')")
+
+SCRIPT = r"""
+set -e
+ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
+D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"
+"$PY" hil/ptypair.py > "$D/ptys" & PP=$!
+for i in $(seq 100); do [ -s "$D/ptys" ] && break; sleep 0.05; done
+read A B < "$D/ptys"
+"$PY" -c "$LOGGER" -i slcan -c "$B" -b 500000 -f "$D/bus.log" > "$D/logger.out" 2>&1 & LG=$!
+"$PY" hil/bridge.py -i slcan -c "$A" --direction lcm-to-can 2> "$D/bridge.err" & BR=$!
+"$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 30 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
+for i in $(seq 600); do grep -q ready "$D/emu.err" && grep -q bridge "$D/bridge.err" && grep -q Started "$D/logger.out" && break; sleep 0.05; done
+sleep 0.5  # "Started" comes after python-can slcan's 2 s wait after opening the port
+"$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 > "$D/fw.json"
+sleep 0.5
+kill -INT $LG; wait $LG || true
+kill $EMU $BR $PP; wait $EMU $BR $PP || true
+"""
+
+
+def test_can_logger_sees_the_lcm_can_channel(tmp_path):
+    if not DRIVER.exists():
+        pytest.fail(f"{DRIVER} not built")
+    if shutil.which("unshare") is None or subprocess.run(
+            ["unshare", "-n", "true"], capture_output=True).returncode != 0:
+        pytest.skip("cannot create a private network namespace (unshare -n) for LCM udpm")
+    (tmp_path / "run.sh").write_text(SCRIPT)
+    with open(tmp_path / "out.txt", "w") as out:
+        proc = subprocess.Popen(["unshare", "-n", "bash", str(tmp_path / "run.sh"), str(tmp_path),
+                                 sys.executable, str(DRIVER), LOGGER], cwd=ROOT, stdout=out,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            rc = proc.wait(timeout=90)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+            pytest.fail("bridge/logger run did not finish in 90 s")
+    assert rc == 0, (tmp_path / "out.txt").read_text()
+    fw = json.loads((tmp_path / "fw.json").read_text())
+    assert fw["healthy"]
+    p = Protocol()
+    n_cmd = 0
+    duty_seen = False
+    for msg in can.LogReader(str(tmp_path / "bus.log")):
+        d = p.check(msg.arbitration_id, bytes(msg.data), track=False)
+        assert d.ok, (hex(msg.arbitration_id), d.error)
+        if msg.arbitration_id < 0x200:
+            n_cmd += 1
+        if d.name == "TCU_CoilCmd" and d.signals["Coil_EnableX"]:
+            duty_seen |= abs(d.signals["Coil_DutyX"] - 0.5) < 0.00025
+    assert n_cmd == fw["counters"]["tx_frames"] == 160
+    assert duty_seen
