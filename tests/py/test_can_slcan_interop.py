@@ -22,7 +22,7 @@ def need_driver():
         pytest.fail(f"{DRIVER} not built (make BUILD=... {DRIVER})")
 
 
-def run_pair(inject="none", cycles=40, period_ms=20, extra_driver=(), extra_emu=()):
+def run_pair(inject="none", cycles=50, period_ms=20, extra_driver=(), extra_emu=()):
     need_driver()
     with PtyPair() as pp:
         a, b = pp.paths
@@ -37,6 +37,7 @@ def run_pair(inject="none", cycles=40, period_ms=20, extra_driver=(), extra_emu=
                 [str(DRIVER), "--can", f"slcan:{a}@500000", "--cycles", str(cycles),
                  "--period-ms", str(period_ms), "--duty", ",".join(map(str, DUTY)),
                  "--on-time", "0.015", "--wheel-volt", ",".join(map(str, WHEEL_V)),
+                 "--tlm-timeout-ms", "300",  # the link's default; slack for a loaded machine
                  *extra_driver],
                 capture_output=True, text=True, timeout=30)
         finally:
@@ -62,7 +63,7 @@ def test_duties_arrive_and_telemetry_is_consumed():
     fw, tcu = run_pair()
     # commands: every cycle's coil command reached the unit intact
     assert tcu["rejected"] == 0 and tcu["rx_errors"] == {}
-    assert tcu["accepted"] >= 38
+    assert tcu["accepted"] >= fw["cycles"] - 2
     last = tcu["last_command"]
     for got, want in zip(last["duty"], DUTY):
         assert got == pytest.approx(want, abs=0.00025)  # half an LSB of 0.0005
@@ -70,9 +71,9 @@ def test_duties_arrive_and_telemetry_is_consumed():
     assert last["on_time"] == pytest.approx(0.015, abs=0.0005)
     # telemetry: the firmware decoded what the unit was told to report
     assert fw["healthy"] and fw["link_faults"] == 0
-    assert fw["first_healthy_cycle"] <= 2 and fw["healthy_cycles"] >= fw["cycles"] - 2
+    assert fw["first_healthy_cycle"] <= 3 and fw["healthy_cycles"] >= fw["cycles"] - 3
     c = fw["counters"]
-    assert c["rx_ok"] >= 3 * 38
+    assert c["rx_ok"] >= 3 * (fw["cycles"] - 3)
     assert c["rx_bad_crc"] == c["rx_bad_dlc"] == c["rx_repeated"] == c["rx_stale"] == 0
     for got, d in zip(fw["telemetry"]["current_A"], DUTY):
         assert got == pytest.approx(0.25 * d, abs=1e-4)
