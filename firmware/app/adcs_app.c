@@ -12,12 +12,14 @@ static float secs(uint64_t a, uint64_t b) { return a > b ? (float)(a - b) * 1.0e
 /* ------------------------------------------------------------ derive module params */
 void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
 {
-    d->magP.check = (SensCheckParams){p->mag_range_T, p->mag_min_norm_T, p->sens_max_gap_s};
+    d->magP.check = (SensCheckParams){p->mag_range_T, p->mag_min_norm_T, p->sens_max_gap_s,
+                                      (uint32_t)p->mag_max_repeats};
     d->magP.bias_B = v3_make(p->mag_bias_x, p->mag_bias_y, p->mag_bias_z);
     d->magP.scale_B = (Mat3f){{{p->mag_s11, p->mag_s12, p->mag_s13}, {p->mag_s21, p->mag_s22, p->mag_s23},
                                {p->mag_s31, p->mag_s32, p->mag_s33}}};
     d->magP.tau_s = p->mag_tau_s;
-    d->gyroP.check = (SensCheckParams){p->gyro_range_rad_s, 0.0f, p->sens_max_gap_s};
+    d->gyroP.check = (SensCheckParams){p->gyro_range_rad_s, 0.0f, p->sens_max_gap_s,
+                                       (uint32_t)p->gyro_max_repeats};
     d->gyroP.bias_B = v3_make(p->gyro_bias_x, p->gyro_bias_y, p->gyro_bias_z);
     d->gyroP.tau_s = p->gyro_tau_s;
     d->winP = (CoilWindowParams){p->mtq_period_s, p->mtq_settle_s, p->mtq_on_frac_max};
@@ -572,7 +574,10 @@ static const char *const k_health_names[ADCS_HEALTH_N] = {
 
 static int32_t sat32(uint32_t v) { return v > 0x7FFFFFFFu ? 0x7FFFFFFF : (int32_t)v; }
 
-static uint32_t rejects(const SensCounters *c) { return c->invalid_flag + c->stale + c->nonfinite + c->range; }
+static uint32_t rejects(const SensCounters *c)
+{
+    return c->invalid_flag + c->stale + c->nonfinite + c->range + c->frozen;
+}
 
 void adcs_app_health(const AdcsApp *a, int32_t out[ADCS_HEALTH_N])
 {

@@ -101,7 +101,7 @@ AdcsStatus adcs_params_validate(const AdcsParams *p, AdcsParamError *err)
     /* Switches and counts must be whole numbers. */
     const struct { float v; const char *n; } whole[] = {
         {p->bdot_law, "bdot.law"}, {p->slew_brake, "slew.brake"}, {p->bdot_sat_mode, "bdot.sat_mode"}, {p->mtq_avg_comp, "mtq.avg_comp"},
-        {p->mode_auto, "mode.auto"}, {p->mode_tt_mode, "mode.tt_mode"}, {p->orbit_j2, "orbit.j2"}, {p->orbit_epoch_jd_day, "orbit.epoch_jd_day"},
+        {p->mode_auto, "mode.auto"}, {p->mag_max_repeats, "mag.max_repeats"}, {p->gyro_max_repeats, "gyro.max_repeats"}, {p->mode_tt_mode, "mode.tt_mode"}, {p->orbit_j2, "orbit.j2"}, {p->orbit_epoch_jd_day, "orbit.epoch_jd_day"},
     };
     for (size_t i = 0; i < sizeof whole / sizeof whole[0]; i++) {
         if (!is_whole(whole[i].v)) {

@@ -35,11 +35,13 @@
     X(mag_s33,          "mag.s33",          "-",        -2.0f, 2.0f, 1.0f, "S row 3 col 3") \
     X(mag_tau_s,        "mag.tau_s",        "s",        0.0f, 100.0f, 0.0f, "magnetometer low-pass time constant (0 = off)") \
     X(mag_range_T,      "mag.range_T",      "T",        1e-6f, 1e-3f, 1e-4f, "largest accepted |component|") \
+    X(mag_max_repeats,  "mag.max_repeats",  "-",        0.0f, 1e6f, 20.0f, "bit-identical consecutive magnetometer readings tolerated (stuck sensor; 0 = off)") \
     X(mag_min_norm_T,   "mag.min_norm_T",   "T",        0.0f, 1e-4f, 1e-6f, "smallest accepted |B| (a dead sensor reads ~0)") \
     X(gyro_bias_x,      "gyro.bias_x",      "rad/s",    -0.1f, 0.1f, 0.0f, "ground-calibrated gyro bias x") \
     X(gyro_bias_y,      "gyro.bias_y",      "rad/s",    -0.1f, 0.1f, 0.0f, "gyro bias y") \
     X(gyro_bias_z,      "gyro.bias_z",      "rad/s",    -0.1f, 0.1f, 0.0f, "gyro bias z") \
     X(gyro_tau_s,       "gyro.tau_s",       "s",        0.0f, 100.0f, 0.0f, "gyro low-pass time constant (0 = off)") \
+    X(gyro_max_repeats, "gyro.max_repeats", "-",        0.0f, 1e6f, 0.0f, "the same for the gyro (off: a quiet gyro at rest may repeat its LSB)") \
     X(gyro_range_rad_s, "gyro.range_rad_s", "rad/s",    0.01f, 20.0f, 2.0f, "largest accepted |rate component|") \
     X(mtq_period_s,     "mtq.period_s",     "s",        0.01f, 60.0f, 1.0f, "magnetic period: clean magnetometer sample, coils on, coils off (>= cycle.period_s)") \
     X(mtq_settle_s,     "mtq.settle_s",     "s",        0.0f, 10.0f, 0.1f, "coils-off time before the magnetometer sample (>= 5 L/R of the rods: 20 ms)") \

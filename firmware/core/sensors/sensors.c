@@ -1,8 +1,10 @@
 /* Sensor validation, calibration and filtering; see sensors.h. */
+#include <string.h>
+
 #include "core/sensors/sensors.h"
 
 AdcsStatus sens_check_vec(const SensCheckParams *p, SensCounters *c, Vec3f x, bool flag,
-                          uint64_t t_us, bool have_prev, uint64_t t_prev_us)
+                          uint64_t t_us, bool have_prev, uint64_t t_prev_us, SensRepeat *rep)
 {
     if (!flag) {
         c->invalid_flag++;
@@ -26,6 +28,19 @@ AdcsStatus sens_check_vec(const SensCheckParams *p, SensCounters *c, Vec3f x, bo
         c->range++;
         return ADCS_E_RANGE;
     }
+    if (rep != NULL && p->max_repeats > 0u) {
+        /* bitwise comparison: exact repeats only (no float ==) */
+        if (rep->have && memcmp(&rep->last, &x, sizeof x) == 0) {
+            if (++rep->repeats > p->max_repeats) {
+                c->frozen++;
+                return ADCS_E_RANGE;
+            }
+        } else {
+            rep->repeats = 0u;
+        }
+        rep->last = x;
+        rep->have = true;
+    }
     c->accepted++;
     return ADCS_OK;
 }
@@ -46,11 +61,11 @@ static bool check_params_ok(const SensCheckParams *c)
 
 /* Shared: validate, decide prime vs blend, update the time stamp.  Returns true if the
  * sample must re-prime the filter. */
-static AdcsStatus accept(const SensCheckParams *p, SensCounters *c, Vec3f x, bool flag,
+static AdcsStatus accept(const SensCheckParams *p, SensCounters *c, SensRepeat *rep, Vec3f x, bool flag,
                          uint64_t t_us, bool primed, uint64_t t_prev_us, bool *reprime,
                          float *dt_s)
 {
-    AdcsStatus st = sens_check_vec(p, c, x, flag, t_us, primed, t_prev_us);
+    AdcsStatus st = sens_check_vec(p, c, x, flag, t_us, primed, t_prev_us, rep);
     if (st != ADCS_OK) {
         return st;
     }
@@ -87,7 +102,7 @@ AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B,
 {
     bool reprime = false;
     float dt = 0.0f;
-    AdcsStatus st = accept(&p->check, &s->cnt, raw_B, flag, t_us, s->primed, s->t_us, &reprime, &dt);
+    AdcsStatus st = accept(&p->check, &s->cnt, &s->rep, raw_B, flag, t_us, s->primed, s->t_us, &reprime, &dt);
     s->gap = false;
     if (st != ADCS_OK) {
         s->valid = false;
@@ -129,7 +144,7 @@ AdcsStatus gyro_proc_update(GyroProcState *s, const GyroProcParams *p, Vec3f raw
 {
     bool reprime = false;
     float dt = 0.0f;
-    AdcsStatus st = accept(&p->check, &s->cnt, raw_B, flag, t_us, s->primed, s->t_us, &reprime, &dt);
+    AdcsStatus st = accept(&p->check, &s->cnt, &s->rep, raw_B, flag, t_us, s->primed, s->t_us, &reprime, &dt);
     s->gap = false;
     if (st != ADCS_OK) {
         s->valid = false;

@@ -3,7 +3,10 @@
  *  calibration + low-pass, gyro filtering, and the coils-off magnetometer window.
  *
  *  Validation order (the first failing reason is counted, the sample is rejected):
- *  validity flag from the driver -> time stamp (must advance) -> NaN/Inf -> range.
+ *  validity flag from the driver -> time stamp (must advance) -> NaN/Inf -> range ->
+ *  frozen (bit-identical to the previous reading more than max_repeats times in a row:
+ *  a stuck device or a driver re-serving an old register; a real sensor's noise moves
+ *  the last bits).
  *  A rejected sample leaves the filter state untouched; a time gap longer than
  *  max_gap_s (or the first sample after reset) re-primes the filter with the sample
  *  instead of blending it, and raises `gap` so derivative users (B-dot) re-prime too.
@@ -36,6 +39,7 @@ typedef struct {
     uint32_t stale;        /**< time stamp did not advance */
     uint32_t nonfinite;    /**< NaN or Inf in a component */
     uint32_t range;        /**< component or norm outside the physical range */
+    uint32_t frozen;       /**< reading repeated bit for bit beyond max_repeats */
     uint32_t gaps;         /**< accepted after a gap (filter re-primed) */
 } SensCounters;
 
@@ -44,13 +48,22 @@ typedef struct {
     float max_abs;   /**< [unit] largest accepted |component| */
     float min_norm;  /**< [unit] smallest accepted norm (0 = no check) */
     float max_gap_s; /**< [s] time between accepted samples beyond which the filter re-primes */
+    uint32_t max_repeats; /**< identical consecutive readings tolerated (0 = no check) */
 } SensCheckParams;
 
+/** Frozen-reading tracker, one per sensor. */
+typedef struct {
+    Vec3f    last;
+    uint32_t repeats;
+    bool     have;
+} SensRepeat;
+
 /** Validate one vector sample; counts the reason and returns ADCS_OK / ADCS_E_INVALID /
- *  ADCS_E_STALE / ADCS_E_NONFINITE / ADCS_E_RANGE.  `have_prev` and `t_prev_us` give the
- *  time of the last accepted sample. */
+ *  ADCS_E_STALE / ADCS_E_NONFINITE / ADCS_E_RANGE (also for a frozen reading).
+ *  `have_prev` and `t_prev_us` give the time of the last accepted sample; rep (may be
+ *  NULL) tracks repeated readings. */
 AdcsStatus sens_check_vec(const SensCheckParams *p, SensCounters *c, Vec3f x, bool flag,
-                          uint64_t t_us, bool have_prev, uint64_t t_prev_us);
+                          uint64_t t_us, bool have_prev, uint64_t t_prev_us, SensRepeat *rep);
 
 /** First-order low-pass gain a = dt / (tau + dt), in [0, 1]. */
 float sens_lpf_gain(float dt_s, float tau_s);
@@ -70,6 +83,7 @@ typedef struct {
     bool     primed;    /**< false until the first accepted sample after reset */
     bool     valid;     /**< the last sample was accepted */
     bool     gap;       /**< the last accepted sample re-primed the filter */
+    SensRepeat rep;
     SensCounters cnt;
 } MagProcState;
 
@@ -92,6 +106,7 @@ typedef struct {
     bool     primed;
     bool     valid;
     bool     gap;
+    SensRepeat rep;
     SensCounters cnt;
 } GyroProcState;
 

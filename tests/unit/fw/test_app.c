@@ -145,6 +145,30 @@ START_TEST(test_mag_loss_falls_back_to_safe)
 }
 END_TEST
 
+START_TEST(test_frozen_magnetometer_is_lost)
+{
+    init(&app);
+    AdcsCycleOutput out;
+    uint32_t k = 0;
+    for (; k < 120; k++) {
+        AdcsSensorInput in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+    AdcsSensorInput stuck = sample(k);
+    for (; k < 120 + 300 && out.mode == ADCS_MODE_DETUMBLE; k++) { /* the register never updates */
+        AdcsSensorInput in = sample(k);
+        in.mag_B = stuck.mag_B;
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_MAG_LOST);
+    ck_assert(app.mag.cnt.frozen > 0);
+    /* 20 accepted repeats (mag.max_repeats) at ~1 s, then sens.loss_s = 5 s */
+    ck_assert(k - 120 > 200 && k - 120 < 300);
+}
+END_TEST
+
 START_TEST(test_ground_command_needs_attitude)
 {
     init(&app);
@@ -213,7 +237,7 @@ static AdcsSensorInput wheel_sample(uint32_t k)
 {
     AdcsSensorInput in = sample(k);
     in.gyro_B = v3_zero();
-    in.mag_B = v3_make(2e-5f, -1e-5f, 3e-5f);
+    in.mag_B = v3_make(2e-5f + 1e-9f * (float)(k % 7u), -1e-5f, 3e-5f); /* LSB-level noise: not frozen */
     in.wheel_speed = v3_make(10.0f, 0.0f, 0.0f);
     in.att_q_BO = q_identity();
     in.valid = ADCS_IN_MAG | ADCS_IN_GYRO | ADCS_IN_WHEELS | ADCS_IN_ATT_EXT;
@@ -369,6 +393,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_deterministic_bit_for_bit);
     tcase_add_test(tc, test_stale_time_gives_safe_output);
     tcase_add_test(tc, test_mag_loss_falls_back_to_safe);
+    tcase_add_test(tc, test_frozen_magnetometer_is_lost);
     tcase_add_test(tc, test_ground_command_needs_attitude);
     tcase_add_test(tc, test_actuator_fault_latches_safe);
     tcase_add_test(tc, test_slew_and_point_commands);

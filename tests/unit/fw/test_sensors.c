@@ -9,7 +9,7 @@
 
 static MagProcParams mag_params(void)
 {
-    MagProcParams p = {{1.0e-4f, 1.0e-6f, 3.0f}, v3_zero(), m3_identity(), 0.0f};
+    MagProcParams p = {{1.0e-4f, 1.0e-6f, 3.0f, 0u}, v3_zero(), m3_identity(), 0.0f};
     return p;
 }
 
@@ -83,7 +83,7 @@ END_TEST
  * 1/sqrt(1 + (w tau)^2) when the step is much smaller than tau (analytic truth). */
 START_TEST(test_gyro_lpf_frequency_response)
 {
-    GyroProcParams p = {{1.0f, 0.0f, 1.0f}, v3_make(1e-3f, 0, 0), 5.0f};
+    GyroProcParams p = {{1.0f, 0.0f, 1.0f, 0u}, v3_make(1e-3f, 0, 0), 5.0f};
     ck_assert_int_eq(gyro_proc_params_check(&p), ADCS_OK);
     GyroProcState s = {0};
     gyro_proc_reset(&s);
@@ -103,7 +103,7 @@ END_TEST
 
 START_TEST(test_gap_reprimes)
 {
-    GyroProcParams p = {{1.0f, 0.0f, 2.0f}, v3_zero(), 100.0f};
+    GyroProcParams p = {{1.0f, 0.0f, 2.0f, 0u}, v3_zero(), 100.0f};
     GyroProcState s = {0};
     gyro_proc_reset(&s);
     ck_assert_int_eq(gyro_proc_update(&s, &p, v3_make(0.1f, 0, 0), true, 1000000u), ADCS_OK);
@@ -115,6 +115,27 @@ START_TEST(test_gap_reprimes)
     ck_assert(s.gap); /* 3 s > 2 s: re-primed to the sample */
     ck_near(s.omega_B.v[0], 0.3, 1e-7);
     ck_assert_uint_eq(s.cnt.gaps, 1);
+}
+END_TEST
+
+START_TEST(test_frozen_reading_rejected)
+{
+    MagProcParams p = mag_params();
+    p.check.max_repeats = 3u;
+    MagProcState s = {0};
+    mag_proc_reset(&s);
+    Vec3f b = v3_make(2e-5f, -1e-5f, 3e-5f);
+    for (uint32_t k = 0; k < 4; k++) { /* first + 3 repeats: accepted */
+        ck_assert_int_eq(mag_proc_update(&s, &p, b, true, 1000000u * (k + 1)), ADCS_OK);
+    }
+    ck_assert_int_eq(mag_proc_update(&s, &p, b, true, 5000000u), ADCS_E_RANGE);
+    ck_assert_uint_eq(s.cnt.frozen, 1);
+    b.v[0] += 1e-9f; /* one LSB of movement: alive again */
+    ck_assert_int_eq(mag_proc_update(&s, &p, b, true, 6000000u), ADCS_OK);
+    p.check.max_repeats = 0u; /* check off */
+    for (uint32_t k = 0; k < 10; k++) {
+        ck_assert_int_eq(mag_proc_update(&s, &p, b, true, 7000000u + k), ADCS_OK);
+    }
 }
 END_TEST
 
@@ -154,6 +175,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_mag_params_rejected);
     tcase_add_test(tc, test_gyro_lpf_frequency_response);
     tcase_add_test(tc, test_gap_reprimes);
+    tcase_add_test(tc, test_frozen_reading_rejected);
     tcase_add_test(tc, test_coil_window);
     suite_add_tcase(s, tc);
     return s;
