@@ -3,7 +3,8 @@
 #
 #   make BUILD=... _sil-bins      real binaries  $(BUILD)/host/sil/{adcs_plant,adcs_fw,adcs_sil1}
 #   make BUILD=... _sil-standin   test-only stand-in binaries $(BUILD)/host/sil-standin/...
-#   make sil [SCENARIO=name]      run a scenario end to end (tools/sil_run.py), outputs in out/
+#   make sil [SCENARIO=name] [SIL_ARGS=...]  run a scenario end to end (tools/sil_run.py),
+#                                 outputs in out/<scenario>/
 #   make bench                    bench-sil: real-time factors, LCM round trip, cycle cost
 #
 # LCM types: sim/lcmtypes/<package>_<name>.lcm -> lcm-gen -> $(BUILD)/gen/lcm/c (C, one
@@ -12,6 +13,8 @@
 # (firmware/bsp/host also keeps the firmware warning set, minus -ffreestanding).
 
 SCENARIO ?= default
+# Extra tools/sil_run.py options, e.g. SIL_ARGS='--can' or '--single-process' or '--host-net'
+SIL_ARGS ?=
 
 SIL_LCM_SRC   := $(sort $(wildcard sim/lcmtypes/*.lcm))
 SIL_GEN       := $(BUILD)/gen/lcm
@@ -27,7 +30,7 @@ $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 	@rm -rf $(SIL_GEN) && mv $(SIL_GEN).tmp $(SIL_GEN) && touch $@
 
 SIL_SIM_COMMON := sil_lockstep sil_record sil_plant_run sil_args
-SIL_FW_COMMON  := host_link
+SIL_FW_COMMON  := host_link host_can
 # The real backends exist once the plant (sim/plant) and firmware app (firmware/app) APIs do.
 SIL_REAL_PLANT := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard sim/plant/scenario.c))
 SIL_REAL_FW    := $(and $(wildcard firmware/bsp/host/fw_backend_app.c),$(wildcard firmware/app/adcs_app.c))
@@ -55,6 +58,9 @@ $(BUILD)/$(1)/lib/libsil_lcmtypes.a: $(SIL_GEN_STAMP)
 SIL_SIM_OBJS_$(1) := $(patsubst %,$(BUILD)/$(1)/obj/sim/sil/%.o,$(SIL_SIM_COMMON))
 SIL_FW_OBJS_$(1)  := $(patsubst %,$(BUILD)/$(1)/obj/firmware/bsp/host/%.o,$(SIL_FW_COMMON))
 SIL_LIBS_$(1)     := $(BUILD)/$(1)/lib/libsil_lcmtypes.a
+# CAN path (mk/can.mk): host backends + TCU port for the firmware, TCU model for the plant.
+SIL_CANFW_$(1)    := $(BUILD)/$(1)/lib/libcan_host.a
+SIL_TCU_$(1)      := $(BUILD)/$(1)/lib/libtcu_model.a
 
 # Test-only stand-ins (tests/e2e/standin_*.c) behind the same mains.
 $(BUILD)/$(1)/sil-standin/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
@@ -63,30 +69,31 @@ $(BUILD)/$(1)/sil-standin/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil-standin/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
         $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/tests/e2e/standin_fw.o \
-        $(BUILD)/$(1)/lib/libadcs_fw.a $$(SIL_LIBS_$(1))
+        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil-standin/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
         $$(SIL_SIM_OBJS_$(1)) $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/tests/e2e/standin_plant.o \
-        $(BUILD)/$(1)/obj/tests/e2e/standin_fw.o $(BUILD)/$(1)/lib/libadcs_fw.a $$(SIL_LIBS_$(1))
+        $(BUILD)/$(1)/obj/tests/e2e/standin_fw.o $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a \
+        $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 
 # The real thing: sim/plant + firmware/app.
 $(BUILD)/$(1)/sil/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
         $$(SIL_SIM_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
-        $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $$(SIL_TCU_$(1)) $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
         $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o \
-        $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
         $$(SIL_SIM_OBJS_$(1)) $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
-        $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o \
-        $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $$(SIL_TCU_$(1)) \
+        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 endef
@@ -107,7 +114,7 @@ EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP)
 
 ifneq ($(SIL_REAL),)
 _sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP)
-	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SCENARIO)
+	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SIL_ARGS) $(SCENARIO)
 else
 _sil: $(SIL_STANDIN_BINS)
 	@echo "make sil: the SIL harness is built, but the real plant (sim/plant/scenario.c," >&2

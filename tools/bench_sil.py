@@ -48,6 +48,7 @@ def main():
     ap.add_argument("--duration-s", type=float, help="shorten the runs (default: full scenario)")
     ap.add_argument("--standin", action="store_true",
                     help="only the test stand-ins exist yet: measure the harness alone")
+    ap.add_argument("--no-can", action="store_true", help="skip the --can (TCU over CAN) rows")
     args = ap.parse_args()
     tmp = Path(args.build).resolve() / "bench-sil"
     shutil.rmtree(tmp, ignore_errors=True)
@@ -71,6 +72,11 @@ def main():
         r1 = run(args.build, scn, tmp / "real1", ["--single-process"], args.duration_s)
         rows.append((f"{scn}, 2 processes (udpm)", r2, 1000.0))
         rows.append((f"{scn}, 1 process (memq)", r1, 20000.0))
+        if not args.no_can:
+            c2 = run(args.build, scn, tmp / "can2", ["--can"], args.duration_s)
+            c1 = run(args.build, scn, tmp / "can1", ["--can", "--single-process"], args.duration_s)
+            rows.append((f"{scn} --can, 2 processes", c2, None))
+            rows.append((f"{scn} --can, 1 process", c1, None))
 
     print(f"\nSIL benchmark ({'stand-ins only' if args.standin else scn}; outputs in {tmp})")
     print(f"{'run':34s} {'sim [s]':>9s} {'wall [s]':>9s} {'RTF':>9s} {'target':>8s} "

@@ -149,6 +149,8 @@ def run_processes(args, name, scn, out, bins):
         common += ["--duration-s", str(args.duration_s)]
     if not args.quiet:
         common += ["--progress"]
+    if args.can:
+        common += ["--can"]
     check_scenario(args, bins, scn)
     t0 = time.monotonic()
     if args.single_process:
@@ -169,7 +171,8 @@ def run_processes(args, name, scn, out, bins):
             if logger.poll() is not None:
                 raise SilError(f"lcm-logger failed to start ({describe_rc('lcm-logger', logger.returncode)})")
             time.sleep(0.1)
-        fw_cmd = [str(bins["fw"]), "--scenario", str(scn), *args.fw_arg]
+        fw_cmd = [str(bins["fw"]), "--scenario", str(scn), *(["--can"] if args.can else []),
+                  *args.fw_arg]
         fw = subprocess.Popen(fw_cmd, env=dict(os.environ))
         plant = subprocess.Popen([str(bins["plant"]), *common])
         # Watch both: a firmware that dies ends the run now, not after the plant's timeout.
@@ -312,6 +315,9 @@ def main(argv=None):
                     help="fail when the firmware does not answer within S s (default 5)")
     ap.add_argument("--single-process", action="store_true",
                     help="plant and firmware in one process over memq:// (no live log)")
+    ap.add_argument("--can", action="store_true",
+                    help="the firmware commands coils and wheels only through CAN frames "
+                         "(channel CAN_TCU) to the torquer control unit model in the plant")
     ap.add_argument("--host-net", action="store_true",
                     help="use the host network (lcm-spy can watch) instead of a namespace")
     ap.add_argument("--no-live-log", action="store_true", help="do not start lcm-logger")
@@ -353,6 +359,8 @@ def main(argv=None):
             (out / stale).unlink(missing_ok=True)
         transport = "memq" if args.single_process else (
             "udpm-host-net" if args.host_net else "udpm-netns")
+        if args.can:
+            transport += "+can"
         log(f"scenario {name} ({scn}), transport {transport}, outputs in {out}")
         plant_rc, fw_rc, wall = run_processes(args, name, scn, out, bins)
 

@@ -82,8 +82,8 @@ static int answer_complete(const SilLockstep *ls)
     return ls->have_answer && ls->aux_seen >= ls->answer.n_can_frames;
 }
 
-int sil_lockstep_exchange(SilLockstep *ls, const adcs_sensor_sample_t *s,
-                          adcs_cycle_output_t *out, char *err, size_t errlen)
+int sil_lockstep_publish(SilLockstep *ls, const adcs_sensor_sample_t *s, char *err,
+                         size_t errlen)
 {
     ls->sample_len = adcs_sensor_sample_t_encode(ls->sample_raw, 0, (int)sizeof ls->sample_raw, s);
     if (ls->sample_len < 0) {
@@ -93,12 +93,25 @@ int sil_lockstep_exchange(SilLockstep *ls, const adcs_sensor_sample_t *s,
     ls->want_seq = s->seq;
     ls->have_answer = 0;
     ls->aux_seen = 0;
+    lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)ls->sample_len);
+    return SIL_EXIT_OK;
+}
+
+int sil_lockstep_exchange(SilLockstep *ls, const adcs_sensor_sample_t *s,
+                          adcs_cycle_output_t *out, char *err, size_t errlen)
+{
+    int rc = sil_lockstep_publish(ls, s, err, errlen);
+    return rc != SIL_EXIT_OK ? rc : sil_lockstep_wait(ls, s, out, err, errlen);
+}
+
+int sil_lockstep_wait(SilLockstep *ls, const adcs_sensor_sample_t *s,
+                      adcs_cycle_output_t *out, char *err, size_t errlen)
+{
     const double bound_s = s->seq == 0 ? ls->p.first_timeout_s : ls->p.timeout_s;
     const double retry_s = 1e-3 * ls->p.retry_ms;
     double t_start = -1.0, t_pub = 0.0; /* wall clock read only when an answer is late */
     unsigned tries = 0;
 
-    lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)ls->sample_len);
     for (;;) {
         /* Fast path: the answer usually arrives within one handle call, and no clock is read. */
         int rc = lcm_handle_timeout(ls->lcm, ls->p.retry_ms);

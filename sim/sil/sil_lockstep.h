@@ -49,6 +49,12 @@ void sil_lockstep_fini(SilLockstep *ls);
  *  SIL_EXIT_FAIL with a message in err that names the seq, the simulated time and the wait. */
 int  sil_lockstep_exchange(SilLockstep *ls, const adcs_sensor_sample_t *s,
                            adcs_cycle_output_t *out, char *err, size_t errlen);
+/** The same in two halves: publish (the encoded sample is then in ls->sample_raw) ... */
+int  sil_lockstep_publish(SilLockstep *ls, const adcs_sensor_sample_t *s, char *err,
+                          size_t errlen);
+/** ... and wait for the answer (re-publishing, bounded). */
+int  sil_lockstep_wait(SilLockstep *ls, const adcs_sensor_sample_t *s,
+                       adcs_cycle_output_t *out, char *err, size_t errlen);
 /** Publish the end-of-run sample (FLAG_END) a few times; no answer expected. */
 void sil_lockstep_send_end(SilLockstep *ls, int64_t t_us, int32_t seq);
 /** For the CAN frame path: call once per frame received for the cycle in flight. */

@@ -8,8 +8,17 @@
 #include "plant/plant.h"
 #include "plant/plant_config.h"
 #include "plant/scenario.h"
+#include "sil/sil_proto.h"
+#include "tcu/tcu_lcm.h"
+#include "tcu/tcu_model.h"
+#include "tcu/tcu_plant.h"
 
 static Plant g_plant;
+/* CAN path (silp_can_attach): the torquer control unit model between firmware and coils. */
+static int g_can;
+static TcuModel g_tcu;
+static TcuLcm g_tcu_lcm;
+static PlantSensors g_last_ps; /* what the TCU measures and reports */
 static PlantConfig g_pc;
 static RunConfig g_rc;
 
@@ -40,6 +49,7 @@ void silp_sample(adcs_sensor_sample_t *s)
 {
     PlantSensors ps;
     plant_sample_sensors(&g_plant, &ps);
+    g_last_ps = ps;
     memset(s, 0, sizeof *s);
     f3(s->mag_B, ps.mag_B);
     f3(s->gyro_B, ps.gyro_B);
@@ -57,6 +67,7 @@ void silp_sample(adcs_sensor_sample_t *s)
 void silp_apply(const adcs_cycle_output_t *o)
 {
     double duty[3], v[3];
+    if (g_can) return; /* the TCU model drives coils and wheels from the frames */
     for (int i = 0; i < 3; i++) {
         duty[i] = o->coil_enable ? (double)o->pwm_duty[i] : 0.0;
         v[i] = o->wheel_enable ? (double)o->wheel_voltage[i] : 0.0;
@@ -68,11 +79,13 @@ void silp_apply(const adcs_cycle_output_t *o)
 void silp_coils_off(void)
 {
     static const double off[3] = {0.0, 0.0, 0.0};
+    if (g_can) return; /* the TCU ends the on-time itself */
     plant_set_coil_duty(&g_plant, off);
 }
 
 int silp_step(char *err, size_t errlen)
 {
+    if (g_can) tcu_plant_apply(&g_tcu, &g_plant); /* duty and on-time at plant resolution */
     if (plant_step(&g_plant) == 0) return 0;
     snprintf(err, errlen, "plant: the physics refused the step at t = %.3f s (state non-finite?)",
              plant_time(&g_plant));
@@ -113,5 +126,32 @@ void silp_truth(adcs_truth_t *t)
     t->eclipse = (int8_t)pt.eclipse;
 }
 
-const char *silp_name(void) { return "plant"; }
-void silp_close(void) {}
+int silp_can_attach(lcm_t *lcm, char *err, size_t errlen)
+{
+    TcuModelParams mp;
+    tcu_model_params_default(&mp);
+    tcu_model_init(&g_tcu, &mp, plant_time(&g_plant));
+    if (tcu_lcm_attach(&g_tcu_lcm, lcm, SIL_CH_CAN, &g_tcu) != 0) {
+        snprintf(err, errlen, "TCU model: cannot attach to LCM channel %s", SIL_CH_CAN);
+        return -1;
+    }
+    g_can = 1;
+    return 0;
+}
+
+void silp_can_cycle(double t_s)
+{
+    TcuModelMeas meas;
+    TcuSimFrame out[8];
+    tcu_lcm_set_time(&g_tcu_lcm, t_s); /* frames the firmware sends this cycle get t_s */
+    tcu_plant_meas(&g_last_ps, &meas);
+    size_t n = tcu_model_step(&g_tcu, t_s, &meas, out, sizeof out / sizeof out[0]);
+    tcu_lcm_publish(&g_tcu_lcm, out, n);
+}
+
+const char *silp_name(void) { return g_can ? "plant+tcu" : "plant"; }
+void silp_close(void)
+{
+    if (g_can) tcu_lcm_detach(&g_tcu_lcm);
+    g_can = 0;
+}

@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <lcm/lcm.h>
+
 #include "adcs_cycle_output_t.h"
 #include "adcs_sensor_sample_t.h"
 #include "adcs_truth_t.h"
@@ -44,6 +46,13 @@ int  silp_step(char *err, size_t errlen);
 void silp_coil_current(double i_A[3]);
 /** Ground truth at the current plant time. */
 void silp_truth(adcs_truth_t *t);
+/** CAN path: the TCU model on channel SIL_CH_CAN of lcm decodes the firmware's frames and
+ *  drives coils and wheels (silp_apply/silp_coils_off then leave them alone).  0, or -1
+ *  with a message (the stand-in plant has no TCU). */
+int  silp_can_attach(lcm_t *lcm, char *err, size_t errlen);
+/** Per firmware cycle at t_s, after silp_sample and before the sample goes out: the TCU's
+ *  telemetry frames for this cycle (stamped t_s). */
+void silp_can_cycle(double t_s);
 const char *silp_name(void);  /**< "plant" or "standin" */
 void silp_close(void);
 

@@ -41,7 +41,7 @@ int main(int argc, char **argv)
             st.real_time_factor, (unsigned long long)st.cycles,
             (unsigned long long)st.republish, (unsigned long long)st.duplicate);
     if (rc != SIL_EXIT_OK) fprintf(stderr, "adcs_plant: %s\n", err);
+    silp_close(); /* before lcm_destroy: the TCU endpoint unsubscribes */
     lcm_destroy(lcm);
-    silp_close();
     return rc;
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "adcs_can_frame_t.h"
 #include "sil/sil_proto.h"
 #include "sil/sil_record.h"
 
@@ -20,6 +21,16 @@ static void on_record(const lcm_recv_buf_t *rbuf, const char *channel, void *use
 {
     RecordCtx *rc = user;
     sil_log_write(rc->log, *rc->t_us, channel, rbuf->data, (int)rbuf->data_size);
+}
+
+/* Firmware frames on the CAN channel: the lockstep waits for as many as the answer says. */
+static void on_can(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    SilLockstep *ls = user;
+    adcs_can_frame_t f;
+    (void)channel;
+    if (adcs_can_frame_t_decode(rbuf->data, 0, (int)rbuf->data_size, &f) < 0) return;
+    if (f.sender == ADCS_CAN_FRAME_T_SENDER_ADCS) sil_lockstep_note_frame(ls, ls->want_seq);
 }
 
 static int write_stats(const char *dir, const SilRunOptions *o, const SilRunParams *run,
@@ -90,6 +101,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         return SIL_EXIT_USAGE;
     }
     const int csv_every = opt->csv_every > 0 ? opt->csv_every : 10;
+    long n_cycles_run = n_cycles;
 
     if (opt->out_dir) {
         snprintf(path, sizeof path, "%s/sil.csv", opt->out_dir);
@@ -113,6 +125,15 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     }
     lcm_subscription_t *rsub = log.f ? lcm_subscribe(lcm, SIL_CH_RECORD_RE, on_record, &rctx)
                                      : NULL;
+    lcm_subscription_t *csub = NULL;
+    if (opt->can) {
+        if (silp_can_attach(lcm, err, errlen) != 0) {
+            status = SIL_EXIT_USAGE;
+            n_cycles_run = 0;
+        } else {
+            csub = lcm_subscribe(lcm, SIL_CH_CAN, on_can, &ls);
+        }
+    }
 
     const double t0 = sil_wall_s();
     double t_next_progress = t0 + 1.0;
@@ -123,7 +144,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     int last_mode = -1;
     long n_on = 0;
     double i_on_sum[3] = {0.0, 0.0, 0.0};
-    for (k = 0; k < n_cycles; k++) {
+    for (k = 0; k < n_cycles_run; k++) {
         if (stop && *stop) {
             snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)t_now_us);
             status = SIL_EXIT_SIGNAL;
@@ -139,16 +160,18 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         s.flags = 0;
         s.t_us = k * period_us; /* exact: the firmware's clock has no float drift */
         t_now_us = s.t_us;
+        if (opt->can) silp_can_cycle(1e-6 * (double)s.t_us);
 
         const double w0 = sil_wall_s();
-        status = sil_lockstep_exchange(&ls, &s, &out, err, errlen);
+        /* Log order = lockstep order: sample, the cycle's frames/events, answer. */
+        status = sil_lockstep_publish(&ls, &s, err, errlen);
+        if (status != SIL_EXIT_OK) break;
+        sil_log_write(&log, s.t_us, SIL_CH_SENSORS, ls.sample_raw, ls.sample_len);
+        status = sil_lockstep_wait(&ls, &s, &out, err, errlen);
         const double w1 = sil_wall_s();
         st->wall_exchange_s += w1 - w0;
         if (status != SIL_EXIT_OK) break;
-        if (log.f) {
-            sil_log_write(&log, s.t_us, SIL_CH_SENSORS, ls.sample_raw, ls.sample_len);
-            sil_log_write(&log, s.t_us, SIL_CH_CYCLE, ls.answer_raw, ls.answer_len);
-        }
+        sil_log_write(&log, s.t_us, SIL_CH_CYCLE, ls.answer_raw, ls.answer_len);
         silp_apply(&out);
         for (int i = 0; i < 3; i++) {
             double pwm = fabs((double)out.pwm_duty[i]), u = fabs((double)out.wheel_voltage[i]);
@@ -226,6 +249,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     if (status == SIL_EXIT_OK || status == SIL_EXIT_SIGNAL)
         sil_lockstep_send_end(&ls, k * period_us, (int32_t)k);
     if (rsub) lcm_unsubscribe(lcm, rsub);
+    if (csub) lcm_unsubscribe(lcm, csub);
     sil_lockstep_fini(&ls);
 
     int io = 0;

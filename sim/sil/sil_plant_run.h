@@ -20,6 +20,7 @@ typedef struct {
     int         csv_every;   /**< CSV row (and truth message) every N cycles */
     int         progress;    /**< progress lines on stderr */
     int         sim_log;     /**< write the sim-time LCM log */
+    int         can;         /**< coils and wheels through CAN frames and the TCU model */
 } SilRunOptions;
 
 #define SIL_MAX_TRANSITIONS 64

@@ -3,7 +3,8 @@
  *
  *  Per firmware cycle k (plant owns time):
  *    plant  -> ADCS_SENSORS  adcs_sensor_sample_t {seq = k, t_us}
- *    fw     -> ADCS_CAN_TX   0..n adcs_can_frame_t (CAN issue; optional)
+ *    plant  -> CAN_TCU       TCU telemetry frames (with --can), before the sample
+ *    fw     -> CAN_TCU       0..n adcs_can_frame_t coil/wheel commands (with --can)
  *    fw     -> ADCS_EVENT / ADCS_TLM  (optional, before the answer)
  *    fw     -> ADCS_CYCLE    adcs_cycle_output_t {seq = k, n_can_frames = n}   ("cycle done")
  *  The plant integrates on only after it holds the answer for k (and n frames for k).
@@ -22,10 +23,9 @@
 #define SIL_CH_TRUTH   "ADCS_TRUTH"
 #define SIL_CH_EVENT   "ADCS_EVENT"
 #define SIL_CH_TLM     "ADCS_TLM"
-#define SIL_CH_CAN_TX  "ADCS_CAN_TX"   /**< firmware -> TCU frames */
-#define SIL_CH_CAN_RX  "ADCS_CAN_RX"   /**< TCU -> firmware frames */
+#define SIL_CH_CAN     "CAN_TCU"       /**< adcs_can_frame_t both ways (sender field) */
 /** Channels the plant records (besides its own) into the sim-time log. */
-#define SIL_CH_RECORD_RE "ADCS_(EVENT|TLM|CAN_TX|CAN_RX)"
+#define SIL_CH_RECORD_RE "ADCS_(EVENT|TLM)|CAN_TCU"
 
 /* Process exit codes (the runner maps them to messages). */
 #define SIL_EXIT_OK       0

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "bsp/host/fw_backend.h"
+#include "bsp/host/host_can.h"
 #include "bsp/host/host_link.h"
 #include "sil/sil_args.h"
 #include "sil/sil_proto.h"
@@ -19,7 +20,8 @@ int main(int argc, char **argv)
     int rc = sil_args_parse(&a, argc, argv, "adcs_sil1", 1);
     if (rc >= 0) return rc;
     if (strcmp(SIL_CH_SENSORS, HOST_CH_SENSORS) || strcmp(SIL_CH_CYCLE, HOST_CH_CYCLE) ||
-        strcmp(SIL_CH_EVENT, HOST_CH_EVENT) || strcmp(SIL_CH_TLM, HOST_CH_TLM)) {
+        strcmp(SIL_CH_EVENT, HOST_CH_EVENT) || strcmp(SIL_CH_TLM, HOST_CH_TLM) ||
+        strcmp(SIL_CH_CAN, HOST_CH_CAN)) {
         fprintf(stderr, "adcs_sil1: channel names of sim/sil and firmware/bsp/host differ\n");
         return SIL_EXIT_FAIL;
     }
@@ -45,6 +47,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs_sil1: cannot create the memq:// LCM instance\n");
         return SIL_EXIT_FAIL;
     }
+    if (a.opt.can && host_can_attach(&hl, err, sizeof err) != 0) {
+        fprintf(stderr, "adcs_sil1: CAN: %s\n", err);
+        return SIL_EXIT_FAIL;
+    }
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     SilRunStats st;
@@ -54,9 +60,10 @@ int main(int argc, char **argv)
             silp_name(), fwb_name(), rc == SIL_EXIT_OK ? "done" : "FAILED", st.sim_time_s,
             st.wall_time_s, st.real_time_factor, (unsigned long long)st.cycles);
     if (rc != SIL_EXIT_OK) fprintf(stderr, "adcs_sil1: %s\n", err);
+    host_can_detach(&hl);
     host_link_fini(&hl);
+    silp_close(); /* before lcm_destroy: the TCU endpoint unsubscribes */
     lcm_destroy(lcm);
     fwb_close();
-    silp_close();
     return rc;
 }

@@ -132,5 +132,14 @@ void silp_truth(adcs_truth_t *t)
     t->energy_J = 10.0 * (g.w[0] * g.w[0] + g.w[1] * g.w[1] + g.w[2] * g.w[2]);
 }
 
+int silp_can_attach(lcm_t *lcm, char *err, size_t errlen)
+{
+    (void)lcm;
+    snprintf(err, errlen, "the stand-in plant has no TCU model (--can needs the real plant)");
+    return -1;
+}
+
+void silp_can_cycle(double t_s) { (void)t_s; }
+
 const char *silp_name(void) { return "standin"; }
 void silp_close(void) {}

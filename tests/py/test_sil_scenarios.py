@@ -138,3 +138,33 @@ def test_default_full_run_detumbles_within_1_5_orbits_and_points_within_5_deg(tm
     assert s["final_attitude_error_deg"] < 5.0
     for png in ("attitude_vs_u.png", "wheels.png", "modes.png", "actuators.png"):
         assert (tmp_path / png).stat().st_size > 10000
+
+
+def test_can_path_frames_ride_the_lockstep_and_stay_deterministic(tmp_path):
+    """--can: the firmware commands coils and wheels only through CAN frames to the TCU model.
+    Every answer announces its frames (n_can_frames) and the sim-time log holds exactly
+    those frames between the sample and the answer; udpm and memq give the same bytes."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    for out, extra in ((a, []), (b, ["--single-process"])):
+        r = su.sil_run("--can", "--out", out, "--duration-s", 30, "--no-plots", "--no-live-log",
+                       *extra, "default")
+        assert r.returncode == 0, r.stderr
+    for name in ("sil.csv", "sil_sim.lcmlog"):
+        assert (b / name).read_bytes() == (a / name).read_bytes(), name
+    import adcs
+    ev = su.read_log(a / "sil_sim.lcmlog")
+    n_fw, n_tcu, checked = 0, 0, 0
+    for t, ch, m in ev:
+        if ch == "ADCS_SENSORS":
+            n_fw = 0
+        elif ch == "CAN_TCU":
+            f = adcs.can_frame_t.decode(m)
+            if f.sender == adcs.can_frame_t.SENDER_ADCS:
+                n_fw += 1
+                assert f.t_us == t  # stamped with the cycle's simulated time
+            else:
+                n_tcu += 1
+        elif ch == "ADCS_CYCLE":
+            assert m.n_can_frames == n_fw, (m.seq, m.n_can_frames, n_fw)
+            checked += m.n_can_frames > 0
+    assert checked > 100 and n_tcu > 100

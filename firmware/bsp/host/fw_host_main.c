@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "bsp/host/fw_backend.h"
+#include "bsp/host/host_can.h"
 #include "bsp/host/host_link.h"
 
 static volatile sig_atomic_t g_stop;
@@ -24,13 +25,15 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: adcs_fw [--lcm-url URL] [--scenario FILE] [--tlm-every N] [--silence-s S]\n"
-            "               [--print-param NAME]\n"
+            "               [--can] [--check] [--print-param NAME]\n"
             "  Firmware host process of the SIL: answers each sensor sample on " HOST_CH_SENSORS
             "\n  with one cycle's output on " HOST_CH_CYCLE ".\n"
             "  --lcm-url URL    LCM provider (default: LCM's default udpm)\n"
             "  --scenario FILE  apply the scenario's fw.* parameters\n"
             "  --tlm-every N    telemetry every N cycles (default 10, 0 = off)\n"
             "  --silence-s S    exit with an error after S s without a sample (default 10)\n"
+            "  --can            command the coils only through CAN frames to the TCU model\n"
+            "                   (channel " HOST_CH_CAN " on the same LCM, lockstep-ordered)\n"
             "  --check          load and validate the parameters (after --scenario), exit\n"
             "  --print-param P  print parameter P's effective value (after --scenario), exit\n"
             "  --drop-every N   fault injection: withhold the first answer to every Nth sample\n"
@@ -40,7 +43,7 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     const char *url = NULL, *scenario = NULL, *print_param = NULL;
-    int check = 0;
+    int check = 0, can = 0;
     long tlm_every = 10, drop_every = 0, dup_every = 0;
     double silence_s = 10.0;
     for (int i = 1; i < argc; i++) {
@@ -53,6 +56,8 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--lcm-url") && v) {
             url = v;
             i++;
+        } else if (!strcmp(a, "--can")) {
+            can = 1;
         } else if (!strcmp(a, "--check")) {
             check = 1;
         } else if (!strcmp(a, "--print-param") && v) {
@@ -119,6 +124,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs_fw: cannot subscribe to %s\n", HOST_CH_SENSORS);
         return 1;
     }
+    if (can && host_can_attach(&hl, err, sizeof err) != 0) {
+        fprintf(stderr, "adcs_fw: CAN: %s\n", err);
+        return 1;
+    }
     hl.drop_every = (int32_t)drop_every;
     hl.dup_every = (int32_t)dup_every;
     signal(SIGINT, on_signal);
@@ -159,6 +168,7 @@ int main(int argc, char **argv)
             "%d answers withheld\n",
             fwb_name(), (int)hl.n_cycles, (int)hl.n_repeat, (int)hl.n_stale, (int)hl.n_gap,
             (int)hl.n_bad, (int)hl.n_dropped);
+    host_can_detach(&hl);
     host_link_fini(&hl);
     lcm_destroy(lcm);
     fwb_close();

@@ -78,9 +78,11 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
     copy3f(in->coil_current.v, s->coil_current);
     in->valid = (uint32_t)s->valid;
 
+    if (hl->hook_input) hl->hook_input(hl->hook_ctx, in);
     memset(out, 0, sizeof *out);
     fwb_cycle(in, out);
     out->seq = in->seq; /* the answer always names the sample it belongs to */
+    int n_frames = hl->hook_output ? hl->hook_output(hl->hook_ctx, out) : 0;
     hl->n_cycles++;
 
     if (!hl->have_mode || out->mode != hl->last_mode) {
@@ -96,7 +98,7 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
     msg.valid = (int8_t)out->valid;
     msg.att_valid = (int8_t)out->att_valid;
     msg.cmd_counter = (int16_t)out->cmd_counter;
-    msg.n_can_frames = 0; /* the CAN backend adds the frames it sent this cycle */
+    msg.n_can_frames = (int16_t)n_frames;
     copy3f(msg.dipole_B, out->dipole_B.v);
     copy3f(msg.pwm_duty, out->pwm_duty);
     msg.coil_on_time_s = out->coil_on_time_s;

@@ -43,6 +43,12 @@ typedef struct {
     int      answer_len;
     AdcsSensorInput in;
     AdcsCycleOutput out;
+    /* Optional CAN path to the torquer control unit (fw_host_main --can): called around
+     * each cycle; hook_output returns the number of frames it sent (reported to the plant
+     * in n_can_frames, published before the answer). */
+    void    *hook_ctx;
+    void   (*hook_input)(void *ctx, AdcsSensorInput *in);
+    int    (*hook_output)(void *ctx, const AdcsCycleOutput *out);
     /* counters */
     int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad, n_dropped;
     lcm_subscription_t *sub;
