@@ -215,9 +215,11 @@ static bool coil_cmd_sane(const TcuCoilCmdMsg *c, const TcuLinkParams *p, TcuCoi
         out->enable[k] = c->enable[k];
     }
     float on = c->on_time_s;
-    if (on < 0.0f || on > p->max_on_time_s) {
-        *saturated = true;
-        on = on < 0.0f ? 0.0f : p->max_on_time_s;
+    if (on < 0.0f) {
+        *saturated = true; /* a negative duration is a bad command */
+        on = 0.0f;
+    } else if (on > p->max_on_time_s) {
+        on = p->max_on_time_s; /* policy cap, not an error: the unit stops by itself */
     }
     out->on_time_s = on;
     return true;

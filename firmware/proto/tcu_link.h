@@ -5,7 +5,8 @@
  *  to send (ADCS_Sync, TCU_CoilCmd, WHL_VoltageCmd, ADCS_Heartbeat, a queued TCU_Control).
  *  Every bad input is rejected and counted: wrong DLC, unknown identifier, extended/remote
  *  frame, bad CRC, out-of-range signal, repeated or stale counter, telemetry silence, a
- *  NaN/out-of-range application command.  While the link is not healthy (no fresh valid
+ *  NaN/out-of-range application command (|duty| > 1 or a negative on-time; an on-time above
+ *  max_on_time_s is capped without counting).  While the link is not healthy (no fresh valid
  *  TCU_Status, or the unit reports a fault in fault_mask) the frames sent command zero duty,
  *  coils disabled, zero on-time and wheels disabled, and the reason is in the link faults.
  *  Time comes only from the caller (t_us).  No globals, no heap. */

@@ -8,6 +8,12 @@ void can_tcu_port_init(CanTcuPort *port, CanBackend *be)
     memset(port, 0, sizeof(*port));
     port->be = be;
     tcu_link_params_default(&port->p);
+    /* The app sets the on-time and keeps its own coils-off window for the magnetometer
+     * (adcs_app coil window): no second blanking by the unit, and the cap only catches a
+     * runaway value (the unit's 0.3 s command timeout covers a silent firmware). */
+    port->p.max_on_time_s = 1.0f;
+    port->p.meas_win_delay_s = 0.0f;
+    port->p.meas_win_len_s = 0.0f;
     tcu_link_reset(&port->s);
 }
 
@@ -55,11 +61,11 @@ void can_tcu_port_output(CanTcuPort *port, const AdcsCycleOutput *out)
     if (out->valid != 0u && out->mode != (uint8_t)ADCS_MODE_SAFE) {
         for (int k = 0; k < 3; k++) {
             coil.duty[k] = out->pwm_duty[k];
-            coil.enable[k] = true;
+            coil.enable[k] = out->coil_enable != 0u;
             wheel.voltage_V[k] = out->wheel_voltage[k];
-            wheel.enable[k] = true;
+            wheel.enable[k] = out->wheel_enable != 0u;
         }
-        coil.on_time_s = out->coil_on_time_s;
+        coil.on_time_s = out->coil_enable != 0u ? out->coil_on_time_s : 0.0f;
         pc = &coil;
         pw = &wheel;
     }

@@ -33,7 +33,10 @@ void can_tcu_port_init(CanTcuPort *port, CanBackend *be);
 /** Consumes every pending frame stamped in->t_us; writes coil_current (and wheel_speed if
  *  the wheel tachometers are not otherwise valid) and the ADCS_IN_TCU bit into in. */
 void can_tcu_port_input(CanTcuPort *port, AdcsSensorInput *in);
-/** Sends this cycle's frames.  SAFE mode or out->valid == 0 sends the all-off command. */
+/** Sends this cycle's frames: pwm_duty for coil_on_time_s when coil_enable, wheel_voltage
+ *  when wheel_enable.  SAFE mode or out->valid == 0 sends the all-off command.  Link
+ *  parameters (port->p) default to: on-time cap 1 s, no measurement-window blanking (the
+ *  app keeps its own coils-off window), 300 ms telemetry timeout. */
 void can_tcu_port_output(CanTcuPort *port, const AdcsCycleOutput *out);
 void can_tcu_port_close(CanTcuPort *port);
 

@@ -280,6 +280,7 @@ START_TEST(test_bad_app_command)
     n = good_cycle(T0 + 100000u, &inf_t, out);
     assert_safe(out, n);
     TcuCoilCmdMsg big = {{3.0f, -7.0f, 0.1f}, {true, true, false}, 5.0f};
+    TcuCoilCmdMsg neg = {{0.1f, 0.1f, 0.1f}, {true, true, true}, -1.0f};
     n = good_cycle(T0 + 200000u, &big, out);
     TcuCoilCmdMsg m = sent_coil(out, n);
     ck_near(m.duty[0], 1.0, 1e-6);
@@ -287,7 +288,14 @@ START_TEST(test_bad_app_command)
     ck_near(m.duty[2], 0.0, 0.0); /* disabled coil sent at zero */
     ck_assert(!m.enable[2]);
     ck_near(m.on_time_s, P.max_on_time_s, 1e-6); /* capped: the unit stops by itself */
+    ck_assert_uint_eq(S.cnt.bad_cmd, 3u);       /* the duties, not the capped on-time */
+    TcuCoilCmdMsg longer = {{0.1f, 0.1f, 0.1f}, {true, true, true}, 5.0f};
+    n = good_cycle(T0 + 250000u, &longer, out);
+    ck_near(sent_coil(out, n).on_time_s, P.max_on_time_s, 1e-6);
     ck_assert_uint_eq(S.cnt.bad_cmd, 3u);
+    n = good_cycle(T0 + 270000u, &neg, out);
+    ck_assert(sent_coil(out, n).on_time_s == 0.0f);
+    ck_assert_uint_eq(S.cnt.bad_cmd, 4u);
     /* NULL command = safe */
     n = good_cycle(T0 + 300000u, NULL, out);
     assert_safe(out, n);

@@ -49,6 +49,8 @@ START_TEST(test_memq_round_trip)
         memset(&out, 0, sizeof(out));
         out.mode = k < 15 ? (uint8_t)ADCS_MODE_DETUMBLE : (uint8_t)ADCS_MODE_SAFE;
         out.valid = 1u;
+        out.coil_enable = 1u;
+        out.wheel_enable = k != 12; /* one cycle with wheels unpowered */
         out.pwm_duty[0] = 0.3f;
         out.pwm_duty[1] = -0.2f;
         out.pwm_duty[2] = 0.1f;
@@ -60,6 +62,10 @@ START_TEST(test_memq_round_trip)
         pump(lcm);
         tcu_model_coil_duty(&model, t + 0.01, d);
         tcu_model_wheel_voltage(&model, t + 0.01, v);
+        if (k == 12) {
+            ck_assert(v[0] == 0.0 && v[1] == 0.0);
+            ck_near(d[0], 0.3, 2.5e-4);
+        }
         if (k == 10) {
             ck_assert(in.valid & ADCS_IN_TCU);
             ck_assert(in.valid & ADCS_IN_WHEELS);
