@@ -19,7 +19,7 @@ $(foreach v,$(VARIANTS),$(foreach t,$(UNIT_NAMES),$(eval $(call UNIT_RULE,$(v),$
 UNIT_BINS := $(foreach v,$(VARIANTS),$(addprefix $(BUILD)/$(v)/tests/,$(UNIT_NAMES)))
 
 # Other fragments append runnable test commands (one shell command per entry, named
-# NAME=command) to EXTRA_TESTS and their prerequisites to EXTRA_TEST_DEPS.
+# NAME=command, with '~' standing for a space since make splits lists on spaces) to EXTRA_TESTS and their prerequisites to EXTRA_TEST_DEPS.
 EXTRA_TESTS ?=
 EXTRA_TEST_DEPS ?=
 
@@ -29,6 +29,6 @@ _unit: $(UNIT_BINS)
 
 _test: $(UNIT_BINS) $(EXTRA_TEST_DEPS)
 	@ADCS_BUILD=$(abspath $(BUILD)) $(VENV_PY) tools/run_tests.py --build $(BUILD) --variants $(VARIANTS) \
-	    --unit $(UNIT_NAMES) --pytest tests/py $(foreach e,$(EXTRA_TESTS),--extra '$(e)')
+	    --unit $(UNIT_NAMES) --pytest tests/py $(foreach e,$(EXTRA_TESTS),--extra '$(subst ~, ,$(e))')
 
 .PHONY: _sil _bench _pil _report _fuzz
