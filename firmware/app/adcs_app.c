@@ -4,7 +4,6 @@
 
 #include "app/adcs_app.h"
 
-#define US_PER_S 1000000.0f
 #define DEG 0.017453292519943295f
 
 static float secs(uint64_t a, uint64_t b) { return a > b ? (float)(a - b) * 1.0e-6f : 0.0f; }

@@ -73,8 +73,8 @@
     X(sc_j_yz,          "sc.j_yz",          "kg*m^2",   -1e4f, 1e4f, 0.0f, "product of inertia yz") \
     X(magctrl_k_s,      "magctrl.k_s",      "N*m",      0.0f, 10.0f, 1.5e-5f, "law (7) attitude gain; paper 000 prints 0.004, which tumbles (test_closed_loop)") \
     X(magctrl_k_w,      "magctrl.k_w",      "N*m*s",    0.0f, 100.0f, 0.1f, "law (7) rate gain (paper 000 prints 0.01)") \
-    X(point_k_s,        "point.k_s",        "N*m",      0.0f, 100.0f, 0.025f, "law (6) attitude gain (wheels)") \
-    X(point_k_w,        "point.k_w",        "N*m*s",    0.0f, 1000.0f, 1.4f, "law (6) rate gain (wheels)") \
+    X(point_k_s,        "point.k_s",        "N*m",      0.0f, 100.0f, 0.1f, "law (6) attitude gain (wheels; J = 70: w_n = 0.05 rad/s)") \
+    X(point_k_w,        "point.k_w",        "N*m*s",    0.0f, 1000.0f, 5.0f, "law (6) rate gain (wheels; J = 70: damping 0.7)") \
     X(point_torque_max, "point.torque_max", "N*m",      1e-4f, 10.0f, 0.05f, "law (6) per-axis torque limit") \
     X(unload_k,         "unload.k",         "1/s",      0.0f, 1.0f, 0.002f, "wheel unloading gain") \
     X(unload_h_x,       "unload.h_x",       "N*m*s",    -100.0f, 100.0f, 0.0f, "target wheel momentum x") \

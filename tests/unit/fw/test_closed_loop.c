@@ -514,8 +514,9 @@ END_TEST
  * the PD law (6) balances only with a standing attitude error. */
 START_TEST(test_point_without_momentum_tracking_has_standing_error)
 {
-    double e = run_slew_point(0.0f);
-    ck_assert_msg(e > 2.0 * PI / 180.0, "expected a standing error, got %.3f deg", e * 180 / PI);
+    double e = run_slew_point(0.0f), e_tracked = run_slew_point(0.5f);
+    ck_assert_msg(e > 1.0 * PI / 180.0 && e > 100.0 * e_tracked, "expected a standing error, got %.3f deg (tracked %.4f)",
+                  e * 180 / PI, e_tracked * 180 / PI);
 }
 END_TEST
 
