@@ -531,6 +531,17 @@ void plant_set_wheel_voltage(Plant *p, const double v[3])
             p->input_rejects++;
         }
         p->in.wheel_voltage[k] = u;
+        p->in.wheel_coast[k] = false;
+    }
+}
+
+void plant_set_wheel_drive_off(Plant *p, const bool off[3])
+{
+    for (int k = 0; k < 3; k++) {
+        p->in.wheel_coast[k] = off[k];
+        if (off[k]) {
+            p->in.wheel_voltage[k] = 0.0;
+        }
     }
 }
 

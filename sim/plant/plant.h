@@ -72,6 +72,11 @@ int  plant_init(Plant *p, const PlantConfig *c, char *err, int err_len);
 void plant_set_coil_duty(Plant *p, const double duty[3]);
 /** Wheel motor voltages [V] (limited by the drive model); non-finite -> 0 and counted. */
 void plant_set_wheel_voltage(Plant *p, const double v[3]);
+/** Wheel drive electronics off (H-bridge open): no motor torque, the wheel coasts on its
+ *  bearings' friction and keeps its momentum.  0 V with the drive on is a short circuit that
+ *  brakes the wheel with time constant T_g.  The next plant_set_wheel_voltage() turns the
+ *  drive back on. */
+void plant_set_wheel_drive_off(Plant *p, const bool off[3]);
 /** Advances one fixed step dt: orbit and field evaluated once (at the step midpoint by
  *  default), then one coupled RK4 physics step.  Returns 0, or -1 if the physics refused
  *  the step (state unchanged, counted in step_errors). */
