@@ -5,7 +5,7 @@
                       (paper 000, Fig. 2)
   wheels.png          wheel momenta and voltages against time (paper 001, Fig. 3)
   modes.png           firmware mode timeline, attitude error and rate
-  actuators.png       coil dipoles (commanded and achieved) and PWM duties
+  actuators.png       commanded coil dipoles, PWM duties, measured coil currents
 """
 import argparse
 import sys
@@ -77,17 +77,17 @@ def plot_all(csv, out, name):
     fig.savefig(out / "modes.png", dpi=110)
     plt.close(fig)
 
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
-    for i, c in enumerate(AX):
-        line, = a1.plot(t, csv[f"fw_dipole_{c}_Am2"], lw=0.8, label=f"cmd {c}")
-        a1.plot(t, csv[f"dipole_{c}_Am2"], lw=0.6, ls="--", color=line.get_color(),
-                label=f"plant {c}")
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    for c in AX:
+        a1.plot(t, csv[f"fw_dipole_{c}_Am2"], lw=0.8, label=f"m{c}")
         a2.plot(t, csv[f"fw_pwm_{c}"], lw=0.8, label=f"PWM {c}")
-    a1.set_ylabel("dipole [A m²]")
+        a3.plot(t, csv[f"coil_current_on_{c}_A"], lw=0.8, label=f"I{c}")
+    a1.set_ylabel("commanded dipole [A m²]")
     a2.set_ylabel("PWM duty [-]")
-    a2.set_xlabel("t [s]")
-    a1.set_title(f"{name}: magnetorquers")
-    for a in (a1, a2):
+    a3.set_ylabel("coil current, on-time mean [A]")
+    a3.set_xlabel("t [s]")
+    a1.set_title(f"{name}: magnetorquers (means over each CSV row's cycles)")
+    for a in (a1, a2, a3):
         a.legend(loc="upper right", ncol=3, fontsize=8)
         a.grid(alpha=0.3)
     fig.tight_layout()

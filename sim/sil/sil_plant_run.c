@@ -143,6 +143,10 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     long k;
     int last_mode = -1;
     long n_on = 0;
+    int csv_row_due = 0;
+    /* means over the cycles since the previous CSV row, the row's own cycle included */
+    double acc_m[3] = {0}, acc_pwm[3] = {0}, acc_u[3] = {0}, acc_i[3] = {0};
+    int acc_n = 0;
     double i_on_sum[3] = {0.0, 0.0, 0.0};
     for (k = 0; k < n_cycles_run; k++) {
         if (stop && *stop) {
@@ -197,7 +201,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
                     lcm_publish(lcm, SIL_CH_TRUTH, truth_raw, (unsigned)n); /* live view */
                 sil_log_write(&log, s.t_us, SIL_CH_TRUTH, truth_raw, n);
             }
-            sil_csv_row(&csv, &truth, &out);
+            csv_row_due = 1;
         }
         const double w2 = sil_wall_s();
         /* Coils on for the commanded on-time, then off (TCU automatic stop). */
@@ -223,6 +227,27 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
             }
         }
         st->wall_plant_s += sil_wall_s() - w2;
+        for (int j = 0; j < 3; j++) {
+            acc_m[j] += (double)out.dipole_B[j];
+            acc_pwm[j] += (double)out.pwm_duty[j];
+            acc_u[j] += (double)out.wheel_voltage[j];
+            acc_i[j] += n_on > 0 ? i_on_sum[j] / (double)n_on : 0.0;
+        }
+        acc_n++;
+        if (csv_row_due) {
+            adcs_cycle_output_t row = out;
+            double i_mean[3];
+            for (int j = 0; j < 3; j++) {
+                row.dipole_B[j] = (float)(acc_m[j] / acc_n);
+                row.pwm_duty[j] = (float)(acc_pwm[j] / acc_n);
+                row.wheel_voltage[j] = (float)(acc_u[j] / acc_n);
+                i_mean[j] = acc_i[j] / acc_n;
+                acc_m[j] = acc_pwm[j] = acc_u[j] = acc_i[j] = 0.0;
+            }
+            acc_n = 0;
+            sil_csv_row(&csv, &truth, &row, i_mean);
+        }
+        csv_row_due = 0;
         if (i < n_sub) {
             status = SIL_EXIT_FAIL;
             k++;

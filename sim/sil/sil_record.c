@@ -86,7 +86,8 @@ static const char k_header[] =
     "fw_dipole_x_Am2,fw_dipole_y_Am2,fw_dipole_z_Am2,fw_pwm_x,fw_pwm_y,fw_pwm_z,"
     "fw_wheel_voltage_x_V,fw_wheel_voltage_y_V,fw_wheel_voltage_z_V,"
     "fw_q_BO_w,fw_q_BO_x,fw_q_BO_y,fw_q_BO_z,"
-    "fw_omega_BO_x_rad_s,fw_omega_BO_y_rad_s,fw_omega_BO_z_rad_s\n";
+    "fw_omega_BO_x_rad_s,fw_omega_BO_y_rad_s,fw_omega_BO_z_rad_s,"
+    "coil_current_on_x_A,coil_current_on_y_A,coil_current_on_z_A\n";
 
 const char *sil_csv_header(void) { return k_header; }
 
@@ -104,7 +105,8 @@ static void put3f(FILE *f, const float *v)
     fprintf(f, ",%.7g,%.7g,%.7g", (double)v[0], (double)v[1], (double)v[2]);
 }
 
-void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o)
+void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o,
+                 const double i_on_A[3])
 {
     FILE *f = c->f;
     if (!f) return;
@@ -134,6 +136,7 @@ void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o)
     fprintf(f, ",%.7g,%.7g,%.7g,%.7g", (double)o->q_BO_est[0], (double)o->q_BO_est[1],
             (double)o->q_BO_est[2], (double)o->q_BO_est[3]);
     put3f(f, o->omega_BO_est);
+    put3(f, i_on_A);
     if (fputc('\n', f) == EOF) c->failed = 1;
 }
 

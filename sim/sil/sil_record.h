@@ -31,7 +31,12 @@ typedef struct {
 } SilCsv;
 
 int  sil_csv_open(SilCsv *c, const char *path);
-void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o);
+/** t: truth at the row's sample instant.  o: that cycle's answer, except dipole_B, pwm_duty
+ *  and wheel_voltage, which the caller sets to the mean over the cycles since the previous
+ *  row (the firmware's magnetic period is a multiple of the cycle and would alias with the
+ *  row rate).  i_on_A: mean TCU coil current over the on-times of those cycles. */
+void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o,
+                 const double i_on_A[3]);
 int  sil_csv_close(SilCsv *c);
 /** The header line (column names, SI units in the name). */
 const char *sil_csv_header(void);

@@ -174,3 +174,20 @@ def test_bdot_standin_reduces_rate_and_summary_fields(tmp_path):
     assert w[-1] < w[0]  # B-dot took energy out
     assert s["max_abs_pwm"] >= np.abs(data["fw_pwm_x"]).max()
     assert s["transport"] == "memq" and s["seed"] == 1
+
+
+def test_sim_log_replays_with_lcm_logplayer(tmp_path):
+    """The sim-time log is a standard LCM log: lcm-logplayer publishes it, lcm-logger records
+    the replay, and the replayed messages are the logged ones, in order."""
+    run_ok(tmp_path, "--duration-s", 3, "--single-process")
+    import lcm
+    bindir = Path(lcm.__file__).resolve().parent.parent / "bin"
+    src, dst = tmp_path / "sil_sim.lcmlog", tmp_path / "replay.lcmlog"
+    script = (f"{bindir / 'lcm-logger'} -q -f {dst} & LG=$!; while [ ! -e {dst} ]; do sleep 0.02; "
+              f"done; sleep 0.2; {bindir / 'lcm-logplayer'} -s 100 {src}; sleep 0.5; "
+              f"kill -TERM $LG; wait $LG")
+    r = su.in_netns(script, timeout=60)
+    assert dst.exists(), r.stderr
+    want = [(ch, m.encode() if hasattr(m, "encode") else m) for _, ch, m in su.read_log(src)]
+    got = [(ch, m.encode() if hasattr(m, "encode") else m) for _, ch, m in su.read_log(dst)]
+    assert got == want
