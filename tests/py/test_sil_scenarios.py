@@ -125,9 +125,6 @@ def test_bad_firmware_parameter_fails_with_file_and_line(tmp_path, line, expect)
     assert "scenario rejected" in r.stderr
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the shipped default does not yet detumble in 1.5 orbits and point within 5 deg "
-    "(see the last run's summary.json; owners: firmware gains / scenario)"))
 def test_default_full_run_detumbles_within_1_5_orbits_and_points_within_5_deg(tmp_path):
     r = su.sil_run("--out", tmp_path, "--single-process", "default", timeout=900)
     assert r.returncode == 0, r.stderr
