@@ -1,0 +1,212 @@
+"""The report's own computations (tools/report.py), kept pure so tests/py/test_report.py can
+check them against independent numerics:
+
+- time_optimal_bound(): minimum time of a rest-to-rest eigenaxis slew through a first-order
+  wheel motor with a voltage and a rate limit (closed form + a 1-D monotone root solve);
+- paper_dipole_b_O(), mean_projection(): the paper's direct dipole in the orbital frame and the
+  orbit mean of the projection (I - b b^T) that law (7) applies to the wanted torque;
+- design_gains(): pole placement of law (7) on the orbit-averaged linear dynamics;
+- dimensionless_mismatch(): full scale vs model in tau = omega0 t;
+- derive_scenario(): a shipped .scn with keys replaced/added (the variants under out/report).
+"""
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+
+EARTH_MU = 3.986004418e14   # [m^3/s^2] as sim/plant/orbit.h
+EARTH_R = 6371.0e3          # [m] papers' mean radius (sim/plant: EARTH_R_MEAN_M)
+
+
+# ---- paper 001: time-optimal bound ------------------------------------------------------
+
+def _bang_bang_angle(t_a: float, w: float, tg: float) -> float:
+    """Angle turned by full accel for t_a then full brake to rest (no rate limit)."""
+    x = w * (1.0 - math.exp(-t_a / tg))                      # rate at the switch
+    phi_a = w * (t_a - tg * (1.0 - math.exp(-t_a / tg)))
+    t_b = tg * math.log((x + w) / w)
+    phi_b = -w * t_b + tg * x
+    return phi_a + phi_b
+
+
+def time_optimal_bound(phi0: float, w_inf: float, tg: float, rate_max: float) -> dict:
+    """Minimum time to turn phi0 [rad] rest-to-rest for  T_g phi'' + phi' = w_inf u, |u| <= 1,
+    |phi'| <= rate_max.  Pontryagin: u = +1, (coast at rate_max with u = rate_max / w_inf if the
+    limit is reached), u = -1 to rest; the switching function has one zero (real eigenvalues).
+    w_inf = mu I_M U_max / D (D = |(I e)_s| of the major axis) is the rate the major wheel's
+    full voltage would reach.  Returns t_accel, t_coast, t_brake, T and the peak rate."""
+    for n, v in (("phi0", phi0), ("w_inf", w_inf), ("tg", tg), ("rate_max", rate_max)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError(f"{n} must be a finite number > 0, got {v!r}")
+    if rate_max < w_inf:
+        t_a = -tg * math.log(1.0 - rate_max / w_inf)
+        phi_a = w_inf * (t_a - tg * (1.0 - math.exp(-t_a / tg)))
+        t_b = tg * math.log((rate_max + w_inf) / w_inf)
+        phi_b = -w_inf * t_b + tg * rate_max
+        if phi_a + phi_b <= phi0:
+            t_c = (phi0 - phi_a - phi_b) / rate_max
+            return {"t_accel": t_a, "t_coast": t_c, "t_brake": t_b, "T": t_a + t_c + t_b,
+                    "peak_rate": rate_max, "rate_limited": True}
+    # no coast: bisection on the switch time (the angle grows monotonically with t_a)
+    lo, hi = 0.0, 1.0
+    while _bang_bang_angle(hi, w_inf, tg) < phi0:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if _bang_bang_angle(mid, w_inf, tg) < phi0:
+            lo = mid
+        else:
+            hi = mid
+    t_a = 0.5 * (lo + hi)
+    x = w_inf * (1.0 - math.exp(-t_a / tg))
+    t_b = tg * math.log((x + w_inf) / w_inf)
+    return {"t_accel": t_a, "t_coast": 0.0, "t_brake": t_b, "T": t_a + t_b, "peak_rate": x,
+            "rate_limited": False}
+
+
+# ---- paper 000: field, averaged projection, gain design ---------------------------------
+
+def paper_dipole_b_O(b0: float, r: float, u, inc: float = math.pi / 2):
+    """The paper's direct dipole in O (x along track, y radial, z = -normal), as
+    sim/plant/geomag.c geomag_paper_dipole_O: b0 (R_E/r)^3 (cos u sin i, -2 sin u sin i, -cos i)."""
+    u = np.asarray(u, dtype=float)
+    s = b0 * (EARTH_R / r) ** 3
+    return np.stack([s * np.cos(u) * math.sin(inc), -2.0 * s * np.sin(u) * math.sin(inc),
+                     -s * math.cos(inc) * np.ones_like(u)], axis=-1)
+
+
+def mean_projection(inc: float = math.pi / 2, n: int = 3600) -> np.ndarray:
+    """Orbit mean of P = I - b b^T (b = unit field in O), the part of a wanted torque that
+    law (7) can make, averaged over the argument of latitude."""
+    u = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    b = paper_dipole_b_O(1.0, EARTH_R, u, inc)
+    b /= np.linalg.norm(b, axis=1, keepdims=True)
+    return np.eye(3) - np.einsum("ki,kj->ij", b, b) / n
+
+
+def design_gains(J: float, p_min: float, zeta: float, s0: float, b_min: float, l_max: float,
+                 margin: float = 0.5) -> dict:
+    """Pole placement for law (7) on the orbit-averaged small-angle dynamics of one axis,
+        J theta'' = -p (k_w theta' + 2 k_S theta)   (S ~ 2 theta, torque = -P (k_S S + k_w w))
+    i.e. omega_n^2 = 2 p k_S / J, 2 zeta omega_n = p k_w / J, p = the weakest axis' mean
+    projection.  k_S is set so that the attitude term alone needs margin * l_max at the
+    initial |S| = s0 in the weakest field b_min (the law stays linear, not bang-bang)."""
+    k_s = margin * l_max * b_min / s0
+    wn = math.sqrt(2.0 * p_min * k_s / J)
+    k_w = 2.0 * zeta * wn * J / p_min
+    return {"k_s": k_s, "k_w": k_w, "omega_n": wn, "zeta": zeta, "p_min": p_min,
+            "settle_s": 4.0 / (zeta * wn)}
+
+
+def damping_ratio(J: float, p: float, k_s: float, k_w: float) -> tuple[float, float]:
+    """(omega_n, zeta) of the averaged axis for given gains (inverse of design_gains)."""
+    wn = math.sqrt(2.0 * p * k_s / J)
+    return wn, p * k_w / (2.0 * J * wn)
+
+
+# ---- similarity run: dimensionless comparison -------------------------------------------
+
+def wrap_pi(x):
+    return (np.asarray(x) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def quat_angle_between(qa, qb):
+    """Rotation angle [rad] between rows of two arrays of unit quaternions (scalar first)."""
+    d = np.abs(np.sum(np.asarray(qa) * np.asarray(qb), axis=-1))
+    return 2.0 * np.arccos(np.clip(d, 0.0, 1.0))
+
+
+def dimensionless_mismatch(tau_a, ya: dict, tau_b, yb: dict, tau_max: float) -> dict:
+    """Compare two runs in tau on tau_a's grid up to tau_max (b interpolated linearly).
+    ya/yb: 'alpha','beta','gamma' [rad], 'w' (N x 3, omega/omega0), 'q' (N x 4).
+    Angles compared wrapped to (-pi, pi]; the attitude also as the rotation angle between the
+    two quaternions (free of Euler singularities).  Returns the maxima and their sum set."""
+    tau_a = np.asarray(tau_a)
+    m = tau_a <= tau_max + 1e-12
+    t = tau_a[m]
+    if t.size < 2 or np.asarray(tau_b)[-1] < t[-1] - 1e-9:
+        raise ValueError("run b does not cover tau_a's range")
+    out = {}
+    for k in ("alpha", "beta", "gamma"):
+        # interpolate b's angle via its unwrapped form so a wrap inside a step is harmless
+        bu = np.interp(t, tau_b, np.unwrap(yb[k]))
+        out[f"max_d{k}_rad"] = float(np.max(np.abs(wrap_pi(np.asarray(ya[k])[m] - bu))))
+    wb = np.stack([np.interp(t, tau_b, np.asarray(yb["w"])[:, i]) for i in range(3)], axis=1)
+    out["max_domega_over_omega0"] = float(np.max(np.abs(np.asarray(ya["w"])[m] - wb)))
+    qb = np.stack([np.interp(t, tau_b, np.asarray(yb["q"])[:, i]) for i in range(4)], axis=1)
+    qb /= np.linalg.norm(qb, axis=1, keepdims=True)
+    out["max_attitude_rad"] = float(np.max(quat_angle_between(np.asarray(ya["q"])[m], qb)))
+    out["max_dimensionless_mismatch"] = max(out["max_dalpha_rad"], out["max_dbeta_rad"],
+                                            out["max_dgamma_rad"], out["max_domega_over_omega0"],
+                                            out["max_attitude_rad"])
+    return out
+
+
+# ---- scenario variants ------------------------------------------------------------------
+
+_KEY = re.compile(r"^\s*([A-Za-z0-9_.]+)\s*=")
+
+
+def derive_scenario(src_text: str, overrides: dict, drop=(), header: str = "") -> str:
+    """src_text with every line whose key is in overrides or drop removed, then the overrides
+    appended as `key = value` (value is the text with its unit).  Comments are kept."""
+    lines = []
+    for ln in src_text.splitlines():
+        m = _KEY.match(ln)
+        if m and (m.group(1) in overrides or m.group(1) in drop):
+            lines.append("# (replaced by tools/report.py) " + ln)
+            continue
+        lines.append(ln)
+    out = ([f"# {h}" for h in header.splitlines()] if header else []) + lines
+    out.append("")
+    out.append("# --- tools/report.py overrides ---")
+    out += [f"{k} = {v}" for k, v in overrides.items()]
+    return "\n".join(out) + "\n"
+
+
+def orbit_radius_for_rate(w0: float) -> float:
+    """[m] circular orbit radius with mean motion w0 (inverse of sqrt(mu / a^3))."""
+    return (EARTH_MU / (w0 * w0)) ** (1.0 / 3.0)
+
+
+def linear_periodic_matrix(J: float, w0: float, k_s: float, k_w: float, u: float,
+                           inc: float = math.pi / 2) -> np.ndarray:
+    """A(u) of the small-angle law (7) dynamics about the orbital frame, isotropic J, x = [theta, w]:
+        theta' = w ;  J w' = -P(u) (2 k_S theta + k_w w) + J w x w0_O
+    (S ~ 2 theta; the last term is the orbital-frame coupling that law (6) cancels with
+    J W A omega0 and law (7) omits; P(u) = I - b b^T of the direct dipole; no gravity
+    gradient for isotropic J)."""
+    b = paper_dipole_b_O(1.0, EARTH_R, u, inc)
+    b = b / np.linalg.norm(b)
+    P = np.eye(3) - np.outer(b, b)
+    w0v = np.array([0.0, 0.0, -w0])
+    # w x w0 = -skew(w0) w
+    sk = np.array([[0.0, -w0v[2], w0v[1]], [w0v[2], 0.0, -w0v[0]], [-w0v[1], w0v[0], 0.0]])
+    A = np.zeros((6, 6))
+    A[:3, 3:] = np.eye(3)
+    A[3:, :3] = -2.0 * k_s * P / J
+    A[3:, 3:] = -k_w * P / J - sk
+    return A
+
+
+def floquet_multiplier(J: float, w0: float, k_s: float, k_w: float, n: int = 2000,
+                       inc: float = math.pi / 2) -> float:
+    """Spectral radius of the one-orbit monodromy matrix of linear_periodic_matrix (RK4 with
+    n steps per orbit): < 1 = the linearized closed loop converges, and by that factor per
+    orbit."""
+    T = 2.0 * math.pi / w0
+    h = T / n
+    Phi = np.eye(6)
+    for k in range(n):
+        t = k * h
+        A1 = linear_periodic_matrix(J, w0, k_s, k_w, w0 * t, inc)
+        A2 = linear_periodic_matrix(J, w0, k_s, k_w, w0 * (t + h / 2), inc)
+        A4 = linear_periodic_matrix(J, w0, k_s, k_w, w0 * (t + h), inc)
+        k1 = A1 @ Phi
+        k2 = A2 @ (Phi + h / 2 * k1)
+        k3 = A2 @ (Phi + h / 2 * k2)
+        k4 = A4 @ (Phi + h * k3)
+        Phi = Phi + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return float(np.max(np.abs(np.linalg.eigvals(Phi))))
