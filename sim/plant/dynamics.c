@@ -20,46 +20,9 @@ const char *phys_status_str(PhysStatus s)
     return "unknown status";
 }
 
-void dv3_cross(const double a[3], const double b[3], double out[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1];
-    double y = a[2] * b[0] - a[0] * b[2];
-    double z = a[0] * b[1] - a[1] * b[0];
-    out[0] = x;
-    out[1] = y;
-    out[2] = z;
-}
-
-double dv3_dot(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 double dv3_norm(const double a[3])
 {
     return sqrt(dv3_dot(a, a));
-}
-
-void dm3_mulv(const double m[3][3], const double v[3], double out[3])
-{
-    double r[3];
-    for (int i = 0; i < 3; i++) {
-        r[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
-    }
-    out[0] = r[0];
-    out[1] = r[1];
-    out[2] = r[2];
-}
-
-void dm3_tmulv(const double m[3][3], const double v[3], double out[3])
-{
-    double r[3];
-    for (int i = 0; i < 3; i++) {
-        r[i] = m[0][i] * v[0] + m[1][i] * v[1] + m[2][i] * v[2];
-    }
-    out[0] = r[0];
-    out[1] = r[1];
-    out[2] = r[2];
 }
 
 PhysStatus dm3_inverse(const double m[3][3], double out[3][3])
@@ -92,18 +55,6 @@ PhysStatus dm3_inverse(const double m[3][3], double out[3][3])
     return PHYS_OK;
 }
 
-void dq_mul(const double a[4], const double b[4], double out[4])
-{
-    double w = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
-    double x = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
-    double y = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
-    double z = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-    out[0] = w;
-    out[1] = x;
-    out[2] = y;
-    out[3] = z;
-}
-
 PhysStatus dq_normalize(double q[4])
 {
     double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -116,29 +67,6 @@ PhysStatus dq_normalize(double q[4])
         q[k] /= n;
     }
     return PHYS_OK;
-}
-
-void dq_to_dcm(const double q[4], double d[3][3])
-{
-    double w = q[0], x = q[1], y = q[2], z = q[3];
-    d[0][0] = w * w + x * x - y * y - z * z;
-    d[0][1] = 2.0 * (x * y + w * z);
-    d[0][2] = 2.0 * (x * z - w * y);
-    d[1][0] = 2.0 * (x * y - w * z);
-    d[1][1] = w * w - x * x + y * y - z * z;
-    d[1][2] = 2.0 * (y * z + w * x);
-    d[2][0] = 2.0 * (x * z + w * y);
-    d[2][1] = 2.0 * (y * z - w * x);
-    d[2][2] = w * w - x * x - y * y + z * z;
-}
-
-void dq_derivative(const double q[4], const double w[3], double qdot[4])
-{
-    double p[4] = {0.0, w[0], w[1], w[2]};
-    dq_mul(q, p, qdot);
-    for (int k = 0; k < 4; k++) {
-        qdot[k] *= 0.5;
-    }
 }
 
 void dq_from_axis_angle(const double e[3], double angle, double q[4])
@@ -203,22 +131,4 @@ PhysStatus dyn_inertia_check(const double m[3][3])
         return PHYS_E_INERTIA_TRIANGLE;
     }
     return PHYS_OK;
-}
-
-void dyn_omega_dot(const double ib[3][3], const double ib_inv[3][3], const double w[3],
-                   const double h_w[3], const double hdot_w[3], const double tau_ext[3],
-                   double omega_dot[3])
-{
-    double k[3];
-    dm3_mulv(ib, w, k);
-    for (int i = 0; i < 3; i++) {
-        k[i] += h_w[i];
-    }
-    double gyro[3];
-    dv3_cross(w, k, gyro);
-    double rhs[3];
-    for (int i = 0; i < 3; i++) {
-        rhs[i] = tau_ext[i] - hdot_w[i] - gyro[i];
-    }
-    dm3_mulv(ib_inv, rhs, omega_dot);
 }
