@@ -292,6 +292,21 @@ def summarize(csv, stats, name, transport, wall_total_s):
     s["orbit_period_s"] = period
     s["orbits"] = (t[-1] - t[0]) / period if period else None
     att = csv["att_err_deg"]
+    # Wheel scenarios point at the firmware's slew target q_TO (slew.axis_*, slew.angle_deg)
+    # once SLEW/POINT is entered; magnetic ones at the orbital frame.
+    tgt = stats.get("slew_target") or [None]
+    wheel_modes = any(m["to"] in (3, 4) for m in stats.get("mode_transitions", []))
+    s["attitude_target"] = "orbital frame"
+    if wheel_modes and None not in tgt and any(tgt[:3]):
+        e = np.array(tgt[:3], dtype=float)
+        e /= np.linalg.norm(e)
+        half = math.radians(tgt[3]) / 2
+        q_to = np.array([math.cos(half), *(math.sin(half) * e)])
+        q_bo = np.stack([csv[f"q_BO_{c}"] for c in "wxyz"], axis=1)
+        dot = np.clip(np.abs(q_bo @ q_to), 0.0, 1.0)
+        att = np.degrees(2 * np.arccos(dot))
+        s["attitude_target"] = (f"slew target: {tgt[3]:g} deg about "
+                                f"({e[0]:.3f}, {e[1]:.3f}, {e[2]:.3f}) from the orbital frame")
     s["final_attitude_error_deg"] = float(att[-1])
     last = t >= (t[-1] - period) if period else np.ones_like(t, dtype=bool)
     s["max_attitude_error_last_orbit_deg"] = float(att[last].max())
@@ -371,6 +386,8 @@ def main(argv=None):
             if thr is not None:
                 stats["detumble_threshold_rad_s"] = math.radians(thr)
             stats["detumble_dwell_s"] = fw_param(bins, scn, "mode.dwell_s") or 0.0
+            stats["slew_target"] = [fw_param(bins, scn, f"slew.{k}")
+                                    for k in ("axis_x", "axis_y", "axis_z", "angle_deg")]
         csv = load_csv(out / "sil.csv") if (out / "sil.csv").exists() else None
         if stats:
             summary = summarize(csv, stats, name, transport, wall)
