@@ -1,0 +1,212 @@
+"""tools/report_calc.py (the report's own computations) against independent numerics, and one
+cheap end-to-end run of tools/report.py (paper 001 section, ~3 s) for results.json's shape.
+
+Truth used here:
+- the time-optimal bound against a numerical optimum: bisection on T of an LP feasibility
+  problem over piecewise-constant controls with the exact discretization of the motor
+  (scipy.optimize.linprog), which the closed form must not beat and must match as N grows;
+- the orbit-mean projection against the closed-form integrals of the direct dipole;
+- the Floquet multiplier against scipy's solve_ivp on the same periodic system, and the
+  undamped case (marginal: |rho| = 1);
+- the dimensionless comparison against synthetic runs with known offsets.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import linprog
+
+import report_calc as rc
+
+ROOT = Path(__file__).resolve().parents[2]
+BUILD = Path(os.environ.get("ADCS_BUILD", ROOT / "build"))
+
+
+# ---- time-optimal bound ------------------------------------------------------------------
+
+def lp_min_time(phi0, w, tg, rate_max, n=300):
+    """Smallest T for which piecewise-constant |u| <= 1 on n intervals reaches (phi0, 0) from
+    rest with |phi'| <= rate_max at the nodes (between nodes phi' is monotone)."""
+
+    def feasible(T):
+        h = T / n
+        e = math.exp(-h / tg)
+        # x_{k+1} = Ad x_k + Bd u_k, x = (phi, phi')
+        Ad = np.array([[1.0, tg * (1 - e)], [0.0, e]])
+        Bd = np.array([w * (h - tg * (1 - e)), w * (1 - e)])
+        # x_k = sum_j<k Ad^(k-1-j) Bd u_j
+        G = np.zeros((n + 1, 2, n))
+        for k in range(1, n + 1):
+            G[k] = Ad @ G[k - 1]
+            G[k][:, k - 1] += Bd
+        A_eq = G[n]
+        b_eq = np.array([phi0, 0.0])
+        A_ub = np.vstack([G[1:, 1, :], -G[1:, 1, :]])
+        b_ub = np.full(2 * n, rate_max)
+        r = linprog(np.zeros(n), A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=b_eq,
+                    bounds=[(-1, 1)] * n, method="highs")
+        return r.status == 0
+
+    lo, hi = 0.0, 1.0
+    while not feasible(hi):
+        lo, hi = hi, 2 * hi
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        if feasible(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+@pytest.mark.parametrize("phi0,w,tg,rate_max", [
+    (math.radians(100), 0.2, 3.33, 0.08),      # rate-limited, a long acceleration
+    (0.5, 0.1, 3.33, 10.0),                    # never reaches the rate limit: bang-bang
+    (math.radians(100), 2.2, 3.33, 0.08),      # the paper-001 case of the report
+])
+def test_time_optimal_bound_matches_lp_optimum(phi0, w, tg, rate_max):
+    b = rc.time_optimal_bound(phi0, w, tg, rate_max)
+    t_lp = lp_min_time(phi0, w, tg, rate_max)
+    # the LP's controls are a subset: it cannot beat the bound, and converges onto it
+    assert t_lp >= b["T"] * (1 - 1e-6)
+    assert t_lp <= b["T"] * 1.01 + 0.05
+    assert b["rate_limited"] == (rate_max < w and b["t_coast"] > 0)
+
+
+def test_time_optimal_bound_pieces_consistent():
+    b = rc.time_optimal_bound(math.radians(100), 0.2, 3.33, 0.08)
+    assert b["rate_limited"] and b["peak_rate"] == pytest.approx(0.08)
+    assert b["T"] == pytest.approx(b["t_accel"] + b["t_coast"] + b["t_brake"])
+    # slower than the kinematic floor phi0 / rate_max, faster than accel + coast at half rate
+    assert b["T"] > math.radians(100) / 0.08
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf"), "x"])
+def test_time_optimal_bound_rejects_bad_input(bad):
+    with pytest.raises(ValueError):
+        rc.time_optimal_bound(bad, 1.0, 1.0, 1.0)
+    with pytest.raises(ValueError):
+        rc.time_optimal_bound(1.0, 1.0, bad, 1.0)
+
+
+# ---- projection, gains, Floquet --------------------------------------------------------
+
+def test_mean_projection_closed_form():
+    # polar direct dipole: b ~ (cos u, -2 sin u, 0); <cos^2/(1+3 sin^2)> = 1/3,
+    # <4 sin^2/(1+3 sin^2)> = 2/3 (from <1/(1+3 sin^2)> = 1/2)
+    P = rc.mean_projection(math.pi / 2)
+    assert np.allclose(P, np.diag([2 / 3, 1 / 3, 1.0]), atol=1e-9)
+    # equatorial orbit: the field is along the normal, constant
+    P0 = rc.mean_projection(0.0)
+    assert np.allclose(P0, np.diag([1.0, 1.0, 0.0]), atol=1e-12)
+
+
+def test_design_gains_roundtrip():
+    d = rc.design_gains(20.0, 1 / 3, 0.7, 0.35, 2.4e-5, 7.0)
+    wn, z = rc.damping_ratio(20.0, 1 / 3, d["k_s"], d["k_w"])
+    assert wn == pytest.approx(d["omega_n"]) and z == pytest.approx(0.7)
+    assert d["k_s"] * 0.35 / 2.4e-5 == pytest.approx(0.5 * 7.0)
+
+
+W0 = math.sqrt(rc.EARTH_MU / (rc.EARTH_R + 550e3) ** 3)
+
+
+def test_floquet_against_solve_ivp():
+    J, ks, kw = 20.0, 1.6e-5, 0.113
+    rho = rc.floquet_multiplier(J, W0, ks, kw, n=1500)
+    T = 2 * math.pi / W0
+
+    def f(t, y):
+        return (rc.linear_periodic_matrix(J, W0, ks, kw, W0 * t) @ y.reshape(6, 6)).ravel()
+
+    sol = solve_ivp(f, (0, T), np.eye(6).ravel(), rtol=1e-10, atol=1e-12, method="DOP853")
+    rho_ref = np.max(np.abs(np.linalg.eigvals(sol.y[:, -1].reshape(6, 6))))
+    assert rho == pytest.approx(rho_ref, rel=1e-4)
+    assert rho < 1.0
+
+
+def test_floquet_undamped_is_marginal_and_paper_gains_unstable():
+    assert rc.floquet_multiplier(20.0, W0, 0.0, 0.0, n=800) == pytest.approx(1.0, abs=1e-6)
+    assert rc.floquet_multiplier(20.0, W0, 0.004, 0.01, n=800) > 10.0
+
+
+def test_orbit_radius_for_rate_inverts_mean_motion():
+    a = 6921e3
+    assert rc.orbit_radius_for_rate(math.sqrt(rc.EARTH_MU / a ** 3)) == pytest.approx(a)
+
+
+# ---- dimensionless comparison -----------------------------------------------------------
+
+def _motion(tau, offset=0.0):
+    a = 2.9 * np.sin(0.7 * tau) + offset          # sweeps through the +-pi wrap
+    q = np.stack([np.cos(a / 2), np.sin(a / 2), 0 * a, 0 * a], 1)
+    return {"alpha": rc.wrap_pi(a), "beta": 0.1 * np.cos(tau), "gamma": 0.05 * tau,
+            "w": np.stack([np.cos(tau), np.sin(tau), 0 * tau], 1), "q": q}
+
+
+def test_dimensionless_mismatch_same_motion_different_grids():
+    ta = np.linspace(0, 4 * np.pi, 4000)
+    tb = np.linspace(0, 4 * np.pi + 0.01, 1500)
+    m = rc.dimensionless_mismatch(ta, _motion(ta), tb, _motion(tb), 4 * np.pi)
+    assert m["max_dimensionless_mismatch"] < 2e-4
+
+
+def test_dimensionless_mismatch_sees_an_offset():
+    ta = np.linspace(0, 4 * np.pi, 4000)
+    tb = np.linspace(0, 4 * np.pi + 0.01, 1500)
+    m = rc.dimensionless_mismatch(ta, _motion(ta), tb, _motion(tb, 0.01), 4 * np.pi)
+    assert m["max_dalpha_rad"] == pytest.approx(0.01, abs=2e-4)
+    assert m["max_attitude_rad"] == pytest.approx(0.01, abs=2e-4)
+    with pytest.raises(ValueError):
+        rc.dimensionless_mismatch(ta, _motion(ta), tb[:100], {k: v[:100] for k, v in _motion(tb).items()},
+                                  4 * np.pi)
+
+
+def test_derive_scenario_replaces_and_appends():
+    src = "a.b = 1 s   # c\nx.y = 2 m\n# a.b = 9 s\n"
+    out = rc.derive_scenario(src, {"a.b": "3 s", "n.m": "4 -"}, drop=("x.y",))
+    lines = [ln for ln in out.splitlines() if ln and not ln.startswith("#")]
+    assert lines == ["a.b = 3 s", "n.m = 4 -"]
+
+
+# ---- end to end: one cheap section ------------------------------------------------------
+
+def test_report_paper001_section_results_json(tmp_path):
+    exe = BUILD / "host" / "tools" / "report_loop"
+    sil = BUILD / "host" / "sil" / "adcs_sil1"
+    if not exe.exists() or not sil.exists():
+        pytest.skip(f"not built: {exe} / {sil}")
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build", str(BUILD),
+                        "--out", str(tmp_path), "--only", "paper001"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    res = json.loads((tmp_path / "results.json").read_text())
+    for k in ("K_J", "K_B", "K_L", "K_omega0", "K_t", "K_phi", "K_omega", "K_M", "K_kS", "K_komega"):
+        assert k in res["similarity"]
+    p = res["paper001"]
+    for k in ("beta", "gamma", "mu", "H0_xi", "slew_time_s", "time_optimal_bound_s",
+              "peak_voltage_V", "final_error_deg"):
+        assert p[k] is not None, k
+    # the firmware's plan against the paper's printed values (rounded to 2 digits)
+    assert np.allclose(p["beta"], [-0.64, 0.37, 0.68], atol=0.015)
+    assert np.allclose(p["mu"], [0.0, -0.80, 0.57], atol=0.025)
+    assert abs(p["H0_xi"][0] - 11.6) < 0.5 and abs(p["H0_xi"][1] + 16.0) < 0.5
+    assert p["peak_voltage_V"] <= 24.0 + 1e-6
+    assert p["slew_time_s"] >= p["time_optimal_bound_s"]
+    assert "REPORT.md" in os.listdir(tmp_path) and (tmp_path / "paper001_fig3.png").exists()
+
+
+def test_report_cli_help_and_bad_build(tmp_path):
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--help"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0 and "results.json" in r.stdout
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build",
+                        str(tmp_path / "nope"), "--out", str(tmp_path / "o"), "--only", "paper001"],
+                       capture_output=True, text=True)
+    assert r.returncode != 0 and "not built" in r.stderr
