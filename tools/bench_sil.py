@@ -62,7 +62,7 @@ def main():
     sd = args.duration_s or 3000.0
     s2 = run(args.build, stand_scn, tmp / "standin2", ["--standin"], sd)
     s1 = run(args.build, stand_scn, tmp / "standin1", ["--standin", "--single-process"], sd)
-    rtt_us = per_cycle_us(s2, "wall_exchange_s")
+    rtt_runs = [per_cycle_us(s2, "wall_exchange_s")]
     memq_us = per_cycle_us(s1, "wall_exchange_s")
     rows.append(("stand-ins, 2 processes (udpm)", s2, None))
     rows.append(("stand-ins, 1 process (memq)", s1, None))
@@ -78,6 +78,10 @@ def main():
             rows.append((f"{scn} --can, 2 processes", c2, None))
             rows.append((f"{scn} --can, 1 process", c1, None))
 
+    # Round trip measured again after the real runs (the machine is shared): the lower one.
+    s2b = run(args.build, stand_scn, tmp / "standin2b", ["--standin"], sd)
+    rtt_runs.append(per_cycle_us(s2b, "wall_exchange_s"))
+    rtt_us = min(rtt_runs)
     print(f"\nSIL benchmark ({'stand-ins only' if args.standin else scn}; outputs in {tmp})")
     print(f"{'run':34s} {'sim [s]':>9s} {'wall [s]':>9s} {'RTF':>9s} {'target':>8s} "
           f"{'exch us/cyc':>11s} {'plant us/cyc':>12s}")
@@ -87,7 +91,8 @@ def main():
               f"{per_cycle_us(st, 'wall_exchange_s'):11.2f} {per_cycle_us(st, 'wall_plant_s'):12.2f}")
     bound = 0.1 / (rtt_us * 1e-6)
     print(f"\nLCM round trip (udpm, 2 processes, stand-in firmware): {rtt_us:.1f} us per cycle"
-          f" -> round-trip bound 0.1 s / RTT = {bound:.0f}x real time")
+          f" (lower of {rtt_runs[0]:.1f} before and {rtt_runs[1]:.1f} after the real runs)"
+          f"\n   -> round-trip bound 0.1 s / RTT = {bound:.0f}x real time")
     print(f"memq:// exchange (1 process, stand-in firmware):       {memq_us:.2f} us per cycle")
     if r1 is not None:
         fw_us = per_cycle_us(r1, "wall_exchange_s") - memq_us
