@@ -151,6 +151,8 @@ def run_processes(args, name, scn, out, bins):
         common += ["--progress"]
     if args.can:
         common += ["--can"]
+    if args.truth_attitude:
+        common += ["--truth-attitude"]
     check_scenario(args, bins, scn)
     t0 = time.monotonic()
     if args.single_process:
@@ -333,6 +335,9 @@ def main(argv=None):
     ap.add_argument("--can", action="store_true",
                     help="the firmware commands coils and wheels only through CAN frames "
                          "(channel CAN_TCU) to the torquer control unit model in the plant")
+    ap.add_argument("--truth-attitude", action="store_true",
+                    help="controller-only run: the firmware gets the plant's true attitude "
+                         "(ADCS_IN_ATT_EXT) instead of its estimate")
     ap.add_argument("--host-net", action="store_true",
                     help="use the host network (lcm-spy can watch) instead of a namespace")
     ap.add_argument("--no-live-log", action="store_true", help="do not start lcm-logger")
@@ -376,6 +381,8 @@ def main(argv=None):
             "udpm-host-net" if args.host_net else "udpm-netns")
         if args.can:
             transport += "+can"
+        if args.truth_attitude:
+            transport += "+truth-attitude"
         log(f"scenario {name} ({scn}), transport {transport}, outputs in {out}")
         plant_rc, fw_rc, wall = run_processes(args, name, scn, out, bins)
 

@@ -19,6 +19,7 @@ static void usage(FILE *f, const char *prog, int single)
             "  --duration-s S     override the scenario's run length\n"
             "  --csv-every N      CSV row and truth message every N firmware cycles (10)\n"
             "  --no-sim-log       do not write the sim-time LCM log\n"
+            "  --truth-attitude   give the firmware the true q_BO (controller-only run)\n"
             "  --can              coils and wheels only through CAN frames (TCU model)\n"
             "  --check            load and validate the scenario, then exit (0 = valid)\n"
             "  --progress         progress lines on stderr (simulated time, real-time factor)\n"
@@ -64,6 +65,9 @@ int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int sing
             return 0;
         } else if (!strcmp(o, "--progress")) {
             a->opt.progress = 1;
+            continue;
+        } else if (!strcmp(o, "--truth-attitude")) {
+            a->opt.truth_att = 1;
             continue;
         } else if (!strcmp(o, "--can")) {
             a->opt.can = 1;

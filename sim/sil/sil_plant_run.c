@@ -165,6 +165,12 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         s.t_us = k * period_us; /* exact: the firmware's clock has no float drift */
         t_now_us = s.t_us;
         if (opt->can) silp_can_cycle(1e-6 * (double)s.t_us);
+        if (opt->truth_att) { /* controller-only run: the estimator is bypassed */
+            adcs_truth_t tr;
+            silp_truth(&tr);
+            for (int j = 0; j < 4; j++) s.att_q_BO[j] = (float)tr.q_BO[j];
+            s.valid |= 1 << 5; /* ADCS_IN_ATT_EXT */
+        }
 
         const double w0 = sil_wall_s();
         /* Log order = lockstep order: sample, the cycle's frames/events, answer. */

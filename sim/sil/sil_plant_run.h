@@ -21,6 +21,7 @@ typedef struct {
     int         progress;    /**< progress lines on stderr */
     int         sim_log;     /**< write the sim-time LCM log */
     int         can;         /**< coils and wheels through CAN frames and the TCU model */
+    int         truth_att;   /**< give the firmware the true q_BO (ADCS_IN_ATT_EXT) */
 } SilRunOptions;
 
 #define SIL_MAX_TRANSITIONS 64

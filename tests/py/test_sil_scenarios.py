@@ -165,3 +165,22 @@ def test_can_path_frames_ride_the_lockstep_and_stay_deterministic(tmp_path):
             assert m.n_can_frames == n_fw, (m.seq, m.n_can_frames, n_fw)
             checked += m.n_can_frames > 0
     assert checked > 100 and n_tcu > 100
+
+
+def test_truth_attitude_reaches_the_firmware(tmp_path):
+    """--truth-attitude: the sample carries the plant's q_BO with ADCS_IN_ATT_EXT and the
+    firmware reports it as its attitude (the estimator bypassed)."""
+    r = su.sil_run("--truth-attitude", "--out", tmp_path, "--duration-s", 60, "--no-plots",
+                   "--no-live-log", "default")
+    assert r.returncode == 0, r.stderr
+    import adcs
+    samples = [m for _, ch, m in su.read_log(tmp_path / "sil_sim.lcmlog") if ch == "ADCS_SENSORS"]
+    assert all(m.valid & (1 << 5) for m in samples)
+    d = csv(tmp_path)
+    q_true = np.stack([d[f"q_BO_{c}"] for c in "wxyz"], axis=1)
+    q_fw = np.stack([d[f"fw_q_BO_{c}"] for c in "wxyz"], axis=1)
+    ok = d["fw_att_valid"] == 1
+    assert ok[20:].all()
+    # Same rotation to float precision (acos near 1 would magnify the float rounding).
+    diff = np.minimum(np.linalg.norm(q_true - q_fw, axis=1), np.linalg.norm(q_true + q_fw, axis=1))
+    assert diff[ok].max() < 1e-6

@@ -77,6 +77,7 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
     copy3f(in->wheel_speed.v, s->wheel_speed);
     copy3f(in->coil_current.v, s->coil_current);
     in->valid = (uint32_t)s->valid;
+    memcpy(in->att_q_BO.q, s->att_q_BO, sizeof in->att_q_BO.q);
 
     if (hl->hook_input) hl->hook_input(hl->hook_ctx, in);
     memset(out, 0, sizeof *out);
