@@ -37,7 +37,8 @@ double coil_resistance(const CoilParams *p, double temp_C)
     double r = p->r20_ohm * (1.0 + p->alpha_per_C * (temp_C - 20.0));
     /* The linear law goes through zero near -234 degC; never reached in orbit, but keep the
      * resistance positive so the L/R model stays stable for any temperature fed in. */
-    return fmax(r, 1e-3 * p->r20_ohm);
+    double r_min = 1e-3 * p->r20_ohm;
+    return r > r_min ? r : r_min; /* fmax without the libm call (NaN -> r_min as fmax) */
 }
 
 double coil_bridge_voltage(double duty, double supply_V)
@@ -45,7 +46,8 @@ double coil_bridge_voltage(double duty, double supply_V)
     if (!isfinite(duty)) {
         return 0.0;
     }
-    duty = fmax(-1.0, fmin(1.0, duty));
+    duty = duty <= 1.0 ? duty : 1.0; /* fmax(-1, fmin(1, duty)) without libm calls */
+    duty = duty >= -1.0 ? duty : -1.0;
     return duty * supply_V;
 }
 
@@ -57,16 +59,23 @@ double coil_current_rate(const CoilParams *p, double i_A, double temp_C, double 
 double coil_dipole(const CoilParams *p, double i_A)
 {
     double m = p->k_Am2_per_A * i_A;
-    return fmax(-p->m_max_Am2, fmin(p->m_max_Am2, m));
+    double t = m <= p->m_max_Am2 ? m : p->m_max_Am2; /* fmax(-max, fmin(max, m)), NaN -> max */
+    return t >= -p->m_max_Am2 ? t : -p->m_max_Am2;
 }
 
-double coil_temp_step(const CoilParams *p, double temp_C, double i_A, double dt_s)
+double coil_temp_step_decay(const CoilParams *p, double temp_C, double i_A, double dt_s,
+                            double decay)
 {
     double q_W = i_A * i_A * coil_resistance(p, temp_C);
     if (p->g_th_W_per_C <= 0.0) {
         return temp_C + q_W * dt_s / p->c_th_J_per_C;
     }
     double t_inf = p->t_amb_C + q_W / p->g_th_W_per_C;
-    double decay = exp(-p->g_th_W_per_C * dt_s / p->c_th_J_per_C);
     return t_inf + (temp_C - t_inf) * decay;
+}
+
+double coil_temp_step(const CoilParams *p, double temp_C, double i_A, double dt_s)
+{
+    double decay = exp(-p->g_th_W_per_C * dt_s / p->c_th_J_per_C);
+    return coil_temp_step_decay(p, temp_C, i_A, dt_s, decay);
 }

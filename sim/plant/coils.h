@@ -49,5 +49,9 @@ double coil_dipole(const CoilParams *p, double i_A);
 /** Temperature after dt with the current held (exact solution of the linear first-order model
  *  with R evaluated at the start temperature). */
 double coil_temp_step(const CoilParams *p, double temp_C, double i_A, double dt_s);
+/** coil_temp_step with its decay factor exp(-g_th dt / c_th) supplied by the caller (physics.c
+ *  caches it: it only changes with the parameters or dt); the same result. */
+double coil_temp_step_decay(const CoilParams *p, double temp_C, double i_A, double dt_s,
+                            double decay);
 
 #endif

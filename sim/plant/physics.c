@@ -6,6 +6,14 @@
 
 #define NX 13 /* q(4) omega(3) wheel_h(3) coil_current(3) */
 
+/* fmax(-lim, fmin(lim, v)) for lim > 0 without the libm calls (the same result for every v,
+ * NaN included: NaN -> lim). */
+static inline double clamp_sym(double v, double lim)
+{
+    double t = v <= lim ? v : lim;
+    return t >= -lim ? t : -lim;
+}
+
 /* Everything held over one step, computed once at its start. */
 typedef struct {
     const PhysicsParams *p;
@@ -152,7 +160,7 @@ static void eval_stage(const StepCtx *c, const double *x, StageEval *e)
     for (int i = 0; i < 3; i++) {
         e->b_B[i] = inv_n2 * (d[i][0] * b_N[0] + d[i][1] * b_N[1] + d[i][2] * b_N[2]);
         double m = c->k_dip[i] * x[10 + i];
-        e->m_coil[i] = fmax(-c->m_max[i], fmin(c->m_max[i], m));
+        e->m_coil[i] = clamp_sym(m, c->m_max[i]);
     }
     dv3_cross(e->m_coil, e->b_B, e->t_mag);
     dv3_cross(p->residual_dipole_B, e->b_B, e->t_res);
@@ -213,6 +221,76 @@ static void unpack(const double *x, PhysicsState *s)
     memcpy(s->coil_current, x + 10, 3 * sizeof(double));
 }
 
+/* The values PhysicsDerived depends on, in key order. */
+static void derived_key(const PhysicsParams *p, double dt, double key[20])
+{
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            key[3 * i + j] = p->inertia_B[i][j];
+        }
+        key[9 + i] = p->wheels[i].i_m_kgm2;
+        key[14 + i] = p->coils[i].g_th_W_per_C;
+        key[17 + i] = p->coils[i].c_th_J_per_C;
+    }
+    key[12] = p->wheels_present ? 1.0 : 0.0;
+    key[13] = dt;
+}
+
+/* Fills d for (p, dt); the cache stays untouched when the inertia cannot be inverted. */
+static PhysStatus derived_compute(const PhysicsParams *p, double dt, PhysicsDerived *d)
+{
+    PhysicsDerived n;
+    derived_key(p, dt, n.key);
+    body_inertia(p, n.ib);
+    PhysStatus st = dm3_inverse(DM3_C(n.ib), n.ib_inv);
+    if (st != PHYS_OK) {
+        return st;
+    }
+    for (int i = 0; i < 3; i++) {
+        const CoilParams *cp = &p->coils[i];
+        n.decay[i] = exp(-cp->g_th_W_per_C * dt / cp->c_th_J_per_C); /* as coil_temp_step */
+    }
+    n.valid = true;
+    *d = n;
+    return PHYS_OK;
+}
+
+static bool derived_current(const PhysicsParams *p, double dt, const PhysicsDerived *d)
+{
+    if (!d->valid) {
+        return false;
+    }
+    double key[20];
+    derived_key(p, dt, key);
+    for (int k = 0; k < 20; k++) {
+        if (key[k] != d->key[k]) {
+            return false;
+        }
+    }
+    return true;
+}
+
+static void ctx_fill(StepCtx *c, const PhysicsState *s, const PhysicsParams *p,
+                     const PhysicsInputs *in);
+
+/* Context for a step of dt: the cached derived constants, refreshed when stale. */
+static PhysStatus ctx_init_step(StepCtx *c, PhysicsState *s, const PhysicsParams *p,
+                                const PhysicsInputs *in, double dt)
+{
+    if (!derived_current(p, dt, &s->derived)) {
+        PhysStatus st = derived_compute(p, dt, &s->derived);
+        if (st != PHYS_OK) {
+            return st;
+        }
+    }
+    c->p = p;
+    c->in = in;
+    memcpy(c->ib, s->derived.ib, sizeof c->ib);
+    memcpy(c->ib_inv, s->derived.ib_inv, sizeof c->ib_inv);
+    ctx_fill(c, s, p, in);
+    return PHYS_OK;
+}
+
 static PhysStatus ctx_init(StepCtx *c, const PhysicsState *s, const PhysicsParams *p,
                            const PhysicsInputs *in)
 {
@@ -223,6 +301,14 @@ static PhysStatus ctx_init(StepCtx *c, const PhysicsState *s, const PhysicsParam
     if (st != PHYS_OK) {
         return st;
     }
+    ctx_fill(c, s, p, in);
+    return PHYS_OK;
+}
+
+/* Everything of the context but the inertia. */
+static void ctx_fill(StepCtx *c, const PhysicsState *s, const PhysicsParams *p,
+                     const PhysicsInputs *in)
+{
     for (int i = 0; i < 3; i++) {
         const CoilParams *cp = &p->coils[i];
         double w_rel = wheel_rel_speed(p, i, s->wheel_h[i], s->omega_BN_B[i]);
@@ -253,7 +339,6 @@ static PhysStatus ctx_init(StepCtx *c, const PhysicsState *s, const PhysicsParam
     if (p->gravity_gradient && r > 0.0) {
         c->gg_k = 3.0 * p->mu_m3_s2 / (r * r * r * r * r);
     }
-    return PHYS_OK;
 }
 
 static void outputs_from_ctx(const StepCtx *c, const PhysicsState *s, PhysicsOutputs *o)
@@ -310,7 +395,7 @@ PhysStatus physics_step(PhysicsState *s, const PhysicsParams *p, const PhysicsIn
     }
     StepCtx c;
     if (st == PHYS_OK) {
-        st = ctx_init(&c, s, p, in);
+        st = ctx_init_step(&c, s, p, in, dt);
     }
     if (st != PHYS_OK) {
         if (out != NULL) {
@@ -345,7 +430,8 @@ PhysStatus physics_step(PhysicsState *s, const PhysicsParams *p, const PhysicsIn
     /* Thermal model: once per step with the step's rms current (trapezoid of i^2). */
     for (int i = 0; i < 3; i++) {
         double i_rms = sqrt(0.5 * (i0[i] * i0[i] + s->coil_current[i] * s->coil_current[i]));
-        s->coil_temp_C[i] = coil_temp_step(&p->coils[i], s->coil_temp_C[i], i_rms, dt);
+        s->coil_temp_C[i] = coil_temp_step_decay(&p->coils[i], s->coil_temp_C[i], i_rms, dt,
+                                                 s->derived.decay[i]);
     }
     if (out != NULL) {
         outputs_from_ctx(&c, s, out);

@@ -36,12 +36,25 @@ typedef struct {
     double mu_m3_s2;              /**< [m^3/s^2] gravitational parameter for gravity gradient */
 } PhysicsParams;
 
+/** Constants derived from the parameters and the step, cached by physics_step so that it does
+ *  not recompute them (I_b, its inverse, the coils' thermal decay factor) every step.  Internal:
+ *  the cache is checked against the values it came from (key) at every step and recomputed when
+ *  any differs, so parameters may still be edited between steps; a zeroed state is fine. */
+typedef struct {
+    bool   valid;
+    double key[20];          /**< inertia_B (9), I_M (3), wheels_present, dt, g_th (3), c_th (3) */
+    double ib[3][3];         /**< [kg m^2] I_b = I_locked - diag(I_M) */
+    double ib_inv[3][3];     /**< [1/(kg m^2)] */
+    double decay[3];         /**< exp(-g_th dt / c_th) per coil (unused when g_th <= 0) */
+} PhysicsDerived;
+
 typedef struct {
     double q_BN[4];          /**< scalar-first, body from inertial */
     double omega_BN_B[3];    /**< [rad/s] body rate relative to inertial, body axes */
     double wheel_h[3];       /**< [N m s] rotor ABSOLUTE axial momentum I_M (Omega + omega_s) */
     double coil_current[3];  /**< [A] */
     double coil_temp_C[3];   /**< [degC] */
+    PhysicsDerived derived;  /**< cache of physics_step (internal, see PhysicsDerived) */
 } PhysicsState;
 
 typedef struct {

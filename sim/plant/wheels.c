@@ -38,7 +38,8 @@ double wheel_limit_voltage(const WheelParams *p, double u_cmd_V, double omega_re
     if (!isfinite(u_cmd_V)) {
         return 0.0;
     }
-    double u = fmax(-p->u_max_V, fmin(p->u_max_V, u_cmd_V));
+    double u = u_cmd_V <= p->u_max_V ? u_cmd_V : p->u_max_V; /* fmax/fmin without libm */
+    u = u >= -p->u_max_V ? u : -p->u_max_V;
     /* At the speed limit the drive holds the voltage to the limit speed's back-EMF in the
      * accelerating direction: the rotor then settles at omega_max, and braking stays free. */
     double u_hold = p->omega_max_rad_s / p->mu_rad_s_per_V;
