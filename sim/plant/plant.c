@@ -591,6 +591,25 @@ static void held_field(Plant *p, double t_hold, double b_N[3], double r_N[3])
     }
 }
 
+/* The exact field and position at t.  A sample time falls on a knot (the 10 Hz samples on the
+ * 0.1 s knots): the knot holds the same field_at() result, so it is reused instead of
+ * evaluating the orbit and the field model again. */
+static void exact_field_at(const Plant *p, double t, double b_N[3], double r_N[3])
+{
+    if (p->knots_valid) {
+        for (int i = 0; i < 2; i++) {
+            if (p->knot_t[i] == t) {
+                memcpy(b_N, p->knot_b_N[i], sizeof p->knot_b_N[i]);
+                memcpy(r_N, p->knot_r_N[i], sizeof p->knot_r_N[i]);
+                return;
+            }
+        }
+    }
+    OrbitSample os;
+    field_at(p, t, &os, b_N);
+    memcpy(r_N, os.r_N, sizeof os.r_N);
+}
+
 int plant_step(Plant *p)
 {
     if (p->cfg.stand_enabled) {
@@ -629,9 +648,8 @@ void plant_sample_sensors(Plant *p, PlantSensors *o)
         return;
     }
 
-    OrbitSample os;
-    double b_N[3], b_B[3], dcm_BN[3][3];
-    field_at(p, t, &os, b_N);
+    double b_N[3], b_B[3], dcm_BN[3][3], r_N[3];
+    exact_field_at(p, t, b_N, r_N);
     dcm_BN_of(p, dcm_BN);
     dm3_mulv(CM(dcm_BN), b_N, b_B);
     mag_sample(&p->cfg.mag, &p->mag, t, b_B, p->st.coil_current, o->mag_B, &o->mag_valid);
@@ -653,7 +671,7 @@ void plant_sample_sensors(Plant *p, PlantSensors *o)
     double s_N[3], s_B[3];
     sun_direction_N(p->cfg.orbit.epoch_jd + t / 86400.0, s_N);
     dm3_mulv(CM(dcm_BN), s_N, s_B);
-    bool ecl = sun_in_eclipse(os.r_N, s_N);
+    bool ecl = sun_in_eclipse(r_N, s_N);
     sun_sample(&p->cfg.sun, &p->sun, t, s_B, ecl, o->sun_B, &o->sun_valid);
 
     double w_rel[3];
