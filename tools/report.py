@@ -228,7 +228,11 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
 
     out = {}
     curves = {}
-    for gname, (ks, kw) in (("designed", (gains["k_s"], gains["k_w"])), ("paper", (0.004, 0.01))):
+    # The designed gains of section 3 carried over in dimensionless form (k_S / (J w0^2),
+    # k_omega / (J w0) held) to the full scale's orbit: the same periodic linear dynamics in tau.
+    w0_fig2 = w0_m  # section 3 flies at 550 km, as the model here
+    ks_dl, kw_dl = gains["k_s"] * (w0_f / w0_fig2) ** 2, gains["k_w"] * (w0_f / w0_fig2)
+    for gname, (ks, kw) in (("designed", (ks_dl, kw_dl)), ("paper", (0.004, 0.01))):
         cf, _ = case("full", ks, kw)
         cm, _ = case("model", ks, kw)
         df, inf_f = run(f"{gname}_full", cf, 0.0)
@@ -255,7 +259,7 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
         if tau_h is not None:
             pre = rc.dimensionless_mismatch(tau_f, _dimless(df, cf["w0"]), tau_m,
                                             _dimless(dm, cm["w0"]), tau_max=tau_h)
-            out[gname]["max_before_control_diverges"] = pre["max_dimensionless_mismatch"]
+            out[gname]["before_control_diverges"] = pre
         curves[gname] = (tg, g_sim, g_ctl, df, dm, cf, cm)
 
     d_ = out["designed"]
@@ -293,9 +297,13 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(9, 4))
+    def blockmax(x, y, n=40):
+        k = len(y) // n
+        return x[:k * n:n], np.maximum(y[:k * n].reshape(k, n).max(axis=1), 1e-12)
+
     for i, (gname, (tg, g_sim, g_ctl, *_)) in enumerate(curves.items()):
-        ax.semilogy(np.degrees(tg), np.maximum(g_sim, 1e-9), f"C{i}", label=f"{gname} gains: full vs model")
-        ax.semilogy(np.degrees(tg), np.maximum(g_ctl, 1e-9), f"C{i}", ls=":",
+        ax.semilogy(*blockmax(np.degrees(tg), g_sim), f"C{i}", label=f"{gname} gains: full vs model")
+        ax.semilogy(*blockmax(np.degrees(tg), g_ctl), f"C{i}", ls=":",
                     label=f"{gname} gains: full vs full with alpha0 + 1e-6 rad")
     ax.axhline(SIM_TOL, color="k", lw=0.8, ls="--", label="tolerance")
     ax.set_xlabel("tau [deg]")
@@ -350,20 +358,28 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
                "last column: the full scale against itself with alpha0 + 1e-6 rad):", "",
            "| gains | alpha | beta | gamma | attitude | omega/omega0 | max | control |",
            "|---|---|---|---|---|---|---|---|",
-           f"| designed (converges) | {row(d_)} |", f"| paper (saturated, tumbles) | {row(p_)} |", "",
+           f"| designed (section 3, dimensionless) | {row(d_)} |", f"| paper (saturated, tumbles) | {row(p_)} |", "",
+           "The designed gains are section 3's carried to each orbit in dimensionless form "
+           "(k_S / (J omega0^2) and k_omega / (J omega0) held), so the linear dynamics in tau are "
+           "section 3's; the control authority L|B| / (J omega0^2) and the initial omega/omega0 "
+           "(4.6 here, 1.55 in Fig. 2) are not, because the paper's J, L, B and rates are kept.", "",
            f"**max_dimensionless_mismatch = {d_['max_dimensionless_mismatch']:.3g}** (designed "
            f"gains; rad and omega/omega0), tolerance {SIM_TOL}: "
            f"**{'within' if d_['within_tolerance'] else 'NOT within'} tolerance**. The floor is "
            "the float32 firmware (the two runs differ only by rounding once every time scales); "
-           "a structural error (a wrong factor) shows as O(0.1-1).", "",
+           "a structural error (a wrong factor) shows as O(0.1-1); the tolerance leaves room for "
+           "the slow growth of rounding differences over longer runs.", "",
            "With the paper's gains the law sits at saturation "
-           f"({100 * p_['saturated_fraction_full']:.0f} % of cycles) and the body tumbles: that "
-           "motion is chaotic. Full scale and model agree "
-           + (f"to {p_['max_before_control_diverges']:.2g} up to tau = "
+           f"({100 * p_['saturated_fraction_full']:.0f} % of cycles) and the body tumbles "
+           f"(|omega|/omega0 up to ~30): that motion is chaotic. Full scale and model agree "
+           + (f"to {p_['before_control_diverges']['max_attitude_rad']:.2g} rad in attitude and "
+              f"{p_['before_control_diverges']['max_domega_over_omega0']:.2g} in omega/omega0 up to tau = "
               f"{math.degrees(p_['tau_control_exceeds_tolerance']):.0f} deg, where the full-scale run "
-              "perturbed by 1e-6 rad itself departs by more than the tolerance; after that no two "
-              "runs of this motion can be compared (see the mismatch plot: the full-vs-model curve "
-              "follows the perturbation control)." if p_.get("tau_control_exceeds_tolerance") is not None
+              "perturbed by 1e-6 rad itself departs from the unperturbed one by more than the "
+              "tolerance; after that no two runs of this motion can be compared (mismatch plot: "
+              "the full-vs-model curve grows at the same exponential rate as the perturbation "
+              "control, from the float32 rounding differences of the two scales)."
+              if p_.get("tau_control_exceeds_tolerance") is not None
               else f"to {p_['max_dimensionless_mismatch']:.2g} over the 2 orbits."), "",
            "![similarity](similarity_overlay.png)", "", "![mismatch](similarity_mismatch.png)", ""]
 

@@ -114,8 +114,13 @@ def wrap_pi(x):
 
 def quat_angle_between(qa, qb):
     """Rotation angle [rad] between rows of two arrays of unit quaternions (scalar first)."""
-    d = np.abs(np.sum(np.asarray(qa) * np.asarray(qb), axis=-1))
-    return 2.0 * np.arccos(np.clip(d, 0.0, 1.0))
+    qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
+    # relative rotation qa^* (x) qb; atan2 of its vector and scalar parts keeps small angles
+    # exact (arccos of the dot product loses them below ~1e-4 rad)
+    w = np.sum(qa * qb, axis=-1)
+    v = (qa[..., :1] * qb[..., 1:] - qb[..., :1] * qa[..., 1:]
+         - np.cross(qa[..., 1:], qb[..., 1:]))
+    return 2.0 * np.arctan2(np.linalg.norm(v, axis=-1), np.abs(w))
 
 
 def dimensionless_mismatch(tau_a, ya: dict, tau_b, yb: dict, tau_max: float) -> dict:

@@ -210,3 +210,14 @@ def test_report_cli_help_and_bad_build(tmp_path):
                         str(tmp_path / "nope"), "--out", str(tmp_path / "o"), "--only", "paper001"],
                        capture_output=True, text=True)
     assert r.returncode != 0 and "not built" in r.stderr
+
+
+def test_quat_angle_between_small_and_large_angles_vs_scipy():
+    from scipy.spatial.transform import Rotation
+    rng = np.random.default_rng(3)
+    for ang in (1e-7, 1e-4, 0.3, 3.0):
+        ra = Rotation.random(random_state=rng)
+        rb = ra * Rotation.from_rotvec(ang * np.array([0.6, 0.0, 0.8]))
+        qa = np.roll(ra.as_quat(), 1)[None]   # scalar first
+        qb = -np.roll(rb.as_quat(), 1)[None]  # sign flip: the same attitude
+        assert rc.quat_angle_between(qa, qb)[0] == pytest.approx(ang, rel=1e-6)
