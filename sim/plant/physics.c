@@ -185,7 +185,7 @@ static void eval_stage(const StepCtx *c, const double *x, StageEval *e)
         double w = c->inv_im[i] * x[7 + i] - (p->wheels_present ? x[4 + i] : 0.0);
         e->omega_rel[i] = w;
         e->t_m[i] = c->k_motor[i] * (c->w_target[i] - w);
-        e->t_f[i] = c->c_visc[i] * w + c->tau_c[i] * tanh(w * c->inv_wc[i]);
+        e->t_f[i] = c->c_visc[i] * w + c->tau_c[i] * wheel_tanh(w * c->inv_wc[i]);
     }
 }
 

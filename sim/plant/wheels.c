@@ -58,5 +58,29 @@ double wheel_motor_torque(const WheelParams *p, double u_V, double omega_rel)
 
 double wheel_friction_torque(const WheelParams *p, double omega_rel)
 {
-    return p->c_visc_Nms * omega_rel + p->tau_coulomb_Nm * tanh(omega_rel / p->omega_coulomb_rad_s);
+    return p->c_visc_Nms * omega_rel +
+           p->tau_coulomb_Nm * wheel_tanh(omega_rel / p->omega_coulomb_rad_s);
+}
+
+double wheel_tanh(double x)
+{
+    double a = fabs(x);
+    if (a < 0.5) {
+        /* tanh(x) = x + x^3 P(x^2); coefficients from a weighted least-squares fit of
+         * (tanh(x) - x) / x^3 at 200 Chebyshev nodes (50-digit arithmetic). */
+        double u = x * x;
+        double p = 0.000056801393819045292941;
+        p = p * u - 0.00021783079014437703156;
+        p = p * u + 0.00058329968724095129008;
+        p = p * u - 0.0014544883916415392507;
+        p = p * u + 0.003591953638215406202;
+        p = p * u - 0.0088632209905529803645;
+        p = p * u + 0.021869487783081136244;
+        p = p * u - 0.053968253945757270579;
+        p = p * u + 0.13333333333299916441;
+        p = p * u - 0.33333333333333160265;
+        return x + x * u * p;
+    }
+    double t = 1.0 - 2.0 / (exp(2.0 * a) + 1.0);
+    return x < 0.0 ? -t : (x > 0.0 ? t : x); /* x is NaN here only: NaN */
 }

@@ -49,5 +49,10 @@ double wheel_limit_voltage(const WheelParams *p, double u_cmd_V, double omega_re
 double wheel_motor_torque(const WheelParams *p, double u_V, double omega_rel_rad_s);
 /** Bearing friction torque on the rotor [N m] (opposes Omega; sign as Omega). */
 double wheel_friction_torque(const WheelParams *p, double omega_rel_rad_s);
+/** tanh(x) for the Coulomb friction term, cheaper than libm's (no expm1): an odd polynomial
+ *  (10 terms, least-squares fit on [0, 0.5], approximation error < 3e-18 relative) below
+ *  |x| = 0.5 and 1 - 2 / (exp(2|x|) + 1) above.  Agrees with libm tanh within 3 ulp (measured
+ *  at 2e6 points, uniform in [-30, 30] and log-spread down to 1e-16); NaN gives NaN. */
+double wheel_tanh(double x);
 
 #endif
