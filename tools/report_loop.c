@@ -101,6 +101,25 @@ static void write_plan(const char *path, const SlewPlan *pl)
     fclose(f);
 }
 
+/* Whole-string numbers only: "3x", "" or "nan" are refused. */
+static int parse_long(const char *s, long *out)
+{
+    char *end = NULL;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end != '\0') return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_pos_double(const char *s, double *out)
+{
+    char *end = NULL;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || !(v > 0.0) || !isfinite(v)) return -1;
+    *out = v;
+    return 0;
+}
+
 static void usage(void)
 {
     fprintf(stderr,
@@ -111,7 +130,8 @@ static void usage(void)
 int main(int argc, char **argv)
 {
     const char *scn = NULL, *csv_path = NULL, *plan_path = NULL;
-    int att_ext = 0, cmd_mode = -1;
+    int att_ext = 0;
+    long cmd_mode = -1;
     long every = 10;
     double duration = -1.0;
     for (int i = 1; i < argc; i++) {
@@ -122,6 +142,12 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
             usage();
             return 0;
+        } else if (strcmp(a, "--scenario") != 0 && strcmp(a, "--csv") != 0 &&
+                   strcmp(a, "--plan") != 0 && strcmp(a, "--mode") != 0 &&
+                   strcmp(a, "--every") != 0 && strcmp(a, "--duration-s") != 0) {
+            fprintf(stderr, "report_loop: unknown option %s\n", a);
+            usage();
+            return 2;
         } else if (v == NULL) {
             fprintf(stderr, "report_loop: %s needs a value\n", a);
             usage();
@@ -133,18 +159,31 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--plan") == 0) {
             plan_path = v, i++;
         } else if (strcmp(a, "--mode") == 0) {
-            cmd_mode = atoi(v), i++;
+            if (parse_long(v, &cmd_mode) != 0 || cmd_mode < 0 || cmd_mode > 4) {
+                fprintf(stderr, "report_loop: --mode needs an AdcsMode 0..4, got '%s'\n", v);
+                return 2;
+            }
+            i++;
         } else if (strcmp(a, "--every") == 0) {
-            every = atol(v), i++;
+            if (parse_long(v, &every) != 0 || every < 1) {
+                fprintf(stderr, "report_loop: --every needs an integer >= 1, got '%s'\n", v);
+                return 2;
+            }
+            i++;
         } else if (strcmp(a, "--duration-s") == 0) {
-            duration = atof(v), i++;
+            if (parse_pos_double(v, &duration) != 0) {
+                fprintf(stderr, "report_loop: --duration-s needs a number > 0, got '%s'\n", v);
+                return 2;
+            }
+            i++;
         } else {
             fprintf(stderr, "report_loop: unknown option %s\n", a);
             usage();
             return 2;
         }
     }
-    if (!scn || !csv_path || every < 1 || cmd_mode > 4) {
+    if (!scn || !csv_path) {
+        fprintf(stderr, "report_loop: --scenario and --csv are required\n");
         usage();
         return 2;
     }

@@ -221,3 +221,39 @@ def test_quat_angle_between_small_and_large_angles_vs_scipy():
         qa = np.roll(ra.as_quat(), 1)[None]   # scalar first
         qb = -np.roll(rb.as_quat(), 1)[None]  # sign flip: the same attitude
         assert rc.quat_angle_between(qa, qb)[0] == pytest.approx(ang, rel=1e-6)
+
+
+def _loop():
+    exe = BUILD / "host" / "tools" / "report_loop"
+    if not exe.exists():
+        pytest.skip(f"not built: {exe}")
+    return exe
+
+
+@pytest.mark.parametrize("args,msg", [
+    (["--mode", "9"], "--mode"), (["--every", "3x"], "--every"), (["--duration-s", "nan"], "--duration-s"),
+    (["--scenario", "/nonexistent.scn"], "cannot open"), (["--bogus"], "unknown option"),
+])
+def test_report_loop_rejects_bad_input(tmp_path, args, msg):
+    base = ["--scenario", str(ROOT / "sim" / "scenarios" / "paper000_fig2.scn"),
+            "--csv", str(tmp_path / "x.csv")]
+    r = subprocess.run([str(_loop()), *base, *args], capture_output=True, text=True)
+    assert r.returncode == 2 and msg in r.stderr
+
+
+def test_report_loop_equilibrium_holds(tmp_path):
+    # body on the orbital frame at rest relative to it: law (7) must command nothing and the
+    # truth must stay put (isotropic J: no gravity-gradient torque)
+    src = (ROOT / "sim" / "scenarios" / "paper000_fig2.scn").read_text()
+    scn = tmp_path / "eq.scn"
+    scn.write_text(rc.derive_scenario(src, {"init.euler_yzx": "0 0 0 rad", "init.omega_BO": "0 0 0 1/s",
+                                            "fw.mode.auto": "0 -", "fw.orbit.j2": "0 -"}))
+    csv = tmp_path / "eq.csv"
+    r = subprocess.run([str(_loop()), "--scenario", str(scn), "--csv", str(csv), "--att-ext",
+                        "--mode", "2", "--duration-s", "300"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    info = json.loads(r.stdout.strip().splitlines()[-1])
+    assert info["stabilize_cycles"] > 2900 and info["att_ext_used"] == 3001
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    assert np.max(d["att_err_deg"]) < 1e-6
+    assert np.max(np.abs([d["m_law_x"], d["m_law_y"], d["m_law_z"]])) < 1e-6
