@@ -34,6 +34,7 @@ import report_calc as rc  # noqa: E402
 import similarity  # noqa: E402
 
 CAPTURE_DEG = 5.0          # captured: attitude error below this over the last quarter orbit
+SIL_SLEW_T_S = 5.0         # earliest time-tagged SLEW the SIL's MEKF-based firmware accepts here
 N_CANDIDATES = 8           # Floquet candidates flown with the plant (paper 000 gain design)
 SIM_TOL = 0.02             # similarity tolerance, rad and omega/omega0 (see REPORT.md)
 PAPER001 = {"beta": [-0.64, 0.37, 0.68], "gamma": [0.58, 0.47, 0.66], "mu": [0.0, -0.80, 0.57],
@@ -671,28 +672,37 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
                        np.stack([d["u_x"], d["u_y"], d["u_z"]], 1), e_B, qt)
 
     # the SIL run (MEKF attitude from the magnetometer, sun sensor and gyro)
-    so = R.out / "sil_paper001_slew"
-    cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), str(scn), "--build", str(build),
+    # The SIL (attitude from the MEKF): the earliest time-tagged SLEW it accepts is once the
+    # estimate is valid (refused at 0-2 s here, retried after 10 s), by which time the 0 V
+    # wheels have lost most of H0: flown at 5 s to show it, not as the paper's case.
+    scn_sil = R.scenario("paper001_slew_sil", "paper001_slew",
+                         {"fw.mode.tt_t_s": f"{SIL_SLEW_T_S:g} s", "fw.mode.auto": "0 -"})
+    so = R.out / "sil_paper001_slew_sil"
+    cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), str(scn_sil), "--build", str(build),
            "--single-process", "--out", str(so), "--csv-every", "1", "--no-plots", "--quiet"]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
     sil = None
+    H_ctl = np.stack([d["h_x"], d["h_y"], d["h_z"]], 1)
+    ctl["h_at_entry_Nms"] = float(np.linalg.norm(H_ctl[int(np.argmax(d["mode"] == 3))]))
+    ctl["rate_at_entry_rad_s"] = float(np.linalg.norm(
+        [d[f"w_bn_{k}"][int(np.argmax(d["mode"] == 3))] for k in "xyz"]))
     if r.returncode == 0:
         s = load_csv(so / "sil.csv")
-        sil = slew_metrics(s["t_s"], s["fw_mode"],
-                           np.stack([s[f"q_BO_{k}"] for k in "wxyz"], 1),
-                           np.stack([s[f"omega_BN_{k}_rad_s"] for k in "xyz"], 1),
-                           np.stack([s[f"h_wheel_{k}_Nms"] for k in "xyz"], 1),
-                           np.stack([s[f"fw_wheel_voltage_{k}_V"] for k in "xyz"], 1), e_B, qt)
-        src, t, H, U = "SIL (tools/sil_run.py --single-process)", s["t_s"], \
-            np.stack([s[f"h_wheel_{k}_Nms"] for k in "xyz"], 1), \
-            np.stack([s[f"fw_wheel_voltage_{k}_V"] for k in "xyz"], 1)
-        head = sil
+        H_s = np.stack([s[f"h_wheel_{k}_Nms"] for k in "xyz"], 1)
+        w_s = np.stack([s[f"omega_BN_{k}_rad_s"] for k in "xyz"], 1)
+        sil = slew_metrics(s["t_s"], s["fw_mode"], np.stack([s[f"q_BO_{k}"] for k in "wxyz"], 1),
+                           w_s, H_s, np.stack([s[f"fw_wheel_voltage_{k}_V"] for k in "xyz"], 1),
+                           e_B, qt)
+        i0 = int(np.argmax(s["fw_mode"] == 3))
+        sil["h_at_entry_Nms"] = float(np.linalg.norm(H_s[i0]))
+        sil["rate_at_entry_rad_s"] = float(np.linalg.norm(w_s[i0]))
     else:
         log(f"SIL run of the slew failed: {r.stderr.strip()[-300:]}")
-        src, t = "report_loop (controller only; the SIL run failed)", d["t_s"]
-        H = np.stack([d["h_x"], d["h_y"], d["h_z"]], 1)
-        U = np.stack([d["u_x"], d["u_y"], d["u_z"]], 1)
-        head = ctl
+    src = "report_loop (plant + firmware app, truth attitude, SLEW at t = 0)"
+    t = d["t_s"]
+    H = H_ctl
+    U = np.stack([d["u_x"], d["u_y"], d["u_z"]], 1)
+    head = ctl
     w_inf_full = plan["mu_im"] * plan["u_max_full"] / plan["d_major"]
     bound = rc.time_optimal_bound(plan["phi0"], w_inf_full, plan["tau"], 0.08)
     R_xi = np.array(plan["r_xi"])
@@ -703,22 +713,18 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
         "e_B": plan["e_B"], "phi0_deg": math.degrees(plan["phi0"]),
         "plan_T_s": plan["T"], "plan_t1_s": plan["t1"], "plan_t2_s": plan["t2"],
         "plan_frac": plan["frac"], "plan_flags": plan["flags"], "plan_u_peak_V": plan["u_peak_V"],
-        "speed_gain_rad_s_V": plan["mu_im"] / plan["wheel_inertia"] if "wheel_inertia" in plan
-        else plan["mu_im"] / 0.15,
+        "speed_gain_rad_s_V": plan["mu_im"] / 0.15,
         "slew_time_s": head["slew_time_s"], "time_optimal_bound_s": bound["T"], "bound": bound,
         "peak_voltage_V": head["peak_voltage_V"], "final_error_deg": head["final_error_deg"],
-        "source": src, "sil": strip(sil) if sil else None, "controller_only": strip(ctl),
+        "source": src, "controller_only": strip(ctl), "sil": strip(sil) if sil else None,
+        "sil_slew_command_t_s": SIL_SLEW_T_S,
         "sil_error": None if sil else r.stderr.strip()[-300:], "paper": PAPER001}
 
     fig, axs = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
     ts = t - head["t_slew_start_s"]
     st = head["slew_time_s"] or 60.0
     m = (ts >= -2) & (ts <= st + 15)
-    axs[0].plot(ts[m], head["phidot"][m], label=f"phi' = omega_BN . e ({src.split(' ')[0]})")
-    mc = (d["t_s"] - ctl["t_slew_start_s"] >= -2) & (d["t_s"] - ctl["t_slew_start_s"] <= st + 15)
-    if sil:
-        axs[0].plot((d["t_s"] - ctl["t_slew_start_s"])[mc], ctl["phidot"][mc], "k:", lw=1,
-                    label="phi', controller only (truth attitude)")
+    axs[0].plot(ts[m], head["phidot"][m], label="phi' = omega_BN . e")
     axs[0].axhline(0.08, color="k", ls="--", lw=0.6, label="rate limit 0.08 1/s")
     axs[0].set_ylabel("phi' [1/s]")
     for i, c in enumerate("xyz"):
@@ -733,7 +739,8 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
         ax.axvline(st, color="r", lw=0.8, ls="--")
-    axs[0].set_title("Paper 001 Fig. 3: 100 deg slew, H0 = (20, 0, 0) N m s, firmware SLEW mode")
+    axs[0].set_title("Paper 001 Fig. 3: 100 deg slew, H0 = (20, 0, 0) N m s, firmware SLEW mode\n"
+                     "(plant + firmware app in report_loop, truth attitude; red: slew done)")
     fig.tight_layout()
     fig.savefig(R.out / "paper001_fig3.png", dpi=110)
     plt.close(fig)
@@ -746,7 +753,8 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
     def opt(x, n=3):
         return fmt(x, n) if x is not None else "not done"
 
-    cols = [("SIL (MEKF attitude)", sil), ("controller only (truth attitude)", ctl)]
+    cols = [("controller only (truth attitude, SLEW at 0 s)", ctl),
+            (f"SIL (MEKF attitude, SLEW command at {SIL_SLEW_T_S:g} s)", sil)]
     md += ["## 4. Paper 001: 100 deg slew with H0 = (20, 0, 0) N m s", "",
            "Plant: sim/scenarios/paper001_slew.scn (I = diag(50, 70, 90), I_M = 0.15, T_g = 3.33 s, "
            "24 V, 0.08 1/s, target slew.axis = (-0.8, 0.33, 0.47), slew.angle_deg = 100; the "
@@ -760,8 +768,8 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            "default: 6000 rpm no-load at 24 V; the paper omits mu; peak wheel speed below "
            "shows it stays inside the 628 rad/s limit). Run twice: the SIL "
            "(tools/sil_run.py, attitude from the firmware's MEKF) and report_loop with the "
-           "truth attitude; the table is the plan the firmware made in the latter (dumped "
-           "from the app's state).", "",
+           "truth attitude (the paper's case: the slew starts at t = 0 with H0 intact); the table "
+           "is the plan the firmware made in the latter (dumped from the app's state).", "",
            "| quantity | firmware plan | paper |", "|---|---|---|",
            f"| Euler axis e, angle | {v(p['e_B'])}, {p['phi0_deg']:.2f} deg | (-0.8, 0.33, 0.47) (not unit), 100 deg |",
            f"| beta (torque direction) | {v(p['beta'])} | {v(PAPER001['beta'])} |",
@@ -787,9 +795,18 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            " | ".join(opt(m_["final_error_deg"]) if m_ else "-" for _, m_ in cols) + " |",
            "| attitude error at the end of the run (POINT) [deg] | " +
            " | ".join(f"{m_['error_at_end_of_run_deg']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
+           "| \\|H\\| at SLEW entry [N m s] | " +
+           " | ".join(f"{m_['h_at_entry_Nms']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
+           "| body rate at SLEW entry [1/s] | " +
+           " | ".join(f"{m_['rate_at_entry_rad_s']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
            "| peak wheel speed [rad/s] | " +
            " | ".join(f"{m_['wheel_speed_peak_rad_s']:.1f}" if m_ else "-" for _, m_ in cols) + " |", "",
-           f"results.json's paper001 headline figures are from: {src}."
+           f"results.json's paper001 headline figures are from: {src}. The SIL column is the "
+           "same scenario through tools/sil_run.py with the attitude from the MEKF: the firmware "
+           "refuses SLEW until the estimate is valid (a command at 0-2 s is refused and retried "
+           f"10 s later; {SIL_SLEW_T_S:g} s is accepted), and while it waits the wheels get 0 V and the "
+           "plant's motor model brakes them (T_g H' + H = 0), so most of H0 is already in the "
+           "body: not the paper's case, shown for what the flight path does."
            + ("" if sil else f" SIL error: `{p['sil_error']}`"), "",
            "Time-optimal bound: rest-to-rest about the same eigenaxis with the major wheel's "
            "first-order motor at +-U_ms (T_g phi'' + phi' = w_inf u, |u| <= 1, w_inf = mu I_M U_ms / D, "
