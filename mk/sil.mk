@@ -105,7 +105,19 @@ SIL_BINS         := $(SIL_STANDIN_BINS) $(if $(SIL_REAL_PLANT),$(BUILD)/host/sil
                     $(if $(SIL_REAL_FW),$(BUILD)/host/sil/adcs_fw) \
                     $(if $(SIL_REAL),$(BUILD)/host/sil/adcs_sil1)
 
-.PHONY: _sil-bins _sil-standin bench-sil
+# Java classes of the same types, so lcm-spy decodes them in a --host-net run:
+#   CLASSPATH=$(BUILD)/gen/lcm-java/adcs_lcmtypes.jar .venv/bin/lcm-spy
+SIL_JAR     := $(BUILD)/gen/lcm-java/adcs_lcmtypes.jar
+SIL_LCM_JAR  = $(LCM_SITE)/share/java/lcm.jar
+$(SIL_JAR): $(SIL_LCM_SRC)
+	@rm -rf $(@D) && mkdir -p $(@D)/src $(@D)/classes
+	$(LCM_GEN) -j --jpath $(@D)/src $(SIL_LCM_SRC)
+	javac -nowarn -d $(@D)/classes -cp $(SIL_LCM_JAR) $$(find $(@D)/src -name "*.java")
+	jar cf $@ -C $(@D)/classes .
+SIL_JAR_IF := $(if $(shell command -v javac 2>/dev/null),$(SIL_JAR))
+
+.PHONY: _sil-bins _sil-standin _sil-java bench-sil
+_sil-java: $(SIL_JAR)
 _sil-standin: $(SIL_STANDIN_BINS) $(SIL_GEN_STAMP)
 _sil-bins: $(SIL_BINS) $(SIL_GEN_STAMP)
 
@@ -113,7 +125,7 @@ ALL_TARGETS     += $(SIL_BINS)
 EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP)
 
 ifneq ($(SIL_REAL),)
-_sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP)
+_sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR_IF)
 	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SIL_ARGS) $(SCENARIO)
 else
 _sil: $(SIL_STANDIN_BINS)

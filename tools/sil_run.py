@@ -384,6 +384,10 @@ def main(argv=None):
         if args.truth_attitude:
             transport += "+truth-attitude"
         log(f"scenario {name} ({scn}), transport {transport}, outputs in {out}")
+        if args.host_net and not args.single_process:
+            jar = Path(args.build) / "gen" / "lcm-java" / "adcs_lcmtypes.jar"
+            log(f"watch live: CLASSPATH={jar} {Path(sys.executable).parent / 'lcm-spy'}"
+                + ("" if jar.exists() else f"  (build the jar: make BUILD={args.build} _sil-java)"))
         plant_rc, fw_rc, wall = run_processes(args, name, scn, out, bins)
 
         stats_path = out / "run_stats.json"
