@@ -261,6 +261,8 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
             pre = rc.dimensionless_mismatch(tau_f, _dimless(df, cf["w0"]), tau_m,
                                             _dimless(dm, cm["w0"]), tau_max=tau_h)
             out[gname]["before_control_diverges"] = pre
+        out[gname]["max_abs_omega_over_omega0_full"] = float(np.max(np.linalg.norm(
+            _dimless(df, cf["w0"])["w"][tau_f <= 4 * math.pi], axis=1)))
         curves[gname] = (tg, g_sim, g_ctl, df, dm, cf, cm)
 
     d_ = out["designed"]
@@ -363,7 +365,8 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
            "The designed gains are section 3's carried to each orbit in dimensionless form "
            "(k_S / (J omega0^2) and k_omega / (J omega0) held), so the linear dynamics in tau are "
            "section 3's; the control authority L|B| / (J omega0^2) and the initial omega/omega0 "
-           "(4.6 here, 1.55 in Fig. 2) are not, because the paper's J, L, B and rates are kept.", "",
+           f"({0.0017 / cfd['w0']:.3g} per axis here, {0.0017 / w0_m:.3g} in Fig. 2) are not, because "
+           "the paper's J, L, B and rates are kept.", "",
            f"**max_dimensionless_mismatch = {d_['max_dimensionless_mismatch']:.3g}** (designed "
            f"gains; rad and omega/omega0), tolerance {SIM_TOL}: "
            f"**{'within' if d_['within_tolerance'] else 'NOT within'} tolerance**. The floor is "
@@ -372,7 +375,7 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
            "the slow growth of rounding differences over longer runs.", "",
            "With the paper's gains the law sits at saturation "
            f"({100 * p_['saturated_fraction_full']:.0f} % of cycles) and the body tumbles "
-           f"(|omega|/omega0 up to ~30): that motion is chaotic. Full scale and model agree "
+           f"(|omega_rel|/omega0 up to {p_['max_abs_omega_over_omega0_full']:.0f}): that motion is chaotic. Full scale and model agree "
            + (f"to {p_['before_control_diverges']['max_attitude_rad']:.2g} rad in attitude and "
               f"{p_['before_control_diverges']['max_domega_over_omega0']:.2g} in omega/omega0 up to tau = "
               f"{math.degrees(p_['tau_control_exceeds_tolerance']):.0f} deg, where the full-scale run "
@@ -573,8 +576,9 @@ def paper000_section(R: Runner, res: dict, md: list, plt):
            f"{', '.join(f'{w:.3g}' for w in why['omega_n_paper'])} rad/s).",
            f"- and it is linearly unstable: with the projection varying over the orbit and the "
            f"orbital-frame coupling J omega x omega0 (the J W A omega0 term of law (6) that law (7) "
-           f"drops; here J omega0 |omega_rel| = {why['orbital_coupling_torque_Nm']:.2g} N m, a "
-           f"fifth to a third of all the magnetic torque there is), the one-orbit Floquet "
+           f"drops; here J omega0 |omega_rel| = {why['orbital_coupling_torque_Nm']:.2g} N m, "
+           f"{why['orbital_coupling_torque_Nm'] / (L * b_max):.2f}-"
+           f"{why['orbital_coupling_torque_Nm'] / (L * b_min):.2f} of the largest magnetic torque), the one-orbit Floquet "
            f"multiplier of the small-angle dynamics is {why['floquet_paper']:.3g} (> 1: diverges).",
            f"- gravity gradient 0 (J isotropic: 3 omega0^2 (J_z - J_y) = 0); gyroscopic "
            f"omega x J omega 0 (isotropic).",
@@ -696,6 +700,16 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
         i0 = int(np.argmax(s["fw_mode"] == 3))
         sil["h_at_entry_Nms"] = float(np.linalg.norm(H_s[i0]))
         sil["rate_at_entry_rad_s"] = float(np.linalg.norm(w_s[i0]))
+        # and the same with the command at t = 0, to show when the firmware accepts it
+        s0 = R.scenario("paper001_slew_sil_t0", "paper001_slew",
+                        {"fw.mode.tt_t_s": "0 s", "fw.mode.auto": "0 -"})
+        o0 = R.out / "sil_paper001_slew_sil_t0"
+        r0 = subprocess.run([sys.executable, str(ROOT / "tools" / "sil_run.py"), str(s0), "--build",
+                             str(build), "--single-process", "--out", str(o0), "--no-plots", "--quiet"],
+                            capture_output=True, text=True, cwd=ROOT)
+        if r0.returncode == 0:
+            tr0 = json.loads((o0 / "summary.json").read_text())["mode_transitions"]
+            sil["t0_command_slew_entry_s"] = next((m_["t_s"] for m_ in tr0 if m_["to"] == "SLEW"), None)
     else:
         log(f"SIL run of the slew failed: {r.stderr.strip()[-300:]}")
     src = "report_loop (plant + firmware app, truth attitude, SLEW at t = 0)"
@@ -761,7 +775,7 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            "plant's wheels have bearing friction; no external torque) with its time-tagged SLEW "
            "command (fw.mode.tt_mode = 3) moved from 20 s to 0 s and mode.auto = 0: as shipped, "
            "the wheels get 0 V in SAFE/DETUMBLE for 20 s, the plant's motor model brakes them and "
-           "H0 flows into the body (0.4 1/s about x at SLEW entry, H ~ 0: see section 5), which is "
+           "H0 flows into the body (section 5: |H| and body rate at SLEW entry of the shipped run), which is "
            "not the paper's rest-to-rest slew with H0 = 20 N m s. The firmware plans with "
            "firmware/core/slew on entering SLEW and flies the plan with feedback, then POINT. "
            f"Speed gain mu = {p['speed_gain_rad_s_V']:.4g} rad/s/V (the firmware's documented "
@@ -783,7 +797,8 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            f"{p['H0_xi'][0]:.2f}.", "",
            f"Plan: T = {p['plan_T_s']:.2f} s (accel to {p['plan_t1_s']:.2f} s, coast to "
            f"{p['plan_t2_s']:.2f} s), acceleration voltage fraction f = {p['plan_frac']:.3f} "
-           f"(lowered so the summed group voltages fit), planned peak |U| {p['plan_u_peak_V']:.2f} V, "
+           + ("(lowered so the summed group voltages fit)" if p["plan_frac"] < 1 else "") +
+           f", planned peak |U| {p['plan_u_peak_V']:.2f} V, "
            f"flags {p['plan_flags']}.", "",
            "| result | " + " | ".join(c for c, _ in cols) + " |", "|---|---|---|",
            "| slew time (SLEW entry to slew done -> POINT) [s] | " +
@@ -803,8 +818,9 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            " | ".join(f"{m_['wheel_speed_peak_rad_s']:.1f}" if m_ else "-" for _, m_ in cols) + " |", "",
            f"results.json's paper001 headline figures are from: {src}. The SIL column is the "
            "same scenario through tools/sil_run.py with the attitude from the MEKF: the firmware "
-           "refuses SLEW until the estimate is valid (a command at 0-2 s is refused and retried "
-           f"10 s later; {SIL_SLEW_T_S:g} s is accepted), and while it waits the wheels get 0 V and the "
+           "refuses SLEW until the estimate is valid (the same command at 0 s entered SLEW only at "
+           f"{fmt((sil or {}).get('t0_command_slew_entry_s') or float('nan'))} s, after the "
+           f"refusal's 10 s retry; at {SIL_SLEW_T_S:g} s it is accepted), and while it waits the wheels get 0 V and the "
            "plant's motor model brakes them (T_g H' + H = 0), so most of H0 is already in the "
            "body: not the paper's case, shown for what the flight path does."
            + ("" if sil else f" SIL error: `{p['sil_error']}`"), "",
@@ -830,7 +846,7 @@ def sil_section(build: Path, R: Runner, res: dict, md: list):
     for name in ("paper000_fig2", "paper001_slew"):
         o = R.out / f"sil_{name}"
         cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), name, "--build", str(build),
-               "--single-process", "--out", str(o), "--no-plots", "--quiet"]
+               "--single-process", "--out", str(o), "--no-plots", "--quiet", "--csv-every", "1"]
         t0 = time.monotonic()
         r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
         wall = time.monotonic() - t0
@@ -840,6 +856,13 @@ def sil_section(build: Path, R: Runner, res: dict, md: list):
             s = json.loads(sj.read_text())
             entry.update({k: s.get(k) for k in ("final_attitude_error_deg", "mode_transitions",
                                                  "max_abs_voltage_V", "sim_time_s")})
+            c = load_csv(o / "sil.csv")
+            if (c["fw_mode"] == 3).any():
+                i0 = int(np.argmax(c["fw_mode"] == 3))
+                entry["slew_entry"] = {
+                    "t_s": float(c["t_s"][i0]),
+                    "h_Nms": float(np.linalg.norm([c[f"h_wheel_{k}_Nms"][i0] for k in "xyz"])),
+                    "rate_rad_s": float(np.linalg.norm([c[f"omega_BN_{k}_rad_s"][i0] for k in "xyz"]))}
         else:
             entry["error"] = (r.stderr.strip().splitlines() or ["?"])[-1]
         out[name] = entry
@@ -852,7 +875,11 @@ def sil_section(build: Path, R: Runner, res: dict, md: list):
             tr = ", ".join(f"{m['from']}->{m['to']} at {m['t_s']:.0f} s" for m in e["mode_transitions"] or [])
             md.append(f"- {name}: ran ({e['sim_time_s']:.0f} s simulated, {e['wall_s']} s wall); "
                       f"final attitude error {fmt(e['final_attitude_error_deg'] or float('nan'))} deg; "
-                      f"modes: {tr or 'none'}; peak |U| {fmt(e['max_abs_voltage_V'] or 0)} V.")
+                      f"modes: {tr or 'none'}; peak |U| {fmt(e['max_abs_voltage_V'] or 0)} V"
+                      + (f"; at SLEW entry ({e['slew_entry']['t_s']:.1f} s) |H| = "
+                         f"{e['slew_entry']['h_Nms']:.3g} N m s of the initial 20 and the body turns at "
+                         f"{e['slew_entry']['rate_rad_s']:.3g} 1/s (0 V wheels brake in SAFE/DETUMBLE)"
+                         if e.get("slew_entry") else "") + ".")
         else:
             md.append(f"- {name}: **failed** (exit {e['exit']}): `{e['error']}`")
     md += ["", "The SIL has no input for the truth attitude (ADCS_IN_ATT_EXT), so the "
