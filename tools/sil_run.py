@@ -404,8 +404,12 @@ def main(argv=None):
             summary = summarize(csv, stats, name, transport, wall)
             (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
             if not args.no_plots and csv is not None:
-                import plot_sil
-                plot_sil.plot_all(csv, out, name)
+                try:
+                    import plot_sil
+                    plot_sil.plot_all(csv, out, name)
+                except Exception as e:  # the run's data is fine; say what failed
+                    raise SilError(f"plotting failed ({type(e).__name__}: {e}); the logs, CSV "
+                                   f"and summary.json in {out} are complete", 4)
         failed = plant_rc != 0 or (not args.single_process and fw_rc not in (0, None))
         if failed:
             msgs = [describe_rc("adcs_sil1" if args.single_process else "plant", plant_rc)]
