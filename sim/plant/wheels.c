@@ -81,6 +81,10 @@ double wheel_tanh(double x)
         p = p * u - 0.33333333333333160265;
         return x + x * u * p;
     }
+    if (a > 19.1) {
+        /* 2 / (exp(2a) + 1) < 2^-54, half an ulp below 1: the formula gives 1 exactly. */
+        return x > 0.0 ? 1.0 : -1.0;
+    }
     double t = 1.0 - 2.0 / (exp(2.0 * a) + 1.0);
     return x < 0.0 ? -t : (x > 0.0 ? t : x); /* x is NaN here only: NaN */
 }
