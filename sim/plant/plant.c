@@ -622,7 +622,10 @@ int plant_step(Plant *p)
 
     double w0[3];
     memcpy(w0, p->st.omega_BN_B, sizeof w0);
-    PhysStatus s = physics_step(&p->st, &p->cfg.physics, &p->in, dt, &p->out);
+    /* No per-step PhysicsOutputs: nothing reads them between steps, and filling them costs a
+     * fifth RK4-stage evaluation (13 % of the step); plant_truth() computes the observables
+     * of the current state when asked.  p->out keeps those of plant_init. */
+    PhysStatus s = physics_step(&p->st, &p->cfg.physics, &p->in, dt, NULL);
     if (s != PHYS_OK) {
         p->step_errors++;
         return -1;
