@@ -67,13 +67,16 @@ void silp_sample(adcs_sensor_sample_t *s)
 void silp_apply(const adcs_cycle_output_t *o)
 {
     double duty[3], v[3];
+    bool off[3];
     if (g_can) return; /* the TCU model drives coils and wheels from the frames */
     for (int i = 0; i < 3; i++) {
         duty[i] = o->coil_enable ? (double)o->pwm_duty[i] : 0.0;
         v[i] = o->wheel_enable ? (double)o->wheel_voltage[i] : 0.0;
+        off[i] = !o->wheel_enable; /* drive disabled: open bridge, the wheel coasts */
     }
     plant_set_coil_duty(&g_plant, duty);
     plant_set_wheel_voltage(&g_plant, v);
+    plant_set_wheel_drive_off(&g_plant, off);
 }
 
 void silp_coils_off(void)

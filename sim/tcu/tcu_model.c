@@ -243,6 +243,16 @@ void tcu_model_wheel_voltage(const TcuModel *m, double t_s, double volt[3])
     }
 }
 
+void tcu_model_wheel_drive_off(const TcuModel *m, double t_s, bool off[3])
+{
+    /* A disabled or timed-out wheel channel opens its bridge: the wheel coasts rather than
+     * being short-circuited (0 V would brake it and dump its momentum into the body). */
+    bool stale = !m->have_wcmd || t_s - m->t_wcmd_s > m->p.cmd_timeout_s || t_s < m->t_wcmd_s;
+    for (int k = 0; k < 3; k++) {
+        off[k] = stale || !m->wheel_en[k];
+    }
+}
+
 static double clampd(double x, double lo, double hi)
 {
     if (!isfinite(x)) return 0.0;

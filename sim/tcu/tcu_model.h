@@ -99,6 +99,9 @@ TcuSimRx tcu_model_rx(TcuModel *m, const TcuSimFrame *f, double t_s);
 void   tcu_model_coil_duty(const TcuModel *m, double t_s, double duty[3]);
 /** Wheel voltage applied at time t_s (0 after cmd_timeout_s without a command). */
 void   tcu_model_wheel_voltage(const TcuModel *m, double t_s, double volt[3]);
+/** Wheel channels whose drive is off at t_s (disabled, or the command timed out): the
+ *  bridge is open and the wheel coasts rather than braking at 0 V. */
+void   tcu_model_wheel_drive_off(const TcuModel *m, double t_s, bool off[3]);
 /** Updates faults from the measurements and writes the telemetry frames due at t_s
  *  (up to max); returns how many. */
 size_t tcu_model_step(TcuModel *m, double t_s, const TcuModelMeas *meas, TcuSimFrame *out,

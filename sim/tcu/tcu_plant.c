@@ -14,8 +14,11 @@ void tcu_plant_meas(const PlantSensors *s, TcuModelMeas *m)
 void tcu_plant_apply(const TcuModel *tcu, Plant *p)
 {
     double t = plant_time(p), duty[3], volt[3];
+    bool off[3];
     tcu_model_coil_duty(tcu, t, duty);
     tcu_model_wheel_voltage(tcu, t, volt);
+    tcu_model_wheel_drive_off(tcu, t, off);
     plant_set_coil_duty(p, duty);
     plant_set_wheel_voltage(p, volt);
+    plant_set_wheel_drive_off(p, off);
 }
