@@ -3,7 +3,7 @@
 #   $(BUILD)/host/tools/report_loop   plant + firmware app in one process (tools/report_loop.c):
 #                                     truth attitude (ADCS_IN_ATT_EXT), ground mode commands,
 #                                     the firmware's slew plan as JSON
-#   make BUILD=... _report            build it and run tools/report.py (~5 min, 1 core)
+#   make BUILD=... _report            build it and run tools/report.py (~1-2 min, 1 core)
 REPORT_LOOP := $(BUILD)/host/tools/report_loop
 REPORT_OUT  ?= out/report
 
@@ -15,7 +15,8 @@ $(REPORT_LOOP): tools/report_loop.c $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host
 .PHONY: report-loop
 report-loop: $(REPORT_LOOP)
 
-_report: $(REPORT_LOOP) $(if $(SIL_REAL),$(SIL_REAL_BINS) $(SIL_GEN_STAMP))
+# (sil.mk is read after this fragment: name its single-process runner directly)
+_report: $(REPORT_LOOP) $(BUILD)/host/sil/adcs_sil1
 	$(VENV_PY) tools/report.py --build $(BUILD) --out $(REPORT_OUT)
 
 ALL_TARGETS     += $(REPORT_LOOP)

@@ -793,8 +793,9 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            f"| H0_xi [N m s] | {v(p['H0_xi'])} | {v(PAPER001['H0_xi'])} |", "",
            "R (rows; columns gamma, nu, mu), firmware: " + "; ".join(v(r_) for r_ in p["R"]) +
            " — paper (rounded, not orthogonal): " + "; ".join(v(r_) for r_ in PAPER001["R"]) +
-           ". The paper's H0_xi used the un-normalized axis; with the unit axis H0_xi1 = "
-           f"{p['H0_xi'][0]:.2f}.", "",
+           ". The paper's H0_xi = 20 x (0.58, -0.8, 0) is H0 on its rounded gamma and on its "
+           f"un-normalized axis; with the unit axis H0_xi2 = 20 nu_x = {20 * p['nu'][0]:.2f} "
+           "(the firmware's values use H0 from the wheel tachometers).", "",
            f"Plan: T = {p['plan_T_s']:.2f} s (accel to {p['plan_t1_s']:.2f} s, coast to "
            f"{p['plan_t2_s']:.2f} s), acceleration voltage fraction f = {p['plan_frac']:.3f} "
            + ("(lowered so the summed group voltages fit)" if p["plan_frac"] < 1 else "") +
