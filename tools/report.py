@@ -261,6 +261,14 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
             pre = rc.dimensionless_mismatch(tau_f, _dimless(df, cf["w0"]), tau_m,
                                             _dimless(dm, cm["w0"]), tau_max=tau_h)
             out[gname]["before_control_diverges"] = pre
+        if gname == "designed":
+            # negative control: the model with a wrong rate-gain factor (K_komega off by 10 %)
+            # must fail the tolerance, or the comparison has no power
+            cw = dict(cm, k_w=cm["k_w"] * 1.1)
+            dw, _ = run("designed_model_wrong_komega", cw, 0.0)
+            out[gname]["wrong_factor_control"] = rc.dimensionless_mismatch(
+                tau_f, _dimless(df, cf["w0"]), np.unwrap(dw["u_rad"]), _dimless(dw, cm["w0"]),
+                tau_max=4 * math.pi)["max_dimensionless_mismatch"]
         out[gname]["max_abs_omega_over_omega0_full"] = float(np.max(np.linalg.norm(
             _dimless(df, cf["w0"])["w"][tau_f <= 4 * math.pi], axis=1)))
         curves[gname] = (tg, g_sim, g_ctl, df, dm, cf, cm)
@@ -371,8 +379,10 @@ def similarity_run_section(R: Runner, f, gains: dict, res: dict, md: list, plt):
            f"gains; rad and omega/omega0), tolerance {SIM_TOL}: "
            f"**{'within' if d_['within_tolerance'] else 'NOT within'} tolerance**. The floor is "
            "the float32 firmware (the two runs differ only by rounding once every time scales); "
-           "a structural error (a wrong factor) shows as O(0.1-1); the tolerance leaves room for "
-           "the slow growth of rounding differences over longer runs.", "",
+           "a structural error shows far above it: the same model with k_omega off by 10 % (a "
+           f"wrong K_komega) gives {d_['wrong_factor_control']:.3g}"
+           f" ({'fails' if d_['wrong_factor_control'] > SIM_TOL else 'DOES NOT fail'} the tolerance). "
+           "The tolerance leaves room for the slow growth of rounding differences over longer runs.", "",
            "With the paper's gains the law sits at saturation "
            f"({100 * p_['saturated_fraction_full']:.0f} % of cycles) and the body tumbles "
            f"(|omega_rel|/omega0 up to {p_['max_abs_omega_over_omega0_full']:.0f}): that motion is chaotic. Full scale and model agree "
@@ -485,6 +495,12 @@ def paper000_section(R: Runner, res: dict, md: list, plt):
     rho_d = rc.floquet_multiplier(J, w0, ks_d, kw_d, n=800)
     d_d, st_d = case("paper000_designed", ks_d, kw_d)
     d_pp, st_pp = case("paper000_pole_placement", pp["k_s"], pp["k_w"])
+    # does it hold after the 2 orbits?  The same case flown for 4
+    ov4 = {**fw_common(a), "fw.magctrl.k_s": f"{ks_d:.9g} N*m", "fw.magctrl.k_w": f"{kw_d:.9g} N*m*s",
+           "run.duration": "4 orbit"}
+    d4, _ = R.run("paper000_designed_4orbits", R.scenario("paper000_designed_4orbits", "paper000_fig2", ov4),
+                  mode=2, every=10)
+    st4 = orbit_stats(d4, period)
     grid = []
     for di in (-1, 0, 1):
         for dj in (-1, 0, 1):
@@ -507,6 +523,8 @@ def paper000_section(R: Runner, res: dict, md: list, plt):
         "designed_capture_time_s": st_c["capture_time_s"],
         "designed_max_error_deg": st_c["max_error_deg"],
         "designed_saturated_fraction": st_c["saturated_fraction"],
+        "designed_4_orbits": {"final_error_deg": st4["final_error_deg"],
+                              "max_error_last_quarter_deg": st4["max_error_last_quarter_deg"]},
         "pole_placement": {**pp, "captures": st_pp["captured"], "final_error_deg": st_pp["final_error_deg"]},
         "capture_criterion": f"attitude error < {CAPTURE_DEG} deg over the last quarter of the 2 orbits",
         "candidates": flown, "plant_grid": grid, "floquet_grid": {"k_s": ks_grid, "k_w": kw_grid, "rho": rho.tolist()}}
@@ -605,7 +623,9 @@ def paper000_section(R: Runner, res: dict, md: list, plt):
            f"({(p['designed_capture_time_s'] or float('nan')) / period:.2f} orbit), **final attitude "
            f"error {p['designed_final_error_deg']:.3g} deg** after 2 orbits (largest excursion "
            f"{p['designed_max_error_deg']:.3g} deg while the initial rate is taken out; dipole "
-           f"saturated {100 * p['designed_saturated_fraction']:.0f} % of cycles).", "",
+           f"saturated {100 * p['designed_saturated_fraction']:.0f} % of cycles). Flown on to 4 "
+           f"orbits: final error {p['designed_4_orbits']['final_error_deg']:.3g} deg (worst in the "
+           f"last quarter orbit {p['designed_4_orbits']['max_error_last_quarter_deg']:.3g} deg).", "",
            "Candidates flown (k_S [N m], k_omega [N m s], multiplier, final error [deg], captured):", "",
            "| k_S | k_omega | multiplier | final error | captured |", "|---|---|---|---|---|"]
     md += [f"| {c['k_s']:.3g} | {c['k_w']:.3g} | {c['floquet']:.3f} | {c['final_error_deg']:.3g} | "
