@@ -32,25 +32,6 @@ PhysStatus coil_params_check(const CoilParams *p)
     return PHYS_OK;
 }
 
-double coil_resistance(const CoilParams *p, double temp_C)
-{
-    double r = p->r20_ohm * (1.0 + p->alpha_per_C * (temp_C - 20.0));
-    /* The linear law goes through zero near -234 degC; never reached in orbit, but keep the
-     * resistance positive so the L/R model stays stable for any temperature fed in. */
-    double r_min = 1e-3 * p->r20_ohm;
-    return r > r_min ? r : r_min; /* fmax without the libm call (NaN -> r_min as fmax) */
-}
-
-double coil_bridge_voltage(double duty, double supply_V)
-{
-    if (!isfinite(duty)) {
-        return 0.0;
-    }
-    duty = duty <= 1.0 ? duty : 1.0; /* fmax(-1, fmin(1, duty)) without libm calls */
-    duty = duty >= -1.0 ? duty : -1.0;
-    return duty * supply_V;
-}
-
 double coil_current_rate(const CoilParams *p, double i_A, double temp_C, double v_V)
 {
     return (v_V - coil_resistance(p, temp_C) * i_A) / p->l_H;

@@ -20,6 +20,8 @@
 #ifndef SIM_COILS_H
 #define SIM_COILS_H
 
+#include <math.h>
+
 #include "plant/dynamics.h"
 
 #define COIL_ALPHA_CU_PER_C 0.00393 /**< [1/degC] copper resistance temperature coefficient */
@@ -39,9 +41,26 @@ void       coil_params_default(CoilParams *p);
 PhysStatus coil_params_check(const CoilParams *p);
 
 /** R(T) [ohm]. */
-double coil_resistance(const CoilParams *p, double temp_C);
+static inline double coil_resistance(const CoilParams *p, double temp_C)
+{
+    double r = p->r20_ohm * (1.0 + p->alpha_per_C * (temp_C - 20.0));
+    /* The linear law goes through zero near -234 degC; never reached in orbit, but keep the
+     * resistance positive so the L/R model stays stable for any temperature fed in. */
+    double r_min = 1e-3 * p->r20_ohm;
+    return r > r_min ? r : r_min; /* fmax without the libm call (NaN -> r_min as fmax) */
+}
+
 /** Average H-bridge voltage [V]: duty clamped to [-1, 1] times the supply. */
-double coil_bridge_voltage(double duty, double supply_V);
+static inline double coil_bridge_voltage(double duty, double supply_V)
+{
+    if (!isfinite(duty)) {
+        return 0.0;
+    }
+    duty = duty <= 1.0 ? duty : 1.0; /* fmax(-1, fmin(1, duty)) without libm calls */
+    duty = duty >= -1.0 ? duty : -1.0;
+    return duty * supply_V;
+}
+
 /** di/dt [A/s] at current i, temperature T and applied voltage v. */
 double coil_current_rate(const CoilParams *p, double i_A, double temp_C, double v_V);
 /** Dipole [A m^2] of current i, saturating at +-m_max. */

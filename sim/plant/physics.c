@@ -5,6 +5,7 @@
 #include <string.h>
 
 #define NX 13 /* q(4) omega(3) wheel_h(3) coil_current(3) */
+#define NXP (NX + 1)
 
 /* fmax(-lim, fmin(lim, v)) for lim > 0 without the libm calls (the same result for every v,
  * NaN included: NaN -> lim). */
@@ -404,22 +405,25 @@ PhysStatus physics_step(PhysicsState *s, const PhysicsParams *p, const PhysicsIn
         return st;
     }
 
-    double x0[NX], k1[NX], k2[NX], k3[NX], k4[NX], xt[NX];
+    /* The stage combinations run over NXP = NX + 1 elements (a zero pad): an even count lets
+     * -O2's cheap vectorizer do them two at a time; element by element they are unchanged. */
+    double x0[NXP], k1[NXP], k2[NXP], k3[NXP], k4[NXP], xt[NXP];
     pack(s, x0);
+    x0[NX] = k1[NX] = k2[NX] = k3[NX] = k4[NX] = 0.0;
     deriv(&c, x0, k1);
-    for (int k = 0; k < NX; k++) {
+    for (int k = 0; k < NXP; k++) {
         xt[k] = x0[k] + 0.5 * dt * k1[k];
     }
     deriv(&c, xt, k2);
-    for (int k = 0; k < NX; k++) {
+    for (int k = 0; k < NXP; k++) {
         xt[k] = x0[k] + 0.5 * dt * k2[k];
     }
     deriv(&c, xt, k3);
-    for (int k = 0; k < NX; k++) {
+    for (int k = 0; k < NXP; k++) {
         xt[k] = x0[k] + dt * k3[k];
     }
     deriv(&c, xt, k4);
-    for (int k = 0; k < NX; k++) {
+    for (int k = 0; k < NXP; k++) {
         xt[k] = x0[k] + dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]);
     }
 

@@ -33,24 +33,6 @@ PhysStatus wheel_params_check(const WheelParams *p)
     return PHYS_OK;
 }
 
-double wheel_limit_voltage(const WheelParams *p, double u_cmd_V, double omega_rel)
-{
-    if (!isfinite(u_cmd_V)) {
-        return 0.0;
-    }
-    double u = u_cmd_V <= p->u_max_V ? u_cmd_V : p->u_max_V; /* fmax/fmin without libm */
-    u = u >= -p->u_max_V ? u : -p->u_max_V;
-    /* At the speed limit the drive holds the voltage to the limit speed's back-EMF in the
-     * accelerating direction: the rotor then settles at omega_max, and braking stays free. */
-    double u_hold = p->omega_max_rad_s / p->mu_rad_s_per_V;
-    if (omega_rel >= p->omega_max_rad_s && u > u_hold) {
-        u = u_hold;
-    } else if (omega_rel <= -p->omega_max_rad_s && u < -u_hold) {
-        u = -u_hold;
-    }
-    return u;
-}
-
 double wheel_motor_torque(const WheelParams *p, double u_V, double omega_rel)
 {
     return p->i_m_kgm2 / p->t_g_s * (p->mu_rad_s_per_V * u_V - omega_rel);
@@ -60,31 +42,4 @@ double wheel_friction_torque(const WheelParams *p, double omega_rel)
 {
     return p->c_visc_Nms * omega_rel +
            p->tau_coulomb_Nm * wheel_tanh(omega_rel / p->omega_coulomb_rad_s);
-}
-
-double wheel_tanh(double x)
-{
-    double a = fabs(x);
-    if (a < 0.5) {
-        /* tanh(x) = x + x^3 P(x^2); coefficients from a weighted least-squares fit of
-         * (tanh(x) - x) / x^3 at 200 Chebyshev nodes (50-digit arithmetic). */
-        double u = x * x;
-        double p = 0.000056801393819045292941;
-        p = p * u - 0.00021783079014437703156;
-        p = p * u + 0.00058329968724095129008;
-        p = p * u - 0.0014544883916415392507;
-        p = p * u + 0.003591953638215406202;
-        p = p * u - 0.0088632209905529803645;
-        p = p * u + 0.021869487783081136244;
-        p = p * u - 0.053968253945757270579;
-        p = p * u + 0.13333333333299916441;
-        p = p * u - 0.33333333333333160265;
-        return x + x * u * p;
-    }
-    if (a > 19.1) {
-        /* 2 / (exp(2a) + 1) < 2^-54, half an ulp below 1: the formula gives 1 exactly. */
-        return x > 0.0 ? 1.0 : -1.0;
-    }
-    double t = 1.0 - 2.0 / (exp(2.0 * a) + 1.0);
-    return x < 0.0 ? -t : (x > 0.0 ? t : x); /* x is NaN here only: NaN */
 }

@@ -26,6 +26,8 @@
 #ifndef SIM_WHEELS_H
 #define SIM_WHEELS_H
 
+#include <math.h>
+
 #include "plant/dynamics.h"
 
 typedef struct {
@@ -44,7 +46,24 @@ PhysStatus wheel_params_check(const WheelParams *p);
 
 /** Voltage the drive applies [V] for command u_cmd at relative speed omega_rel (voltage and
  *  speed limits). A non-finite command gives 0 V. */
-double wheel_limit_voltage(const WheelParams *p, double u_cmd_V, double omega_rel_rad_s);
+static inline double wheel_limit_voltage(const WheelParams *p, double u_cmd_V, double omega_rel)
+{
+    if (!isfinite(u_cmd_V)) {
+        return 0.0;
+    }
+    double u = u_cmd_V <= p->u_max_V ? u_cmd_V : p->u_max_V; /* fmax/fmin without libm */
+    u = u >= -p->u_max_V ? u : -p->u_max_V;
+    /* At the speed limit the drive holds the voltage to the limit speed's back-EMF in the
+     * accelerating direction: the rotor then settles at omega_max, and braking stays free. */
+    double u_hold = p->omega_max_rad_s / p->mu_rad_s_per_V;
+    if (omega_rel >= p->omega_max_rad_s && u > u_hold) {
+        u = u_hold;
+    } else if (omega_rel <= -p->omega_max_rad_s && u < -u_hold) {
+        u = -u_hold;
+    }
+    return u;
+}
+
 /** Motor torque on the rotor [N m]: (I_M/T_g)(mu U - Omega). */
 double wheel_motor_torque(const WheelParams *p, double u_V, double omega_rel_rad_s);
 /** Bearing friction torque on the rotor [N m] (opposes Omega; sign as Omega). */
@@ -53,6 +72,31 @@ double wheel_friction_torque(const WheelParams *p, double omega_rel_rad_s);
  *  (10 terms, least-squares fit on [0, 0.5], approximation error < 3e-18 relative) below
  *  |x| = 0.5 and 1 - 2 / (exp(2|x|) + 1) above.  Agrees with libm tanh within 3 ulp (measured
  *  at 2e6 points, uniform in [-30, 30] and log-spread down to 1e-16); NaN gives NaN. */
-double wheel_tanh(double x);
+static inline double wheel_tanh(double x)
+{
+    double a = fabs(x);
+    if (a < 0.5) {
+        /* tanh(x) = x + x^3 P(x^2); coefficients from a weighted least-squares fit of
+         * (tanh(x) - x) / x^3 at 200 Chebyshev nodes (50-digit arithmetic). */
+        double u = x * x;
+        double p = 0.000056801393819045292941;
+        p = p * u - 0.00021783079014437703156;
+        p = p * u + 0.00058329968724095129008;
+        p = p * u - 0.0014544883916415392507;
+        p = p * u + 0.003591953638215406202;
+        p = p * u - 0.0088632209905529803645;
+        p = p * u + 0.021869487783081136244;
+        p = p * u - 0.053968253945757270579;
+        p = p * u + 0.13333333333299916441;
+        p = p * u - 0.33333333333333160265;
+        return x + x * u * p;
+    }
+    if (a > 19.1) {
+        /* 2 / (exp(2a) + 1) < 2^-54, half an ulp below 1: the formula gives 1 exactly. */
+        return x > 0.0 ? 1.0 : -1.0;
+    }
+    double t = 1.0 - 2.0 / (exp(2.0 * a) + 1.0);
+    return x < 0.0 ? -t : (x > 0.0 ? t : x); /* x is NaN here only: NaN */
+}
 
 #endif
