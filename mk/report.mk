@@ -16,7 +16,7 @@ $(REPORT_LOOP): tools/report_loop.c $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host
 report-loop: $(REPORT_LOOP)
 
 # (sil.mk is read after this fragment: name its single-process runner directly)
-_report: $(REPORT_LOOP) $(BUILD)/host/sil/adcs_sil1
+_report: $(REPORT_LOOP) $(BUILD)/host/sil/adcs_sil1 $(BUILD)/host/sil/adcs_fw
 	$(VENV_PY) tools/report.py --build $(BUILD) --out $(REPORT_OUT)
 
 ALL_TARGETS     += $(REPORT_LOOP)

@@ -501,6 +501,26 @@ def paper000_section(R: Runner, res: dict, md: list, plt):
     d4, _ = R.run("paper000_designed_4orbits", R.scenario("paper000_designed_4orbits", "paper000_fig2", ov4),
                   mode=2, every=10)
     st4 = orbit_stats(d4, period)
+    # ... and without the firmware's PWM duty deadband (coil.deadband): law (7)'s dipole at a
+    # few degrees is k_S |S| / |B|, comparable to the deadband's dipole
+    ov4n = {**ov4, "fw.coil.deadband": "0 -"}
+    d4n, _ = R.run("paper000_designed_4orbits_nodeadband",
+                   R.scenario("paper000_designed_4orbits_nodeadband", "paper000_fig2", ov4n),
+                   mode=2, every=10)
+    st4n = orbit_stats(d4n, period)
+    def fw_param(name):
+        """The firmware's effective value (defaults + the scenario's fw.*), from adcs_fw."""
+        r_ = subprocess.run([str(R.exe.parent.parent / "sil" / "adcs_fw"), "--scenario",
+                             str(R.out / "scenarios" / "paper000_designed_4orbits.scn"),
+                             "--print-param", name], capture_output=True, text=True)
+        try:
+            return float(r_.stdout.strip())
+        except ValueError:
+            return float("nan")
+
+    deadband = fw_param("coil.deadband")
+    # duty x supply / resistance x dipole per ampere
+    db_dipole = deadband * fw_param("coil.v_supply") / fw_param("coil.res_x") * fw_param("coil.gain_x")
     grid = []
     for di in (-1, 0, 1):
         for dj in (-1, 0, 1):
@@ -524,7 +544,9 @@ def paper000_section(R: Runner, res: dict, md: list, plt):
         "designed_max_error_deg": st_c["max_error_deg"],
         "designed_saturated_fraction": st_c["saturated_fraction"],
         "designed_4_orbits": {"final_error_deg": st4["final_error_deg"],
-                              "max_error_last_quarter_deg": st4["max_error_last_quarter_deg"]},
+                              "max_error_last_quarter_deg": st4["max_error_last_quarter_deg"],
+                              "final_error_no_deadband_deg": st4n["final_error_deg"],
+                              "coil_deadband_duty": deadband, "deadband_dipole_Am2": db_dipole},
         "pole_placement": {**pp, "captures": st_pp["captured"], "final_error_deg": st_pp["final_error_deg"]},
         "capture_criterion": f"attitude error < {CAPTURE_DEG} deg over the last quarter of the 2 orbits",
         "candidates": flown, "plant_grid": grid, "floquet_grid": {"k_s": ks_grid, "k_w": kw_grid, "rho": rho.tolist()}}
@@ -625,7 +647,12 @@ def paper000_section(R: Runner, res: dict, md: list, plt):
            f"{p['designed_max_error_deg']:.3g} deg while the initial rate is taken out; dipole "
            f"saturated {100 * p['designed_saturated_fraction']:.0f} % of cycles). Flown on to 4 "
            f"orbits: final error {p['designed_4_orbits']['final_error_deg']:.3g} deg (worst in the "
-           f"last quarter orbit {p['designed_4_orbits']['max_error_last_quarter_deg']:.3g} deg).", "",
+           f"last quarter orbit {p['designed_4_orbits']['max_error_last_quarter_deg']:.3g} deg): it "
+           "stops converging. The cause is the firmware's PWM duty deadband (coil.deadband = "
+           f"{deadband:g}, a dipole of {db_dipole:.3g} A m^2 with the firmware's coil constants): at "
+           f"3 deg law (7) asks k_S |S| / |B| ~ {ks_d * 2 * math.radians(3) / (1.5 * b_min):.2g} A m^2. "
+           f"The same 4 orbits with coil.deadband = 0: final error "
+           f"{p['designed_4_orbits']['final_error_no_deadband_deg']:.3g} deg.", "",
            "Candidates flown (k_S [N m], k_omega [N m s], multiplier, final error [deg], captured):", "",
            "| k_S | k_omega | multiplier | final error | captured |", "|---|---|---|---|---|"]
     md += [f"| {c['k_s']:.3g} | {c['k_w']:.3g} | {c['floquet']:.3f} | {c['final_error_deg']:.3g} | "
