@@ -35,6 +35,9 @@ NETNS_ENV = "ADCS_SIL_IN_NETNS"
 NETNS_SETUP = ["ip link set lo up", "ip link set lo multicast on",
                "ip route add 224.0.0.0/4 dev lo"]
 
+LCM_GROUP_URL = "udpm://239.255.76.67:7667?ttl=0"  # LCM's default
+LIVE_LOG_URL = LCM_GROUP_URL + "&recv_buf_size=4194304"
+
 EXIT_MEANING = {
     1: "internal error",
     2: "bad option or scenario",
@@ -163,16 +166,25 @@ def run_processes(args, name, scn, out, bins):
     live = out / "sil_live.lcmlog"
     try:
         if not args.no_live_log:
-            logger = subprocess.Popen([str(lcm_tool("lcm-logger")), "-q", "-f", str(live)],
+            # A large socket buffer: the lockstep runs at tens of thousands of messages per
+            # second and the logger must not fall behind (it is best effort, UDP).
+            logger = subprocess.Popen([str(lcm_tool("lcm-logger")), "-q", "-f",
+                                       "-l", LIVE_LOG_URL, str(live)],
                                       stdout=subprocess.DEVNULL)
-            # lcm-logger subscribes right after creating its file: wait for that.
-            for _ in range(300):
-                if live.exists() or logger.poll() is not None:
+            # Wait until the logger records: publish a probe (channel ADCS_SIL_PROBE, also in
+            # the live log) until its file grows; it flushes every 100 ms.
+            import lcm as lcm_py
+            probe = lcm_py.LCM()
+            t_end = time.monotonic() + 10.0
+            while time.monotonic() < t_end and logger.poll() is None:
+                probe.publish("ADCS_SIL_PROBE", b"sil_run: logger ready?")
+                if live.exists() and live.stat().st_size > 0:
                     break
-                time.sleep(0.01)
-            if logger.poll() is not None:
-                raise SilError(f"lcm-logger failed to start ({describe_rc('lcm-logger', logger.returncode)})")
-            time.sleep(0.1)
+                time.sleep(0.02)
+            del probe
+            if logger.poll() is not None or not live.exists() or live.stat().st_size == 0:
+                raise SilError("lcm-logger did not start recording within 10 s "
+                               f"({describe_rc('lcm-logger', logger.poll())})")
         fw_cmd = [str(bins["fw"]), "--scenario", str(scn), *(["--can"] if args.can else []),
                   *args.fw_arg]
         fw = subprocess.Popen(fw_cmd, env=dict(os.environ))
@@ -238,6 +250,16 @@ def load_csv(path):
     if data.size == 0:
         return None
     return {h: data[:, i] for i, h in enumerate(header)}
+
+
+def live_log_coverage(path, stats):
+    """Fraction of the exchanged samples lcm-logger caught (it is best effort); None when
+    there is no live log."""
+    if not path.exists() or not stats.get("cycles"):
+        return None
+    import lcm
+    seen = sum(1 for ev in lcm.EventLog(str(path), "r") if ev.channel == "ADCS_SENSORS")
+    return round(min(seen, stats["cycles"]) / stats["cycles"], 4)
 
 
 def summarize(csv, stats, name, transport, wall_total_s):
@@ -402,6 +424,7 @@ def main(argv=None):
         csv = load_csv(out / "sil.csv") if (out / "sil.csv").exists() else None
         if stats:
             summary = summarize(csv, stats, name, transport, wall)
+            summary["live_log_coverage"] = live_log_coverage(out / "sil_live.lcmlog", stats)
             (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
             if not args.no_plots and csv is not None:
                 try:

@@ -39,16 +39,29 @@ def test_lockstep_log_has_each_cycle_once_in_order(tmp_path):
     assert st["sim_time_s"] == pytest.approx(20.0)
 
 
-def test_live_log_replays_the_same_messages(tmp_path):
-    """lcm-logger's wall-clock log holds the same sample/answer payloads as the sim-time log."""
+def test_live_log_holds_the_same_messages_best_effort(tmp_path):
+    """lcm-logger's wall-clock log: what it caught are the sim-time log's sample and answer
+    payloads, in order.  It is best effort (UDP, and lcm-logger's subscription queue drops
+    when the logger is starved of CPU), so only most of them are required."""
     run_ok(tmp_path, "--duration-s", 5)
     sim = [(ch, m.encode()) for _, ch, m in su.read_log(tmp_path / "sil_sim.lcmlog")
            if ch in ("ADCS_SENSORS", "ADCS_CYCLE")]
     live = [(ch, m.encode()) for _, ch, m in su.read_log(tmp_path / "sil_live.lcmlog")
             if ch in ("ADCS_SENSORS", "ADCS_CYCLE")]
-    # The final end-of-run samples are on the live bus only.
+    # End-of-run samples, re-published samples and repeated answers are on the bus only.
     live = [x for x in live if not (x[0] == "ADCS_SENSORS" and _is_end(x[1]))]
-    assert live == sim
+    seen, first = set(), []
+    for x in live:
+        if x not in seen:
+            seen.add(x)
+            first.append(x)
+    pos = {x: i for i, x in enumerate(sim)}
+    idx = [pos[x] for x in first]  # KeyError: a live message the plant never exchanged
+    assert idx == sorted(idx)
+    assert len(first) >= 0.5 * len(sim)
+    s = su.summary(tmp_path)
+    assert s["live_log_coverage"] == pytest.approx(
+        sum(1 for ch, _ in first if ch == "ADCS_SENSORS") / 50, abs=0.05)
 
 
 def _is_end(raw):
