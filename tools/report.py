@@ -470,7 +470,7 @@ def paper000_section(R: Runner, res: dict, md: list, plt):
     # gain) are stable too; the plant flies each from the Fig. 2 initial conditions (the
     # capture is nonlinear: a large excursion while the initial rate is taken out) and the
     # captured one with the smallest final error is chosen; its neighbourhood is flown too.
-    ks_grid = [1e-6 * 2 ** (k / 2) for k in range(2, 21)]
+    ks_grid = [1e-6 * 2 ** (k / 2) for k in range(2, 25)]  # up to 4e-3 (the paper)
     kw_grid = [0.005 * 2 ** (k / 2) for k in range(0, 18)]
     rho = np.array([[rc.floquet_multiplier(J, w0, ks, kw, n=600) for kw in kw_grid] for ks in ks_grid])
     cand = []
