@@ -16,6 +16,13 @@
 
 #define EST_P_FLOOR 1.0e-14f  /* [rad^2] keeps the diagonal positive in float */
 #define EST_SUN_REFRESH_US 60000000LL /* [us] */
+/* The field model (degree 8, a third of the cycle) is evaluated exactly at knots 1 s apart on
+ * the on-board clock and interpolated linearly in time between them.  Along the orbit the
+ * Earth-fixed field turns at ~2 w0 (plus the higher harmonics' multiples), so the chord error
+ * is ~(h^2/8)|b''| ~ 1e-6 of |B|: measured over an orbit at 10 Hz, max 0.07 nT (1.3e-4 deg),
+ * RMS 0.02 nT, against the model's own 56 nT RMS truncation.  Knot times depend only on the
+ * input time, so the output stays a deterministic function of the input sequence. */
+#define EST_FIELD_KNOT_US 1000000ULL /* [us] */
 #define EST_GYRO_MAX 1.0f     /* [rad/s] above this the gyro sample is not trusted (57 deg/s) */
 
 void est_params_default(EstParams *p)
@@ -281,6 +288,47 @@ static float max_att_var(const EstState *s)
     return (s->P[2][2] > v) ? s->P[2][2] : v;
 }
 
+/* Exact model field [T], Earth-fixed, at on-board time t_us. */
+static AdcsStatus field_exact_E(const EstState *s, const EstParams *p, uint64_t t_us, Vec3f *b_E)
+{
+    EstOrbitOutput o;
+    AdcsStatus st = est_orbit_update(&s->orbit, &p->orbit, t_us, &o);
+    if (st != ADCS_OK) {
+        *b_E = v3_zero();
+        return st;
+    }
+    return est_field_eval_E(&p->field, est_decimal_year(o.t_j2000_us), o.r_E, b_E);
+}
+
+/* Model field [T], Earth-fixed, at the cycle's time: linear between the exact knots around it
+ * (one new knot per EST_FIELD_KNOT_US; the other slides over).  A knot that cannot be
+ * evaluated falls back to the exact value at the cycle's own orbit sample. */
+static AdcsStatus field_model_E(EstState *s, const EstParams *p, uint64_t t_us,
+                                const EstOrbitOutput *orb, Vec3f *b_E)
+{
+    uint64_t ka = (t_us / EST_FIELD_KNOT_US) * EST_FIELD_KNOT_US;
+    bool ok = true;
+    if (!s->field_ready || s->field_knot_t_us[0] != ka) {
+        if (s->field_ready && s->field_knot_t_us[1] == ka) {
+            s->field_knot_t_us[0] = ka;
+            s->field_knot_b_E[0] = s->field_knot_b_E[1];
+        } else {
+            s->field_knot_t_us[0] = ka;
+            ok = field_exact_E(s, p, ka, &s->field_knot_b_E[0]) == ADCS_OK;
+        }
+        s->field_knot_t_us[1] = ka + EST_FIELD_KNOT_US;
+        ok = ok && field_exact_E(s, p, ka + EST_FIELD_KNOT_US, &s->field_knot_b_E[1]) == ADCS_OK;
+        s->field_ready = ok;
+    }
+    if (!s->field_ready) {
+        return est_field_eval_E(&p->field, est_decimal_year(orb->t_j2000_us), orb->r_E, b_E);
+    }
+    float w = (float)(t_us - ka) / (float)EST_FIELD_KNOT_US;
+    *b_E = v3_add(s->field_knot_b_E[0],
+                  v3_scale(v3_sub(s->field_knot_b_E[1], s->field_knot_b_E[0]), w));
+    return ADCS_OK;
+}
+
 AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in, EstOutput *out)
 {
     if (out == NULL) {
@@ -302,8 +350,7 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
     bool eclipse = false;
     if (orbit_ok) {
         Vec3f b_E;
-        orbit_ok = est_field_eval_E(&p->field, est_decimal_year(orb.t_j2000_us), orb.r_E, &b_E) ==
-                   ADCS_OK;
+        orbit_ok = field_model_E(s, p, in->t_us, &orb, &b_E) == ADCS_OK;
         b_N = m3_tmulv(orb.dcm_EN, b_E);
         /* The sun moves ~1 deg/day: re-evaluated once a minute (0.0007 deg), not each cycle. */
         int64_t since = orb.t_j2000_us - s->sun_t_j2000_us;

@@ -91,6 +91,11 @@ typedef struct {
     Vec3f    sun_N;             /**< cached sun direction (refreshed every minute) */
     int64_t  sun_t_j2000_us;    /**< [us] time of sun_N */
     bool     sun_ready;         /**< sun_N valid */
+    /* Field model at two knots EST_FIELD_KNOT_US apart on the on-board clock, interpolated
+     * linearly in between (see estimator.c). */
+    uint64_t field_knot_t_us[2]; /**< [us] knot times (on-board clock) */
+    Vec3f    field_knot_b_E[2]; /**< [T] model field at the knots, Earth-fixed axes */
+    bool     field_ready;       /**< knots valid */
     EstCounters cnt;
 } EstState;
 
