@@ -82,6 +82,8 @@ def main():
     s2b = run(args.build, stand_scn, tmp / "standin2b", ["--standin"], sd)
     rtt_runs.append(per_cycle_us(s2b, "wall_exchange_s"))
     rtt_us = min(rtt_runs)
+    s1b = run(args.build, stand_scn, tmp / "standin1b", ["--standin", "--single-process"], sd)
+    memq_us = min(memq_us, per_cycle_us(s1b, "wall_exchange_s"))
     print(f"\nSIL benchmark ({'stand-ins only' if args.standin else scn}; outputs in {tmp})")
     print(f"{'run':34s} {'sim [s]':>9s} {'wall [s]':>9s} {'RTF':>9s} {'target':>8s} "
           f"{'exch us/cyc':>11s} {'plant us/cyc':>12s}")
@@ -93,10 +95,11 @@ def main():
     print(f"\nLCM round trip (udpm, 2 processes, stand-in firmware): {rtt_us:.1f} us per cycle"
           f" (lower of {rtt_runs[0]:.1f} before and {rtt_runs[1]:.1f} after the real runs)"
           f"\n   -> round-trip bound 0.1 s / RTT = {bound:.0f}x real time")
-    print(f"memq:// exchange (1 process, stand-in firmware):       {memq_us:.2f} us per cycle")
+    print(f"memq:// exchange (1 process, stand-in firmware):       {memq_us:.2f} us per cycle"
+          " (lower of two runs)")
     if r1 is not None:
-        fw_us = per_cycle_us(r1, "wall_exchange_s") - memq_us
-        print(f"firmware cycle (real app, derived):                   {fw_us:.2f} us per cycle")
+        fw_us = per_cycle_us(r1, "wall_fw_s")
+        print(f"firmware cycle (real app, timed in the 1-process run): {fw_us:.2f} us per cycle")
         print(f"plant (10 steps at 100 Hz):                           "
               f"{per_cycle_us(r1, 'wall_plant_s'):.2f} us per cycle")
         print(f"two-process lockstep: {r2['real_time_factor']:.0f}x = "

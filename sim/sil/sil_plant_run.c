@@ -61,6 +61,7 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
             (unsigned long long)st->cycles, (unsigned long long)st->plant_steps,
             (unsigned long long)st->republish, (unsigned long long)st->duplicate,
             st->wall_exchange_s, st->wall_plant_s);
+    if (o->fw_wall_s) fprintf(f, "  \"wall_fw_s\": %.6f,\n", *o->fw_wall_s);
     fprintf(f, "  \"max_abs_pwm\": %.9g,\n  \"max_abs_voltage_V\": %.9g,\n",
             st->max_abs_pwm, st->max_abs_voltage_V);
     fprintf(f, "  \"n_mode_transitions\": %d,\n  \"mode_transitions\": [", st->n_mode_transitions);

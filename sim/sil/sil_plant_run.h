@@ -22,6 +22,7 @@ typedef struct {
     int         sim_log;     /**< write the sim-time LCM log */
     int         can;         /**< coils and wheels through CAN frames and the TCU model */
     int         truth_att;   /**< give the firmware the true q_BO (ADCS_IN_ATT_EXT) */
+    const double *fw_wall_s; /**< single process: the firmware's wall time, for the stats */
 } SilRunOptions;
 
 #define SIL_MAX_TRANSITIONS 64

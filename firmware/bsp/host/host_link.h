@@ -51,6 +51,7 @@ typedef struct {
     int    (*hook_output)(void *ctx, const AdcsCycleOutput *out);
     /* counters */
     int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad, n_dropped;
+    double   fw_wall_s;        /**< [s] wall time inside fwb_cycle (benchmark only) */
     lcm_subscription_t *sub;
 } HostLink;
 
