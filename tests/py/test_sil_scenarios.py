@@ -200,3 +200,16 @@ def test_truth_attitude_reaches_the_firmware(tmp_path):
     # Same rotation to float precision (acos near 1 would magnify the float rounding).
     diff = np.minimum(np.linalg.norm(q_true - q_fw, axis=1), np.linalg.norm(q_true + q_fw, axis=1))
     assert diff[ok].max() < 1e-6
+
+
+def test_default_full_run_through_can_detumbles_within_1_5_orbits(tmp_path):
+    """The same acceptance run with the coils commanded only through CAN frames to the TCU
+    model (--can), single process."""
+    r = su.sil_run("--can", "--out", tmp_path, "--single-process", "--no-plots", "default",
+                   timeout=900)
+    assert r.returncode == 0, r.stderr
+    s = su.summary(tmp_path)
+    assert s["transport"] == "memq+can"
+    assert s["detumble_time_s"] is not None
+    assert s["detumble_time_s"] <= 1.5 * s["orbit_period_s"]
+    assert [m["to"] for m in s["mode_transitions"]][:2] == ["DETUMBLE", "STABILIZE"]
