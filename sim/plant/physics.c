@@ -222,26 +222,12 @@ static void unpack(const double *x, PhysicsState *s)
     memcpy(s->coil_current, x + 10, 3 * sizeof(double));
 }
 
-/* The values PhysicsDerived depends on, in key order. */
-static void derived_key(const PhysicsParams *p, double dt, double key[20])
-{
-    for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) {
-            key[3 * i + j] = p->inertia_B[i][j];
-        }
-        key[9 + i] = p->wheels[i].i_m_kgm2;
-        key[14 + i] = p->coils[i].g_th_W_per_C;
-        key[17 + i] = p->coils[i].c_th_J_per_C;
-    }
-    key[12] = p->wheels_present ? 1.0 : 0.0;
-    key[13] = dt;
-}
-
-/* Fills d for (p, dt); the cache stays untouched when the inertia cannot be inverted. */
+/* Fills d for (p, dt); the cache stays untouched when the inertia cannot be inverted.  Every
+ * value is computed by the same expression ctx_init() uses. */
 static PhysStatus derived_compute(const PhysicsParams *p, double dt, PhysicsDerived *d)
 {
     PhysicsDerived n;
-    derived_key(p, dt, n.key);
+    memset(&n, 0, sizeof n);
     body_inertia(p, n.ib);
     PhysStatus st = dm3_inverse(DM3_C(n.ib), n.ib_inv);
     if (st != PHYS_OK) {
@@ -250,7 +236,16 @@ static PhysStatus derived_compute(const PhysicsParams *p, double dt, PhysicsDeri
     for (int i = 0; i < 3; i++) {
         const CoilParams *cp = &p->coils[i];
         n.decay[i] = exp(-cp->g_th_W_per_C * dt / cp->c_th_J_per_C); /* as coil_temp_step */
+        n.inv_l[i] = 1.0 / cp->l_H;
+        if (p->wheels_present) {
+            const WheelParams *w = &p->wheels[i];
+            n.inv_im[i] = 1.0 / w->i_m_kgm2;
+            n.k_motor[i] = w->i_m_kgm2 / w->t_g_s;
+            n.inv_wc[i] = 1.0 / w->omega_coulomb_rad_s;
+        }
     }
+    memcpy(&n.params, p, sizeof n.params);
+    n.dt_s = dt;
     n.valid = true;
     *d = n;
     return PHYS_OK;
@@ -258,21 +253,12 @@ static PhysStatus derived_compute(const PhysicsParams *p, double dt, PhysicsDeri
 
 static bool derived_current(const PhysicsParams *p, double dt, const PhysicsDerived *d)
 {
-    if (!d->valid) {
-        return false;
-    }
-    double key[20];
-    derived_key(p, dt, key);
-    for (int k = 0; k < 20; k++) {
-        if (key[k] != d->key[k]) {
-            return false;
-        }
-    }
-    return true;
+    return d->valid && d->dt_s == dt && memcmp(&d->params, p, sizeof *p) == 0;
 }
 
 static void ctx_fill(StepCtx *c, const PhysicsState *s, const PhysicsParams *p,
-                     const PhysicsInputs *in);
+                     const PhysicsInputs *in, const double inv_l[3], const double inv_im[3],
+                     const double k_motor[3], const double inv_wc[3]);
 
 /* Context for a step of dt: the cached derived constants, refreshed when stale. */
 static PhysStatus ctx_init_step(StepCtx *c, PhysicsState *s, const PhysicsParams *p,
@@ -284,11 +270,12 @@ static PhysStatus ctx_init_step(StepCtx *c, PhysicsState *s, const PhysicsParams
             return st;
         }
     }
+    const PhysicsDerived *d = &s->derived;
     c->p = p;
     c->in = in;
-    memcpy(c->ib, s->derived.ib, sizeof c->ib);
-    memcpy(c->ib_inv, s->derived.ib_inv, sizeof c->ib_inv);
-    ctx_fill(c, s, p, in);
+    memcpy(c->ib, d->ib, sizeof c->ib);
+    memcpy(c->ib_inv, d->ib_inv, sizeof c->ib_inv);
+    ctx_fill(c, s, p, in, d->inv_l, d->inv_im, d->k_motor, d->inv_wc);
     return PHYS_OK;
 }
 
@@ -302,13 +289,26 @@ static PhysStatus ctx_init(StepCtx *c, const PhysicsState *s, const PhysicsParam
     if (st != PHYS_OK) {
         return st;
     }
-    ctx_fill(c, s, p, in);
+    double inv_l[3], inv_im[3] = {0.0, 0.0, 0.0}, k_motor[3] = {0.0, 0.0, 0.0};
+    double inv_wc[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < 3; i++) {
+        inv_l[i] = 1.0 / p->coils[i].l_H;
+        if (p->wheels_present) {
+            const WheelParams *w = &p->wheels[i];
+            inv_im[i] = 1.0 / w->i_m_kgm2;
+            k_motor[i] = w->i_m_kgm2 / w->t_g_s;
+            inv_wc[i] = 1.0 / w->omega_coulomb_rad_s;
+        }
+    }
+    ctx_fill(c, s, p, in, inv_l, inv_im, k_motor, inv_wc);
     return PHYS_OK;
 }
 
-/* Everything of the context but the inertia. */
+/* Everything of the context but the inertia; the reciprocals come from the caller (cached or
+ * computed by the same expressions). */
 static void ctx_fill(StepCtx *c, const PhysicsState *s, const PhysicsParams *p,
-                     const PhysicsInputs *in)
+                     const PhysicsInputs *in, const double inv_l[3], const double inv_im[3],
+                     const double k_motor[3], const double inv_wc[3])
 {
     for (int i = 0; i < 3; i++) {
         const CoilParams *cp = &p->coils[i];
@@ -319,17 +319,17 @@ static void ctx_fill(StepCtx *c, const PhysicsState *s, const PhysicsParams *p,
         c->v_coil[i] = coil_bridge_voltage(in->coil_duty[i], in->supply_V);
         c->temp_C[i] = s->coil_temp_C[i];
         c->r_coil[i] = coil_resistance(cp, s->coil_temp_C[i]);
-        c->inv_l[i] = 1.0 / cp->l_H;
+        c->inv_l[i] = inv_l[i];
         c->k_dip[i] = cp->k_Am2_per_A;
         c->m_max[i] = cp->m_max_Am2;
         if (p->wheels_present) {
             const WheelParams *w = &p->wheels[i];
-            c->inv_im[i] = 1.0 / w->i_m_kgm2;
-            c->k_motor[i] = in->wheel_coast[i] ? 0.0 : w->i_m_kgm2 / w->t_g_s;
+            c->inv_im[i] = inv_im[i];
+            c->k_motor[i] = in->wheel_coast[i] ? 0.0 : k_motor[i];
             c->w_target[i] = w->mu_rad_s_per_V * c->u_wheel[i];
             c->c_visc[i] = w->c_visc_Nms;
             c->tau_c[i] = w->tau_coulomb_Nm;
-            c->inv_wc[i] = 1.0 / w->omega_coulomb_rad_s;
+            c->inv_wc[i] = inv_wc[i];
         } else {
             c->inv_im[i] = c->k_motor[i] = c->w_target[i] = 0.0;
             c->c_visc[i] = c->tau_c[i] = c->inv_wc[i] = 0.0;

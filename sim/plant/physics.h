@@ -37,15 +37,21 @@ typedef struct {
 } PhysicsParams;
 
 /** Constants derived from the parameters and the step, cached by physics_step so that it does
- *  not recompute them (I_b, its inverse, the coils' thermal decay factor) every step.  Internal:
- *  the cache is checked against the values it came from (key) at every step and recomputed when
- *  any differs, so parameters may still be edited between steps; a zeroed state is fine. */
+ *  not recompute them (I_b, its inverse, reciprocals, the coils' thermal decay factor) every
+ *  step.  Internal: the cache holds a copy of the parameters and dt it came from, compared at
+ *  every step (memcmp) and recomputed on any difference, so parameters may still be edited
+ *  between steps; a zeroed state is fine. */
 typedef struct {
     bool   valid;
-    double key[20];          /**< inertia_B (9), I_M (3), wheels_present, dt, g_th (3), c_th (3) */
+    PhysicsParams params;    /**< the parameters the values below come from */
+    double dt_s;             /**< [s] the step they come from */
     double ib[3][3];         /**< [kg m^2] I_b = I_locked - diag(I_M) */
     double ib_inv[3][3];     /**< [1/(kg m^2)] */
     double decay[3];         /**< exp(-g_th dt / c_th) per coil (unused when g_th <= 0) */
+    double inv_l[3];         /**< [1/H] coil 1/L */
+    double inv_im[3];        /**< [1/(kg m^2)] rotor 1/I_M (0 without wheels) */
+    double k_motor[3];       /**< [N m s] I_M/T_g (0 without wheels) */
+    double inv_wc[3];        /**< [s/rad] 1/omega_coulomb (0 without wheels) */
 } PhysicsDerived;
 
 typedef struct {
