@@ -34,7 +34,6 @@ import report_calc as rc  # noqa: E402
 import similarity  # noqa: E402
 
 CAPTURE_DEG = 5.0          # captured: attitude error below this over the last quarter orbit
-SIL_SLEW_T_S = 5.0         # earliest time-tagged SLEW the SIL's MEKF-based firmware accepts here
 N_CANDIDATES = 8           # Floquet candidates flown with the plant (paper 000 gain design)
 SIM_TOL = 0.02             # similarity tolerance, rad and omega/omega0 (see REPORT.md)
 PAPER001 = {"beta": [-0.64, 0.37, 0.68], "gamma": [0.58, 0.47, 0.66], "mu": [0.0, -0.80, 0.57],
@@ -698,12 +697,13 @@ def slew_metrics(t, mode, q, w_bn, H, U, e_B, qt):
 
 
 def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
-    # The shipped scenario (target slew.axis_* / slew.angle_deg = the paper's example) with
-    # its time-tagged SLEW command moved from 20 s to 0 s and autonomous modes off: while the
-    # firmware waits in SAFE/DETUMBLE the wheels get 0 V, and the plant's motor
-    # (T_g H' + H = mu I_M U) brakes them, so by 20 s H0 has gone into the body (0.4 1/s about
-    # x) and the slew is no longer the paper's rest-to-rest case with H0 = 20 N m s (the
-    # shipped run is kept in section 5).  Flown by the SIL, and controller-only in report_loop.
+    e_t = np.array([-0.8, 0.33, 0.47])   # the scenario's slew.axis_* (normalized by the firmware)
+    e_t /= np.linalg.norm(e_t)
+    # target q_BO (relative to O): the body turned 100 deg about e
+    qt = np.concatenate([[math.cos(math.radians(50.0))], math.sin(math.radians(50.0)) * e_t])
+
+    # (a) controller only, the paper's case exactly: the shipped scenario with its time-tagged
+    # SLEW moved to t = 0 (autonomous modes off), truth attitude; the plan is dumped.
     scn = R.scenario("paper001_slew_t0", "paper001_slew",
                      {"fw.mode.tt_t_s": "0 s", "fw.mode.auto": "0 -"})
     d, info = R.run("paper001_slew_ctl", scn, mode=None, every=1, plan=True)
@@ -711,63 +711,66 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
     if plan is None:
         raise ReportError(f"the firmware did not enter SLEW: {info['events']}")
     e_B = np.array(plan["e_B"])
-    # the target of the scenario (slew.axis_*, slew.angle_deg; relative to O): the plan's axis
-    # and angle are from the attitude at SLEW entry, which has drifted from O by then (the body
-    # is inertially at rest, O turns at omega0)
-    e_t = np.array([-0.8, 0.33, 0.47])
-    e_t /= np.linalg.norm(e_t)
-    qt = np.concatenate([[math.cos(math.radians(50.0))], math.sin(math.radians(50.0)) * e_t])
+    H_c = np.stack([d["h_x"], d["h_y"], d["h_z"]], 1)
+    W_c = np.stack([d["w_bn_x"], d["w_bn_y"], d["w_bn_z"]], 1)
+    U_c = np.stack([d["u_x"], d["u_y"], d["u_z"]], 1)
     ctl = slew_metrics(d["t_s"], d["mode"], np.stack([d[k] for k in ("q0", "q1", "q2", "q3")], 1),
-                       np.stack([d["w_bn_x"], d["w_bn_y"], d["w_bn_z"]], 1),
-                       np.stack([d["h_x"], d["h_y"], d["h_z"]], 1),
-                       np.stack([d["u_x"], d["u_y"], d["u_z"]], 1), e_B, qt)
+                       W_c, H_c, U_c, e_B, qt)
+    i0 = int(np.argmax(d["mode"] == 3))
+    ctl["h_at_entry_Nms"] = float(np.linalg.norm(H_c[i0]))
+    ctl["rate_at_entry_rad_s"] = float(np.linalg.norm(W_c[i0]))
 
-    # the SIL run (MEKF attitude from the magnetometer, sun sensor and gyro)
-    # The SIL (attitude from the MEKF): the earliest time-tagged SLEW it accepts is once the
-    # estimate is valid (refused at 0-2 s here, retried after 10 s), by which time the 0 V
-    # wheels have lost most of H0: flown at 5 s to show it, not as the paper's case.
-    scn_sil = R.scenario("paper001_slew_sil", "paper001_slew",
-                         {"fw.mode.tt_t_s": f"{SIL_SLEW_T_S:g} s", "fw.mode.auto": "0 -"})
-    so = R.out / "sil_paper001_slew_sil"
-    cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), str(scn_sil), "--build", str(build),
+    # (b) the SIL run of the shipped scenario as it is (MEKF attitude, autonomous modes, the
+    # scenario's own time-tagged SLEW command)
+    so = R.out / "sil_paper001_slew"
+    cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), "paper001_slew", "--build", str(build),
            "--single-process", "--out", str(so), "--csv-every", "1", "--no-plots", "--quiet"]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
-    sil = None
-    H_ctl = np.stack([d["h_x"], d["h_y"], d["h_z"]], 1)
-    ctl["h_at_entry_Nms"] = float(np.linalg.norm(H_ctl[int(np.argmax(d["mode"] == 3))]))
-    ctl["rate_at_entry_rad_s"] = float(np.linalg.norm(
-        [d[f"w_bn_{k}"][int(np.argmax(d["mode"] == 3))] for k in "xyz"]))
+    sil = sil_series = None
+    sil_note = ""
     if r.returncode == 0:
         s = load_csv(so / "sil.csv")
         H_s = np.stack([s[f"h_wheel_{k}_Nms"] for k in "xyz"], 1)
-        w_s = np.stack([s[f"omega_BN_{k}_rad_s"] for k in "xyz"], 1)
-        sil = slew_metrics(s["t_s"], s["fw_mode"], np.stack([s[f"q_BO_{k}"] for k in "wxyz"], 1),
-                           w_s, H_s, np.stack([s[f"fw_wheel_voltage_{k}_V"] for k in "xyz"], 1),
-                           e_B, qt)
-        i0 = int(np.argmax(s["fw_mode"] == 3))
-        sil["h_at_entry_Nms"] = float(np.linalg.norm(H_s[i0]))
-        sil["rate_at_entry_rad_s"] = float(np.linalg.norm(w_s[i0]))
-        # and the same with the command at t = 0, to show when the firmware accepts it
-        s0 = R.scenario("paper001_slew_sil_t0", "paper001_slew",
-                        {"fw.mode.tt_t_s": "0 s", "fw.mode.auto": "0 -"})
-        o0 = R.out / "sil_paper001_slew_sil_t0"
-        r0 = subprocess.run([sys.executable, str(ROOT / "tools" / "sil_run.py"), str(s0), "--build",
-                             str(build), "--single-process", "--out", str(o0), "--no-plots", "--quiet"],
-                            capture_output=True, text=True, cwd=ROOT)
-        if r0.returncode == 0:
-            tr0 = json.loads((o0 / "summary.json").read_text())["mode_transitions"]
-            sil["t0_command_slew_entry_s"] = next((m_["t_s"] for m_ in tr0 if m_["to"] == "SLEW"), None)
+        W_s = np.stack([s[f"omega_BN_{k}_rad_s"] for k in "xyz"], 1)
+        U_s = np.stack([s[f"fw_wheel_voltage_{k}_V"] for k in "xyz"], 1)
+        try:
+            sil = slew_metrics(s["t_s"], s["fw_mode"], np.stack([s[f"q_BO_{k}"] for k in "wxyz"], 1),
+                               W_s, H_s, U_s, e_B, qt)
+            j0 = int(np.argmax(s["fw_mode"] == 3))
+            sil["h_at_entry_Nms"] = float(np.linalg.norm(H_s[j0]))
+            sil["rate_at_entry_rad_s"] = float(np.linalg.norm(W_s[j0]))
+            sil_series = (s["t_s"], H_s, U_s)
+        except ReportError as e:
+            sil_note = f"the SIL run never entered SLEW ({e})"
     else:
-        log(f"SIL run of the slew failed: {r.stderr.strip()[-300:]}")
-    src = "report_loop (plant + firmware app, truth attitude, SLEW at t = 0)"
-    t = d["t_s"]
-    H = H_ctl
-    U = np.stack([d["u_x"], d["u_y"], d["u_z"]], 1)
-    head = ctl
+        sil_note = "the SIL run failed: " + (r.stderr.strip().splitlines() or ["?"])[-1]
+    h0 = float(np.linalg.norm(H_c[0]))
+    tt = subprocess.run([str(build / "host" / "sil" / "adcs_fw"), "--scenario",
+                         str(ROOT / "sim" / "scenarios" / "paper001_slew.scn"), "--print-param",
+                         "mode.tt_t_s"], capture_output=True, text=True)
+    try:
+        tt_cmd = float(tt.stdout.strip())
+    except ValueError:
+        tt_cmd = float("nan")
+    # The SIL is the headline when it flew the paper's case: H0 still in the wheels and the
+    # body at rest at SLEW entry, slew done.  Otherwise the controller-only run, and why.
+    sil_ok = bool(sil and sil["slew_time_s"] is not None and sil["h_at_entry_Nms"] > 0.95 * h0
+                  and sil["rate_at_entry_rad_s"] < 0.1 * 0.08)
+    if sil and not sil_ok:
+        sil_note = (f"at SLEW entry ({sil['t_slew_start_s']:.1f} s) the SIL's wheels held "
+                    f"{sil['h_at_entry_Nms']:.3g} of {h0:.3g} N m s and the body turned at "
+                    f"{sil['rate_at_entry_rad_s']:.3g} 1/s: not the paper's rest-to-rest case")
+    head, src = (sil, "SIL run of sim/scenarios/paper001_slew.scn (tools/sil_run.py --single-process)") \
+        if sil_ok else (ctl, "report_loop (plant + firmware app, truth attitude, SLEW at t = 0)")
+    if sil_ok:
+        t, H, U = sil_series
+    else:
+        t, H, U = d["t_s"], H_c, U_c
+
     w_inf_full = plan["mu_im"] * plan["u_max_full"] / plan["d_major"]
     bound = rc.time_optimal_bound(plan["phi0"], w_inf_full, plan["tau"], 0.08)
     R_xi = np.array(plan["r_xi"])
-    strip = lambda m: {k: v for k, v in m.items() if k != "phidot"}  # noqa: E731
+    strip = lambda m: {k: v for k, v in m.items() if k != "phidot"} if m else None  # noqa: E731
     res["paper001"] = {
         "beta": plan["beta_B"], "gamma": R_xi[:, 0].tolist(), "nu": R_xi[:, 1].tolist(),
         "mu": R_xi[:, 2].tolist(), "R": R_xi.tolist(), "H0_xi": plan["h0_xi"],
@@ -777,15 +780,21 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
         "speed_gain_rad_s_V": plan["mu_im"] / 0.15,
         "slew_time_s": head["slew_time_s"], "time_optimal_bound_s": bound["T"], "bound": bound,
         "peak_voltage_V": head["peak_voltage_V"], "final_error_deg": head["final_error_deg"],
-        "source": src, "controller_only": strip(ctl), "sil": strip(sil) if sil else None,
-        "sil_slew_command_t_s": SIL_SLEW_T_S,
-        "sil_error": None if sil else r.stderr.strip()[-300:], "paper": PAPER001}
+        "sil_slew_command_t_s": tt_cmd,
+        "source": src, "controller_only": strip(ctl), "sil": strip(sil), "sil_note": sil_note or None,
+        "paper": PAPER001}
 
     fig, axs = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
     ts = t - head["t_slew_start_s"]
     st = head["slew_time_s"] or 60.0
     m = (ts >= -2) & (ts <= st + 15)
     axs[0].plot(ts[m], head["phidot"][m], label="phi' = omega_BN . e")
+    other = ctl if sil_ok else sil
+    if other is not None:
+        tt0 = (d["t_s"] if sil_ok else sil_series[0]) - other["t_slew_start_s"]
+        mo = (tt0 >= -2) & (tt0 <= st + 15)
+        axs[0].plot(tt0[mo], other["phidot"][mo], "k:", lw=1,
+                    label="phi', " + ("controller only (truth attitude)" if sil_ok else "SIL (MEKF)"))
     axs[0].axhline(0.08, color="k", ls="--", lw=0.6, label="rate limit 0.08 1/s")
     axs[0].set_ylabel("phi' [1/s]")
     for i, c in enumerate("xyz"):
@@ -801,7 +810,7 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
         ax.legend(fontsize=8)
         ax.axvline(st, color="r", lw=0.8, ls="--")
     axs[0].set_title("Paper 001 Fig. 3: 100 deg slew, H0 = (20, 0, 0) N m s, firmware SLEW mode\n"
-                     "(plant + firmware app in report_loop, truth attitude; red: slew done)")
+                     f"({'SIL' if sil_ok else 'plant + firmware app, truth attitude'}; red: slew done)")
     fig.tight_layout()
     fig.savefig(R.out / "paper001_fig3.png", dpi=110)
     plt.close(fig)
@@ -814,23 +823,20 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
     def opt(x, n=3):
         return fmt(x, n) if x is not None else "not done"
 
-    cols = [("controller only (truth attitude, SLEW at 0 s)", ctl),
-            (f"SIL (MEKF attitude, SLEW command at {SIL_SLEW_T_S:g} s)", sil)]
+    cols = [("SIL, shipped scenario (MEKF attitude)", sil),
+            ("controller only (truth attitude, SLEW at 0 s)", ctl)]
     md += ["## 4. Paper 001: 100 deg slew with H0 = (20, 0, 0) N m s", "",
            "Plant: sim/scenarios/paper001_slew.scn (I = diag(50, 70, 90), I_M = 0.15, T_g = 3.33 s, "
-           "24 V, 0.08 1/s, target slew.axis = (-0.8, 0.33, 0.47), slew.angle_deg = 100; the "
-           "plant's wheels have bearing friction; no external torque) with its time-tagged SLEW "
-           "command (fw.mode.tt_mode = 3) moved from 20 s to 0 s and mode.auto = 0: as shipped, "
-           "the wheels get 0 V in SAFE/DETUMBLE for 20 s, the plant's motor model brakes them and "
-           "H0 flows into the body (section 5: |H| and body rate at SLEW entry of the shipped run), which is "
-           "not the paper's rest-to-rest slew with H0 = 20 N m s. The firmware plans with "
-           "firmware/core/slew on entering SLEW and flies the plan with feedback, then POINT. "
-           f"Speed gain mu = {p['speed_gain_rad_s_V']:.4g} rad/s/V (the firmware's documented "
-           "default: 6000 rpm no-load at 24 V; the paper omits mu; peak wheel speed below "
-           "shows it stays inside the 628 rad/s limit). Run twice: the SIL "
-           "(tools/sil_run.py, attitude from the firmware's MEKF) and report_loop with the "
-           "truth attitude (the paper's case: the slew starts at t = 0 with H0 intact); the table "
-           "is the plan the firmware made in the latter (dumped from the app's state).", "",
+           "24 V, 0.08 1/s, target slew.axis = (-0.8, 0.33, 0.47), slew.angle_deg = 100, its "
+           "time-tagged SLEW command; the plant's wheels have bearing friction; no external "
+           "torque). The firmware plans with firmware/core/slew on entering SLEW, flies the plan "
+           "with feedback, then POINT. Speed gain mu = "
+           f"{p['speed_gain_rad_s_V']:.4g} rad/s/V (the firmware's documented default: 6000 rpm "
+           "no-load at 24 V; the paper omits mu; the peak wheel speed below stays inside the "
+           "628 rad/s limit). Flown twice: the SIL (tools/sil_run.py, the scenario as shipped, "
+           "attitude from the firmware's MEKF) and report_loop with the truth attitude and the "
+           "SLEW command moved to t = 0 (mode.auto = 0), the paper's case exactly; the table is "
+           "the plan the firmware made in the latter (dumped from the app's state).", "",
            "| quantity | firmware plan | paper |", "|---|---|---|",
            f"| Euler axis e, angle | {v(p['e_B'])}, {p['phi0_deg']:.2f} deg | (-0.8, 0.33, 0.47) (not unit), 100 deg |",
            f"| beta (torque direction) | {v(p['beta'])} | {v(PAPER001['beta'])} |",
@@ -846,9 +852,14 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            f"Plan: T = {p['plan_T_s']:.2f} s (accel to {p['plan_t1_s']:.2f} s, coast to "
            f"{p['plan_t2_s']:.2f} s), acceleration voltage fraction f = {p['plan_frac']:.3f} "
            + ("(lowered so the summed group voltages fit)" if p["plan_frac"] < 1 else "") +
-           f", planned peak |U| {p['plan_u_peak_V']:.2f} V, "
-           f"flags {p['plan_flags']}.", "",
+           f", planned peak |U| {p['plan_u_peak_V']:.2f} V, flags {p['plan_flags']}.", "",
            "| result | " + " | ".join(c for c, _ in cols) + " |", "|---|---|---|",
+           "| SLEW entry [s] | " +
+           " | ".join(f"{m_['t_slew_start_s']:.1f}" if m_ else "-" for _, m_ in cols) + " |",
+           "| \\|H\\| at SLEW entry [N m s] | " +
+           " | ".join(f"{m_['h_at_entry_Nms']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
+           "| body rate at SLEW entry [1/s] | " +
+           " | ".join(f"{m_['rate_at_entry_rad_s']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
            "| slew time (SLEW entry to slew done -> POINT) [s] | " +
            " | ".join(opt(m_["slew_time_s"], 4) if m_ else "-" for _, m_ in cols) + " |",
            f"| analytic time-optimal bound [s] | {p['time_optimal_bound_s']:.2f} | {p['time_optimal_bound_s']:.2f} |",
@@ -858,20 +869,13 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            " | ".join(opt(m_["final_error_deg"]) if m_ else "-" for _, m_ in cols) + " |",
            "| attitude error at the end of the run (POINT) [deg] | " +
            " | ".join(f"{m_['error_at_end_of_run_deg']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
-           "| \\|H\\| at SLEW entry [N m s] | " +
-           " | ".join(f"{m_['h_at_entry_Nms']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
-           "| body rate at SLEW entry [1/s] | " +
-           " | ".join(f"{m_['rate_at_entry_rad_s']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
            "| peak wheel speed [rad/s] | " +
            " | ".join(f"{m_['wheel_speed_peak_rad_s']:.1f}" if m_ else "-" for _, m_ in cols) + " |", "",
-           f"results.json's paper001 headline figures are from: {src}. The SIL column is the "
-           "same scenario through tools/sil_run.py with the attitude from the MEKF: the firmware "
-           "refuses SLEW until the estimate is valid (the same command at 0 s entered SLEW only at "
-           f"{fmt((sil or {}).get('t0_command_slew_entry_s') or float('nan'))} s, after the "
-           f"refusal's 10 s retry; at {SIL_SLEW_T_S:g} s it is accepted), and while it waits the wheels get 0 V and the "
-           "plant's motor model brakes them (T_g H' + H = 0), so most of H0 is already in the "
-           "body: not the paper's case, shown for what the flight path does."
-           + ("" if sil else f" SIL error: `{p['sil_error']}`"), "",
+           f"results.json's paper001 headline figures and Fig. 3 are from: **{src}**"
+           + (f" ({sil_note})" if sil_note else "") + "."
+           + (f" The scenario commands SLEW at {tt_cmd:g} s; the SIL's firmware entered it at "
+              f"{sil['t_slew_start_s']:.1f} s (SLEW needs a valid MEKF attitude and healthy sensors and wheels; a refused time-tagged command is retried every 10 s)."
+              if sil and abs(sil["t_slew_start_s"] - tt_cmd) > 0.15 else ""), "",
            "Time-optimal bound: rest-to-rest about the same eigenaxis with the major wheel's "
            "first-order motor at +-U_ms (T_g phi'' + phi' = w_inf u, |u| <= 1, w_inf = mu I_M U_ms / D, "
            f"D = |(I e)_s| = {plan['d_major']:.3g} kg m^2, w_inf = {w_inf_full:.3g} 1/s) and the rate "
@@ -891,7 +895,7 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
 
 def sil_section(build: Path, R: Runner, res: dict, md: list):
     out = {}
-    for name in ("paper000_fig2", "paper001_slew"):
+    for name in ("paper000_fig2",):
         o = R.out / f"sil_{name}"
         cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), name, "--build", str(build),
                "--single-process", "--out", str(o), "--no-plots", "--quiet", "--csv-every", "1"]
@@ -915,19 +919,16 @@ def sil_section(build: Path, R: Runner, res: dict, md: list):
             entry["error"] = (r.stderr.strip().splitlines() or ["?"])[-1]
         out[name] = entry
     res["sil"] = out
-    md += ["## 5. SIL runs of the shipped scenarios (tools/sil_run.py --single-process)", "",
+    md += ["## 5. SIL run of the shipped paper000_fig2 (tools/sil_run.py --single-process)", "",
            "As shipped: MEKF attitude, autonomous modes, the firmware's default magnetic period "
-           "and coils-off window. Errors are relative to O (paper001_slew: 100 deg = on target).", ""]
+           "and coils-off window, the scenario's gains. (paper001_slew's SIL run is in section 4.)", ""]
     for name, e in out.items():
         if e["exit"] == 0:
             tr = ", ".join(f"{m['from']}->{m['to']} at {m['t_s']:.0f} s" for m in e["mode_transitions"] or [])
             md.append(f"- {name}: ran ({e['sim_time_s']:.0f} s simulated, {e['wall_s']} s wall); "
                       f"final attitude error {fmt(e['final_attitude_error_deg'] or float('nan'))} deg; "
                       f"modes: {tr or 'none'}; peak |U| {fmt(e['max_abs_voltage_V'] or 0)} V"
-                      + (f"; at SLEW entry ({e['slew_entry']['t_s']:.1f} s) |H| = "
-                         f"{e['slew_entry']['h_Nms']:.3g} N m s of the initial 20 and the body turns at "
-                         f"{e['slew_entry']['rate_rad_s']:.3g} 1/s (0 V wheels brake in SAFE/DETUMBLE)"
-                         if e.get("slew_entry") else "") + ".")
+                      + ".")
         else:
             md.append(f"- {name}: **failed** (exit {e['exit']}): `{e['error']}`")
     md += ["", "The SIL has no input for the truth attitude (ADCS_IN_ATT_EXT), so the "

@@ -1,8 +1,9 @@
 /* report_loop: the project's plant (sim/plant) and firmware application (firmware/app) in one
  * process, in lockstep, for the paper reproductions of tools/report.py.
  *
- * Same loop as the SIL (sim/sil/sil_plant_run.c: sample at the cycle start, firmware cycle,
- * coils on for the commanded on-time then off, plant steps to the next cycle), plus what the
+ * Same loop as the SIL (sim/sil/sil_plant_run.c + sil_plant_backend.c: sample at the cycle
+ * start, firmware cycle, coils on for the commanded on-time then off, a disabled wheel drive
+ * opens its bridge, plant steps to the next cycle), plus what the
  * SIL does not offer:
  *   --att-ext      the plant's true q_BO is handed to the firmware as ADCS_IN_ATT_EXT
  *                  (controller-only runs: the law and the dynamics, not the estimator)
@@ -14,6 +15,7 @@
  * input (message on stderr).
  */
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -293,12 +295,15 @@ int main(int argc, char **argv)
         }
         if (k == n_cycles) break;
         double duty[3], volt[3];
+        bool drive_off[3];
         for (int i = 0; i < 3; i++) {
             duty[i] = out.coil_enable ? (double)out.pwm_duty[i] : 0.0;
             volt[i] = out.wheel_enable ? (double)out.wheel_voltage[i] : 0.0;
+            drive_off[i] = !out.wheel_enable; /* as the SIL: a disabled drive opens the bridge */
         }
         plant_set_coil_duty(&g_plant, duty);
         plant_set_wheel_voltage(&g_plant, volt);
+        plant_set_wheel_drive_off(&g_plant, drive_off);
         const double on_s = (double)out.coil_on_time_s;
         static const double off[3] = {0.0, 0.0, 0.0};
         for (long i = 0; i < n_sub; i++) {
