@@ -14,7 +14,9 @@
 
 SCENARIO ?= default
 # Extra tools/sil_run.py options, e.g. SIL_ARGS='--can' or '--single-process' or '--host-net'
-SIL_ARGS ?=
+# Default: the firmware commands coils and wheels only through CAN frames to the TCU model
+# (sim/tcu), as on the flight board; SIL_ARGS= applies its commands to the plant directly.
+SIL_ARGS ?= --can
 
 SIL_LCM_SRC   := $(sort $(wildcard sim/lcmtypes/*.lcm))
 SIL_GEN       := $(BUILD)/gen/lcm
