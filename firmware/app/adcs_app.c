@@ -306,7 +306,10 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
         q_normalize(in->att_q_BO, &qe) == ADCS_OK && a->gyro.valid) {
         *q_BO = qe;
         *dcm_BO = q_to_dcm(qe);
-        *w_BO = v3_sub(a->gyro.omega_B, m3_mulv(*dcm_BO, *w0_O));
+        /* The gyro bias still comes from the estimator: law (7)'s k_w/k_S ratio (~1e4 s)
+         * turns an uncorrected 0.01 deg/s bias into tens of degrees of standing error. */
+        Vec3f bias = a->estOut.valid ? a->estOut.bias_B : v3_zero();
+        *w_BO = v3_sub(v3_sub(a->gyro.omega_B, bias), m3_mulv(*dcm_BO, *w0_O));
         *att_valid = true;
         *diverged = false;
         a->cnt.att_ext_used++;
