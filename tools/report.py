@@ -693,6 +693,7 @@ def slew_metrics(t, mode, q, w_bn, H, U, e_B, qt):
             "final_error_deg": err_deg(pt[0]) if pt.size else None,
             "error_at_end_of_run_deg": err_deg(len(t) - 1),
             "wheel_speed_peak_rad_s": float(np.abs(H).max() / 0.15),
+            "peak_phidot_rad_s": float(np.abs((w_bn @ e_B)[in_slew]).max()),
             "phidot": w_bn @ e_B}
 
 
@@ -870,7 +871,9 @@ def paper001_section(build: Path, R: Runner, res: dict, md: list, plt):
            "| attitude error at the end of the run (POINT) [deg] | " +
            " | ".join(f"{m_['error_at_end_of_run_deg']:.3g}" if m_ else "-" for _, m_ in cols) + " |",
            "| peak wheel speed [rad/s] | " +
-           " | ".join(f"{m_['wheel_speed_peak_rad_s']:.1f}" if m_ else "-" for _, m_ in cols) + " |", "",
+           " | ".join(f"{m_['wheel_speed_peak_rad_s']:.1f}" if m_ else "-" for _, m_ in cols) + " |",
+           "| peak \\|phi'\\| during SLEW [1/s] (limit 0.08) | " +
+           " | ".join(f"{m_['peak_phidot_rad_s']:.3f}" if m_ else "-" for _, m_ in cols) + " |", "",
            f"results.json's paper001 headline figures and Fig. 3 are from: **{src}**"
            + (f" ({sil_note})" if sil_note else "") + "."
            + (f" The scenario commands SLEW at {tt_cmd:g} s; the SIL's firmware entered it at "
