@@ -32,5 +32,10 @@ include mk/tests.mk
 # Subsystem fragments added by later work (sil, can, flight, pil, report, ...).
 include $(filter-out mk/common.mk mk/firmware.mk mk/sim.mk mk/tests.mk,$(sort $(wildcard mk/*.mk)))
 
-# After every fragment: the targets they appended to ALL_TARGETS.
+# After every fragment, so that what they appended to ALL_TARGETS, EXTRA_TESTS and
+# EXTRA_TEST_DEPS is in (prerequisites are expanded when a rule is read).
 _all: $(UNIT_BINS) $(ALL_TARGETS)
+
+_test: $(UNIT_BINS) $(EXTRA_TEST_DEPS)
+	@ADCS_BUILD=$(abspath $(BUILD)) $(VENV_PY) tools/run_tests.py --build $(BUILD) --variants $(VARIANTS) \
+	    --unit $(UNIT_NAMES) --pytest tests/py $(foreach e,$(EXTRA_TESTS),--extra '$(subst ~, ,$(e))')

@@ -27,8 +27,4 @@ EXTRA_TEST_DEPS ?=
 
 _unit: $(UNIT_BINS)
 
-_test: $(UNIT_BINS) $(EXTRA_TEST_DEPS)
-	@ADCS_BUILD=$(abspath $(BUILD)) $(VENV_PY) tools/run_tests.py --build $(BUILD) --variants $(VARIANTS) \
-	    --unit $(UNIT_NAMES) --pytest tests/py $(foreach e,$(EXTRA_TESTS),--extra '$(subst ~, ,$(e))')
-
 .PHONY: _sil _bench _pil _report _fuzz

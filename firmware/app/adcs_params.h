@@ -55,7 +55,7 @@
     X(coil_res_z,       "coil.res_z",       "ohm",      0.1f, 1e4f, 25.0f, "coil z resistance") \
     X(coil_v_supply,    "coil.v_supply",    "V",        0.5f, 100.0f, 12.0f, "H-bridge supply voltage") \
     X(coil_duty_max,    "coil.duty_max",    "-",        0.01f, 1.0f, 1.0f, "PWM duty limit") \
-    X(coil_deadband,    "coil.deadband",    "-",        0.0f, 0.5f, 0.005f, "|duty| below this is commanded 0") \
+    X(coil_deadband,    "coil.deadband",    "-",        0.0f, 0.5f, 0.0005f, "|duty| below this is commanded 0 (one CAN duty LSB; 0.005 left a 3 deg dead zone in law 7)") \
     X(coil_m_max,       "coil.m_max",       "A*m^2",    0.01f, 1000.0f, 7.0f, "per-axis dipole limit used by every law (paper 000: 7)") \
     X(coil_fault_tol_A, "coil.fault_tol_A", "A",        0.001f, 10.0f, 0.05f, "TCU current vs command mismatch tolerance") \
     X(coil_fault_s,     "coil.fault_s",     "s",        0.1f, 3600.0f, 3.0f, "mismatch this long = actuator fault") \

@@ -148,7 +148,7 @@ START_TEST(test_app_staged_swap_and_rejection_keeps_old)
     /* Init with an invalid set: defaults used, fault raised. */
     p.coil_deadband = 2.0f;
     ck_assert_int_ne(adcs_app_init(&app, &p), ADCS_OK);
-    ck_near(app.active.coil_deadband, 0.005, 1e-9);
+    ck_near(app.active.coil_deadband, 0.0005, 1e-9); /* the default, not the refused 2.0 */
     adcs_app_cycle(&app, &in, &out);
     ck_assert(out.faults & ADCS_FAULT_PARAMS);
     /* Module-level check through the app: a table-valid set the slew module refuses. */

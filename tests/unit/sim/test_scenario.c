@@ -332,8 +332,9 @@ START_TEST(test_shipped_values)
     ck_near(pc.physics.wheels[2].i_m_kgm2, 0.15, 0.0);
     ck_near(pc.physics.wheels[1].t_g_s, 3.33, 0.0);
     ck_near(pc.physics.wheels[0].u_max_V, 24.0, 0.0);
-    ck_assert_ptr_nonnull(scenario_fw_find(&rc, "slew_axis"));
-    ck_assert_str_eq(scenario_fw_find(&rc, "slew_angle")->value, "100 deg");
+    ck_assert_str_eq(scenario_fw_find(&rc, "slew.axis_x")->value, "-0.8 -");
+    ck_assert_str_eq(scenario_fw_find(&rc, "slew.angle_deg")->value, "100 deg");
+    ck_assert_str_eq(scenario_fw_find(&rc, "mode.tt_mode")->value, "3 -");
 }
 END_TEST
 
