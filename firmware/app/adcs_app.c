@@ -4,6 +4,10 @@
 
 #include "app/adcs_app.h"
 
+/** [rad] the estimator's gyro bias is used with an external attitude only when the two
+ *  attitudes agree this well. */
+#define ADCS_EXT_BIAS_AGREE_RAD (5.0f * ADCS_PI_F / 180.0f)
+
 #define DEG 0.017453292519943295f
 
 static float secs(uint64_t a, uint64_t b) { return a > b ? (float)(a - b) * 1.0e-6f : 0.0f; }
@@ -306,9 +310,13 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
         q_normalize(in->att_q_BO, &qe) == ADCS_OK && a->gyro.valid) {
         *q_BO = qe;
         *dcm_BO = q_to_dcm(qe);
-        /* The gyro bias still comes from the estimator: law (7)'s k_w/k_S ratio (~1e4 s)
-         * turns an uncorrected 0.01 deg/s bias into tens of degrees of standing error. */
-        Vec3f bias = a->estOut.valid ? a->estOut.bias_B : v3_zero();
+        /* The gyro bias comes from the estimator when it agrees with the external attitude
+         * (law (7)'s k_w/k_S ~ 1e4 s turns an uncorrected 0.01 deg/s bias into tens of degrees
+         * of standing error); an estimator that disagrees (e.g. its field model is not the
+         * one flown) has no trustworthy bias either. */
+        bool agree = a->estOut.valid &&
+                     q_angle(q_mul(q_conj(a->estOut.q_BO), qe)) < ADCS_EXT_BIAS_AGREE_RAD;
+        Vec3f bias = agree ? a->estOut.bias_B : v3_zero();
         *w_BO = v3_sub(v3_sub(a->gyro.omega_B, bias), m3_mulv(*dcm_BO, *w0_O));
         *att_valid = true;
         *diverged = false;
