@@ -145,10 +145,6 @@ def test_default_full_run_detumbles_within_1_5_orbits(default_full):
         assert (default_full / png).stat().st_size > 10000
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "law (7) with the shipped gains holds 2-5.5 deg over the last orbit; the final value "
-    "crosses 5 deg as the firmware and plant numerics change (3.8 deg at c4ba7d1, 5.44 deg at "
-    "4a8802b); owners: firmware gains (see the report's PWM-deadband finding)"))
 def test_default_full_run_ends_below_5_deg(default_full):
     assert su.summary(default_full)["final_attitude_error_deg"] < 5.0
 
