@@ -53,6 +53,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->slewP.u_margin = p->slew_u_margin;
     d->slewP.brake = (uint8_t)p->slew_brake;
     d->slewP.cycle_dt_s = p->cycle_period_s;
+    d->slewP.accel_min_s = p->slew_accel_min_s;
     d->slewP.k_rate = p->slew_k_rate;
     d->slewP.k_att = p->slew_k_att;
     d->slewP.att_err_max = p->slew_att_err_max;

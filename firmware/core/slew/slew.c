@@ -17,6 +17,7 @@
 /* Relative slack on the voltage limit for float rounding of f U_ms itself. */
 #define SLEW_U_SLACK 1.0e-5f
 
+
 /* x - (1 - e^-x) = x + expm1(-x), accurate for small x (angle of the first-order rise). */
 static float xm1e(float x)
 {
@@ -71,6 +72,7 @@ void slew_params_default(SlewParams *p)
     p->brake = (uint8_t)SLEW_BRAKE_MIRRORED;
     p->rotor_coupling = 1u;
     p->cycle_dt_s = 0.1f;
+    p->accel_min_s = 0.0f;
     p->k_rate = 0.5f;
     p->k_att = 1.0f;
     p->att_err_max = 0.2f;
@@ -88,6 +90,7 @@ AdcsStatus slew_params_check(const SlewParams *p)
     if (!pos_finite(p->wheel_inertia) || !pos_finite(p->speed_gain) ||
         !pos_finite(p->motor_tau_s) || !pos_finite(p->u_max_V) || !pos_finite(p->rate_max) ||
         !pos_finite(p->wheel_speed_max) || !pos_finite(p->cycle_dt_s) ||
+        !adcs_isfinitef(p->accel_min_s) || p->accel_min_s < 0.0f ||
         !pos_finite(p->att_err_max) || !pos_finite(p->done_att_rad) ||
         !pos_finite(p->done_rate)) {
         return ADCS_E_PARAM;
@@ -311,6 +314,9 @@ static bool plan_feasible(const SlewParams *p, SlewPlan *pl)
     }
     pl->u_peak_V = u_pk;
     pl->speed_peak = w_pk;
+    if (pl->t1 < p->accel_min_s) {
+        ok = false; /* re-planned with a gentler acceleration (smaller f) */
+    }
     return ok;
 }
 

@@ -74,6 +74,9 @@ typedef struct {
                                  tau_m = H' + I_M w'_s (physics, the plant's gyrostat);
                                  0: (2.3) literally, T_g H' + H = mu I_M U (body at rest) */
     float cycle_dt_s;      /**< [s] control period (zero-order hold of the voltage) */
+    float accel_min_s;     /**< [s] shortest acceleration segment t1 (0: the paper's optimum).
+                                The voltage is held a whole cycle, so a t1 of one or two cycles
+                                overshoots the rate limit: the planner lowers f until t1 >= this */
     float k_rate;          /**< [-] fraction of the body-rate error removed per cycle, (0, 1] */
     float k_att;           /**< [1/s] attitude-error to rate-command gain */
     float att_err_max;     /**< [rad] attitude error used by feedback is clamped to this */
