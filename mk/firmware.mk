@@ -21,7 +21,7 @@ ARM_CORE_OBJS  = $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(ARM_CORE_SRC))
 
 $(BUILD)/arm-m4f/obj/firmware/%.o: firmware/%.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(FW_CFLAGS) $(ARM_M4F_FLAGS) -Os -g -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP -c $< -o $@
+	$(ARM_CC) $(FW_CFLAGS) $(ARM_M4F_FLAGS) -DADCS_PARAMS_NO_DOC -Os -g -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP -c $< -o $@
 
 $(BUILD)/arm-m4f/adcs_core.elf: $(ARM_CORE_OBJS)
 	@mkdir -p $(@D)

@@ -33,7 +33,7 @@ $(PIL_HOST): $(BUILD)/host/lib/libadcs_fw.a $(patsubst %.c,$(BUILD)/host/obj/%.o
 ARM_M0_FLAGS := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
 $(BUILD)/arm-m0/obj/firmware/%.o: firmware/%.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(FW_CFLAGS) $(ARM_M0_FLAGS) -Os -ffunction-sections -fdata-sections -MMD -MP -c $< -o $@
+	$(ARM_CC) $(FW_CFLAGS) $(ARM_M0_FLAGS) -DADCS_PARAMS_NO_DOC -Os -ffunction-sections -fdata-sections -MMD -MP -c $< -o $@
 $(BUILD)/arm-m0/adcs_core_m0.elf: $(patsubst %.c,$(BUILD)/arm-m0/obj/%.o,$(ARM_CORE_SRC))
 	$(ARM_CC) $(ARM_M0_FLAGS) -r -nostdlib -o $@ $^
 
@@ -44,7 +44,7 @@ _flight-m0: $(BUILD)/arm-m0/adcs_core_m0.elf
 
 _flight-board: $(FLIGHT_ELF)
 	@$(VENV_PY) tools/flight_budget.py --name "flight STM32F405" $<
-	@$(VENV_PY) tools/stack_usage.py $(BUILD)/arm-m4f/obj --root main --root TIM2_IRQHandler \
+	@$(VENV_PY) tools/stack_usage.py $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.ci,$(ARM_APP_SRC) $(FLIGHT_BSP_SRC)) --root main --root TIM2_IRQHandler \
 	    --root TIM5_IRQHandler --limit 8192 $(foreach f,$(FLIGHT_HAL_OPS),--indirect $(f))
 	@echo "map file: $(FLIGHT_ELF:.elf=.map)"
 

@@ -15,9 +15,19 @@ NODE = re.compile(r'node: \{ title: "([^"]+)" label: "[^"]*?\\n[^"]*?\\n(\d+) by
 EDGE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
 
 
-def load(ci_dir: Path):
+def ci_files(paths):
+    for p in paths:
+        if p.is_dir():
+            yield from sorted(p.rglob("*.ci"))
+        else:
+            yield p
+
+
+def load(ci_dir):
+    """ci_dir: a directory (every .ci below it) or a list of .ci files / directories."""
     frames, calls = {}, {}
-    for ci in sorted(ci_dir.rglob("*.ci")):
+    paths = [ci_dir] if isinstance(ci_dir, Path) else list(ci_dir)
+    for ci in ci_files(paths):
         text = ci.read_text(errors="replace")
         for name, size, kind in NODE.findall(text):
             frames[name] = max(frames.get(name, 0), int(size))
@@ -55,16 +65,18 @@ def worst(fn, frames, calls, stack, memo, problems):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("ci_dir", type=Path, help="directory holding the .ci files")
+    ap.add_argument("ci", type=Path, nargs="+",
+                    help=".ci files of one image, or directories holding them")
     ap.add_argument("--root", action="append", default=[], help="entry functions (default main)")
     ap.add_argument("--limit", type=int, default=0, help="fail if the worst case exceeds this [bytes]")
     ap.add_argument("--indirect", action="append", default=[],
                     help="function an indirect call may reach (e.g. the HAL operations); "
                          "indirect calls are then bounded by the deepest of them")
     args = ap.parse_args()
-    if not args.ci_dir.is_dir():
-        ap.error(f"no such directory: {args.ci_dir}")
-    frames, calls = load(args.ci_dir)
+    missing = [str(p) for p in args.ci if not p.exists()]
+    if missing:
+        ap.error("no such file or directory: " + ", ".join(missing))
+    frames, calls = load(args.ci)
     if args.indirect:
         missing = [f for f in args.indirect if f not in frames]
         if missing:
@@ -72,7 +84,7 @@ def main():
         calls["__indirect_call"] = set(args.indirect)
         frames["__indirect_call"] = 0
     if not frames:
-        ap.error(f"no .ci call-graph files under {args.ci_dir} (build with -fcallgraph-info=su)")
+        ap.error("no .ci call-graph files given (build with -fcallgraph-info=su)")
     roots = args.root or ["main"]
     problems, worst_all = [], 0
     for r in roots:

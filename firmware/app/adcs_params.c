@@ -9,7 +9,12 @@
 #define ADCS_MU_EARTH 3.986004418e14f /* [m^3/s^2] */
 
 static const AdcsParamInfo k_table[] = {
-#define ADCS_PARAM_ROW(f, n, u, lo, hi, d, doc) {n, u, lo, hi, d, offsetof(AdcsParams, f), doc},
+#ifdef ADCS_PARAMS_NO_DOC /* target images: the descriptions stay on the ground (~4 KiB) */
+#define ADCS_PARAM_DOC(doc) ""
+#else
+#define ADCS_PARAM_DOC(doc) doc
+#endif
+#define ADCS_PARAM_ROW(f, n, u, lo, hi, d, doc) {n, u, lo, hi, d, offsetof(AdcsParams, f), ADCS_PARAM_DOC(doc)},
     ADCS_PARAM_TABLE(ADCS_PARAM_ROW)
 #undef ADCS_PARAM_ROW
 };
