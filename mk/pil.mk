@@ -1,7 +1,7 @@
 # Processor-in-the-loop (issue 7): a SIL-recorded sensor sequence through the QEMU
 # mps2-an386 image and through the host build, compared (tools/pil.py).
 PIL_SCENARIO ?= default
-PIL_SECONDS  ?= 5730
+PIL_SECONDS  ?= 7200  # past the DETUMBLE -> STABILIZE switch (~6000 s) of default
 PIL_DEPS = $(PIL_ELF) $(PIL_HOST) $(SIL_REAL_BINS) $(SIL_GEN_STAMP)
 
 .PHONY: _pil
