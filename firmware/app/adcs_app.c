@@ -315,7 +315,7 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
          * (law (7)'s k_w/k_S ~ 1e4 s turns an uncorrected 0.01 deg/s bias into tens of degrees
          * of standing error); an estimator that disagrees (e.g. its field model is not the
          * one flown) has no trustworthy bias either. */
-        bool agree = a->estOut.valid &&
+        bool agree = a->active.att_ext_bias > 0.5f && a->estOut.valid &&
                      q_angle(q_mul(q_conj(a->estOut.q_BO), qe)) < ADCS_EXT_BIAS_AGREE_RAD;
         Vec3f bias = agree ? a->estOut.bias_B : v3_zero();
         *w_BO = v3_sub(v3_sub(a->gyro.omega_B, bias), m3_mulv(*dcm_BO, *w0_O));

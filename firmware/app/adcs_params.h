@@ -101,6 +101,7 @@
     X(slew_hdot_max,    "slew.hdot_max",    "N*m",      0.0f, 100.0f, 0.0f, "wheel torque limit for planning (0 = the paper's unlimited model)") \
     X(slew_brake,       "slew.brake",       "-",        0.0f, 1.0f, 0.0f, "0 mirrored braking (paper 2.5), 1 bang braking") \
     X(slew_accel_min_s, "slew.accel_min_s", "s",        0.0f, 10.0f, 0.4f, "shortest acceleration segment (4 cycles: the 10 Hz hold overshot phi'_m at t1 = 0.16 s)") \
+    X(att_ext_bias,     "att.ext_bias",     "-",        0.0f, 1.0f, 1.0f, "1: with an external attitude, take the gyro bias from the estimator when it agrees within 5 deg; 0: raw gyro (ideal-gyro controller-only runs)") \
     X(slew_done_rate,   "slew.done_rate",   "rad/s",    1e-5f, 0.1f, 3.49e-4f, "... and the rate error is below (0.02 deg/s)") \
     X(mode_rate_low_deg_s,  "mode.rate_low_deg_s",  "deg/s", 0.01f, 10.0f, 0.3f, "DETUMBLE -> STABILIZE below this |omega| (paper: 0.1-0.5)") \
     X(mode_rate_high_deg_s, "mode.rate_high_deg_s", "deg/s", 0.02f, 20.0f, 0.6f, "STABILIZE/POINT -> DETUMBLE above this (hysteresis)") \
