@@ -7,9 +7,10 @@
 REPORT_LOOP := $(BUILD)/host/tools/report_loop
 REPORT_OUT  ?= out/report
 
-$(REPORT_LOOP): tools/report_loop.c $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libplant.a
+$(REPORT_LOOP): tools/report_loop.c firmware/bsp/host/fw_scenario_params.c \
+        $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libplant.a
 	@mkdir -p $(@D)
-	$(CC) $(CSTD) -D_POSIX_C_SOURCE=200809L -O2 -Ifirmware -Isim -o $@ $< \
+	$(CC) $(CSTD) -D_POSIX_C_SOURCE=200809L -O2 -Ifirmware -Isim -o $@ $< firmware/bsp/host/fw_scenario_params.c \
 	    $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libplant.a -lm
 
 .PHONY: report-loop

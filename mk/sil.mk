@@ -88,13 +88,13 @@ $(BUILD)/$(1)/sil/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
-        $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o \
+        $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $(BUILD)/$(1)/obj/firmware/bsp/host/fw_scenario_params.o \
         $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
         $$(SIL_SIM_OBJS_$(1)) $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
-        $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $$(SIL_TCU_$(1)) \
+        $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $(BUILD)/$(1)/obj/firmware/bsp/host/fw_scenario_params.o $$(SIL_TCU_$(1)) \
         $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm

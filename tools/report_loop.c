@@ -22,6 +22,7 @@
 
 #include "app/adcs_app.h"
 #include "app/adcs_params.h"
+#include "bsp/host/fw_scenario_params.h"
 #include "plant/plant.h"
 #include "plant/plant_config.h"
 #include "plant/scenario.h"
@@ -32,39 +33,6 @@ static RunConfig g_rc;
 static AdcsApp g_app;
 static AdcsParams g_params;
 
-static int apply_fw_params(AdcsParams *p, char *err, size_t errlen)
-{
-    for (int i = 0; i < g_rc.n_fw; i++) {
-        const ScnFwParam *fp = &g_rc.fw[i];
-        const AdcsParamInfo *info = adcs_params_find(fp->name);
-        AdcsParamError pe;
-        char unit[64] = "";
-        char *end = NULL;
-        if (!info) {
-            snprintf(err, errlen, "%s:%d: fw.%s: no such firmware parameter", fp->file, fp->line,
-                     fp->name);
-            return -1;
-        }
-        double v = strtod(fp->value, &end);
-        if (end == fp->value) {
-            snprintf(err, errlen, "%s:%d: fw.%s: '%s' is not a number", fp->file, fp->line,
-                     fp->name, fp->value);
-            return -1;
-        }
-        if (sscanf(end, " %63s", unit) != 1) unit[0] = '\0';
-        if (strcmp(unit, info->units) != 0) {
-            snprintf(err, errlen, "%s:%d: fw.%s: unit '%s' expected, got '%s'", fp->file,
-                     fp->line, fp->name, info->units, unit);
-            return -1;
-        }
-        if (adcs_params_set(p, fp->name, (float)v, &pe) != ADCS_OK) {
-            snprintf(err, errlen, "%s:%d: fw.%s = %s: refused by the firmware: %s", fp->file,
-                     fp->line, fp->name, fp->value, pe.why ? pe.why : "invalid");
-            return -1;
-        }
-    }
-    return 0;
-}
 
 static void v3j(FILE *f, const char *name, const float *v, const char *sep)
 {
@@ -202,7 +170,7 @@ int main(int argc, char **argv)
         return 2;
     }
     adcs_params_default(&g_params);
-    if (apply_fw_params(&g_params, err, sizeof err) != 0) {
+    if (fw_scenario_apply_params(&g_params, &g_rc, err, sizeof err) != 0) {
         fprintf(stderr, "report_loop: %s\n", err);
         return 2;
     }

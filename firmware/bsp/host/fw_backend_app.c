@@ -13,6 +13,7 @@
 #include "hal/adcs_hal.h"
 #include "plant/plant_config.h"
 #include "plant/scenario.h"
+#include "bsp/host/fw_scenario_params.h"
 
 static AdcsApp g_app;
 static const AdcsSensorInput *g_in; /* the sample of the cycle in progress */
@@ -68,37 +69,7 @@ static int apply_fw_params(AdcsParams *p, const char *path, char *err, size_t er
     plant_config_defaults(&g_pc);
     run_config_defaults(&g_rc);
     if (scenario_load(path, &g_pc, &g_rc, err, n) != 0) return -1;
-    for (int i = 0; i < g_rc.n_fw; i++) {
-        const ScnFwParam *fp = &g_rc.fw[i];
-        const AdcsParamInfo *info = adcs_params_find(fp->name);
-        AdcsParamError pe;
-        char unit[64] = "";
-        char *end = NULL;
-        if (!info) {
-            snprintf(err, errlen, "%s:%d: fw.%s: no such firmware parameter", fp->file, fp->line,
-                     fp->name);
-            return -1;
-        }
-        double v = strtod(fp->value, &end);
-        if (end == fp->value) {
-            snprintf(err, errlen, "%s:%d: fw.%s: '%s' is not a number", fp->file, fp->line,
-                     fp->name, fp->value);
-            return -1;
-        }
-        if (sscanf(end, " %63s", unit) != 1) unit[0] = '\0';
-        if (strcmp(unit, info->units) != 0) {
-            snprintf(err, errlen, "%s:%d: fw.%s: unit '%s' expected, got '%s'", fp->file,
-                     fp->line, fp->name, info->units, unit);
-            return -1;
-        }
-        if (adcs_params_set(p, fp->name, (float)v, &pe) != ADCS_OK) {
-            snprintf(err, errlen, "%s:%d: fw.%s = %s: refused by the firmware: %s (range %g .. %g %s)",
-                     fp->file, fp->line, fp->name, fp->value, pe.why ? pe.why : "invalid",
-                     (double)info->min, (double)info->max, info->units);
-            return -1;
-        }
-    }
-    return 0;
+    return fw_scenario_apply_params(p, &g_rc, err, errlen);
 }
 
 int fwb_open(const char *scenario_path, char *err, size_t errlen)
