@@ -53,6 +53,12 @@ float sens_lpf_gain(float dt_s, float tau_s)
     return dt_s / (tau_s + dt_s);
 }
 
+/* First-order low-pass step; after a gap (reprime) the filter restarts at the sample. */
+static void lpf_step(Vec3f *y, Vec3f x, bool reprime, float dt_s, float tau_s)
+{
+    *y = reprime ? x : v3_add(*y, v3_scale(v3_sub(x, *y), sens_lpf_gain(dt_s, tau_s)));
+}
+
 static bool check_params_ok(const SensCheckParams *c)
 {
     return adcs_isfinitef(c->max_abs) && c->max_abs > 0.0f && adcs_isfinitef(c->min_norm) &&
@@ -110,13 +116,8 @@ AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B,
     }
     Vec3f cal = m3_mulv(p->scale_B, v3_sub(raw_B, p->bias_B));
     s->b_cal_B = cal;
-    if (reprime) {
-        s->b_B = cal;
-        s->gap = true;
-    } else {
-        float a = sens_lpf_gain(dt, p->tau_s);
-        s->b_B = v3_add(s->b_B, v3_scale(v3_sub(cal, s->b_B), a));
-    }
+    lpf_step(&s->b_B, cal, reprime, dt, p->tau_s);
+    s->gap = reprime;
     s->t_us = t_us;
     s->primed = true;
     s->valid = true;
@@ -151,13 +152,8 @@ AdcsStatus gyro_proc_update(GyroProcState *s, const GyroProcParams *p, Vec3f raw
         return st;
     }
     Vec3f w = v3_sub(raw_B, p->bias_B);
-    if (reprime) {
-        s->omega_B = w;
-        s->gap = true;
-    } else {
-        float a = sens_lpf_gain(dt, p->tau_s);
-        s->omega_B = v3_add(s->omega_B, v3_scale(v3_sub(w, s->omega_B), a));
-    }
+    lpf_step(&s->omega_B, w, reprime, dt, p->tau_s);
+    s->gap = reprime;
     s->t_us = t_us;
     s->primed = true;
     s->valid = true;
