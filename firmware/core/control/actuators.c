@@ -74,6 +74,24 @@ Vec3f coil_dipole_from_duty(const CoilDrvParams *p, const float duty[3])
     return m;
 }
 
+/* Enabled command: each voltage clamped to +-u_max (bit i of saturated set), counted. */
+static void apply_voltage_limit(ActuatorState *s, const WheelDrvParams *p, const float u_V[3],
+                                WheelCommand *out)
+{
+    for (int i = 0; i < 3; i++) {
+        float u = u_V[i];
+        if (adcs_fabsf(u) > p->u_max) {
+            u = u > 0.0f ? p->u_max : -p->u_max;
+            out->saturated = (uint8_t)(out->saturated | (1u << i));
+        }
+        out->voltage[i] = u;
+    }
+    if (out->saturated != 0u) {
+        s->nWheelSat++;
+    }
+    out->enable = 1u;
+}
+
 AdcsStatus wheel_command(ActuatorState *s, const WheelDrvParams *p, Vec3f h_B, Vec3f hdot_B, bool enable,
                          WheelCommand *out)
 {
@@ -87,18 +105,11 @@ AdcsStatus wheel_command(ActuatorState *s, const WheelDrvParams *p, Vec3f h_B, V
         return ADCS_OK;
     }
     float g = 1.0f / (p->mu * p->i_m);
+    float u[3];
     for (int i = 0; i < 3; i++) {
-        float u = (p->t_g * hdot_B.v[i] + h_B.v[i]) * g;
-        if (adcs_fabsf(u) > p->u_max) {
-            u = u > 0.0f ? p->u_max : -p->u_max;
-            out->saturated = (uint8_t)(out->saturated | (1u << i));
-        }
-        out->voltage[i] = u;
+        u[i] = (p->t_g * hdot_B.v[i] + h_B.v[i]) * g;
     }
-    if (out->saturated != 0u) {
-        s->nWheelSat++;
-    }
-    out->enable = 1u;
+    apply_voltage_limit(s, p, u, out);
     return ADCS_OK;
 }
 
@@ -116,17 +127,6 @@ AdcsStatus wheel_command_voltage(ActuatorState *s, const WheelDrvParams *p, cons
     if (!enable) {
         return ADCS_OK;
     }
-    for (int i = 0; i < 3; i++) {
-        float u = u_V[i];
-        if (adcs_fabsf(u) > p->u_max) {
-            u = u > 0.0f ? p->u_max : -p->u_max;
-            out->saturated = (uint8_t)(out->saturated | (1u << i));
-        }
-        out->voltage[i] = u;
-    }
-    if (out->saturated != 0u) {
-        s->nWheelSat++;
-    }
-    out->enable = 1u;
+    apply_voltage_limit(s, p, u_V, out);
     return ADCS_OK;
 }
