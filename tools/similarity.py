@@ -50,14 +50,7 @@ class SimilarityError(ValueError):
 
 def check_positive(name: str, value) -> float:
     """A finite number > 0, else SimilarityError naming the parameter."""
-    if isinstance(value, bool):
-        raise SimilarityError(f"{name}: expected a number, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise SimilarityError(f"{name}: expected a number, got {value!r}") from None
-    if not math.isfinite(x):
-        raise SimilarityError(f"{name}: must be finite, got {value!r}")
+    x = _finite(name, value)
     if x <= 0.0:
         raise SimilarityError(f"{name}: must be > 0, got {value!r}")
     return x
