@@ -252,14 +252,22 @@ def load_csv(path):
     return {h: data[:, i] for i, h in enumerate(header)}
 
 
-def live_log_coverage(path, stats):
-    """Fraction of the exchanged samples lcm-logger caught (it is best effort); None when
-    there is no live log."""
+def live_log_coverage(path, stats, build):
+    """Fraction of the exchanged samples lcm-logger caught (it is best effort): distinct
+    sequence numbers, so re-published samples and the end-of-run marker do not count; None
+    when there is no live log."""
     if not path.exists() or not stats.get("cycles"):
         return None
     import lcm
-    seen = sum(1 for ev in lcm.EventLog(str(path), "r") if ev.channel == "ADCS_SENSORS")
-    return round(min(seen, stats["cycles"]) / stats["cycles"], 4)
+    sys.path.insert(0, str(Path(build) / "gen" / "lcm" / "py"))
+    from adcs import sensor_sample_t
+    seqs = set()
+    for ev in lcm.EventLog(str(path), "r"):
+        if ev.channel == "ADCS_SENSORS":
+            m = sensor_sample_t.decode(ev.data)
+            if not m.flags & sensor_sample_t.FLAG_END:
+                seqs.add(m.seq)
+    return round(min(len(seqs), stats["cycles"]) / stats["cycles"], 4)
 
 
 def summarize(csv, stats, name, transport, wall_total_s):
@@ -424,7 +432,7 @@ def main(argv=None):
         csv = load_csv(out / "sil.csv") if (out / "sil.csv").exists() else None
         if stats:
             summary = summarize(csv, stats, name, transport, wall)
-            summary["live_log_coverage"] = live_log_coverage(out / "sil_live.lcmlog", stats)
+            summary["live_log_coverage"] = live_log_coverage(out / "sil_live.lcmlog", stats, args.build)
             (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
             if not args.no_plots and csv is not None:
                 try:
