@@ -158,13 +158,17 @@ static void eval_stage(const StepCtx *c, const double *x, StageEval *e)
     dq_to_dcm(x, d);
     double inv_n2 = 1.0 / (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
     const double *b_N = c->in->b_N;
+    /* Built in locals and stored once: reading e->b_B back as packed pairs right after its
+     * scalar stores stalls on store forwarding (a quarter of the stage's time). */
+    double b_B[3], m_coil[3];
     for (int i = 0; i < 3; i++) {
-        e->b_B[i] = inv_n2 * (d[i][0] * b_N[0] + d[i][1] * b_N[1] + d[i][2] * b_N[2]);
-        double m = c->k_dip[i] * x[10 + i];
-        e->m_coil[i] = clamp_sym(m, c->m_max[i]);
+        b_B[i] = inv_n2 * (d[i][0] * b_N[0] + d[i][1] * b_N[1] + d[i][2] * b_N[2]);
+        m_coil[i] = clamp_sym(c->k_dip[i] * x[10 + i], c->m_max[i]);
     }
-    dv3_cross(e->m_coil, e->b_B, e->t_mag);
-    dv3_cross(p->residual_dipole_B, e->b_B, e->t_res);
+    dv3_cross(m_coil, b_B, e->t_mag);
+    dv3_cross(p->residual_dipole_B, b_B, e->t_res);
+    memcpy(e->b_B, b_B, sizeof b_B);
+    memcpy(e->m_coil, m_coil, sizeof m_coil);
     if (c->gg_k != 0.0) {
         /* 3 mu / R^5 (r_B x I r_B) = (3 mu / R^3) (u x I u) with u = r_B / R, i.e. computed on
          * the unscaled r_B with the step's constant 3 mu / R^5. */

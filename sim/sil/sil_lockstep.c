@@ -1,6 +1,7 @@
 /* Plant side of the SIL lockstep; protocol in sil_proto.h. */
 #include "sil/sil_lockstep.h"
 
+#include <poll.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -19,6 +20,16 @@ void sil_lockstep_params_default(SilLockstepParams *p)
     p->retry_ms = 50;
     p->timeout_s = 5.0;
     p->first_timeout_s = 20.0;
+    p->memq = 0;
+}
+
+/* memq: our own sample came through the queue, so everything queued before it has too. */
+static void on_own_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    SilLockstep *ls = user;
+    (void)rbuf;
+    (void)channel;
+    ls->sample_delivered = 1;
 }
 
 static void on_answer(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -63,13 +74,21 @@ int sil_lockstep_init(SilLockstep *ls, lcm_t *lcm, const SilLockstepParams *p, c
         snprintf(err, errlen, "lockstep: cannot subscribe to %s", SIL_CH_CYCLE);
         return -1;
     }
+    if (p->memq) {
+        ls->sub_self = lcm_subscribe(lcm, SIL_CH_SENSORS, on_own_sample, ls);
+        if (!ls->sub_self) {
+            snprintf(err, errlen, "lockstep: cannot subscribe to %s", SIL_CH_SENSORS);
+            return -1;
+        }
+    }
     return 0;
 }
 
 void sil_lockstep_fini(SilLockstep *ls)
 {
     if (ls->sub) lcm_unsubscribe(ls->lcm, ls->sub);
-    ls->sub = NULL;
+    if (ls->sub_self) lcm_unsubscribe(ls->lcm, ls->sub_self);
+    ls->sub = ls->sub_self = NULL;
 }
 
 void sil_lockstep_note_frame(SilLockstep *ls, int32_t seq)
@@ -93,6 +112,7 @@ int sil_lockstep_publish(SilLockstep *ls, const adcs_sensor_sample_t *s, char *e
     ls->want_seq = s->seq;
     ls->have_answer = 0;
     ls->aux_seen = 0;
+    ls->sample_delivered = 0;
     lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)ls->sample_len);
     return SIL_EXIT_OK;
 }
@@ -102,6 +122,18 @@ int sil_lockstep_exchange(SilLockstep *ls, const adcs_sensor_sample_t *s,
 {
     int rc = sil_lockstep_publish(ls, s, err, errlen);
     return rc != SIL_EXIT_OK ? rc : sil_lockstep_wait(ls, s, out, err, errlen);
+}
+
+/* memq: one message without select() when one is known to be queued (our sample not yet
+ * delivered) or a zero-timeout poll says so.  Returns lcm_handle()'s result, or -2 when
+ * nothing is queued (the caller then waits with the bounded lcm_handle_timeout()). */
+static int memq_handle(SilLockstep *ls)
+{
+    if (!ls->p.memq) return -2;
+    if (!ls->sample_delivered) return lcm_handle(ls->lcm) == 0 ? 1 : -1;
+    struct pollfd pfd = {lcm_get_fileno(ls->lcm), POLLIN, 0};
+    if (pfd.fd < 0 || poll(&pfd, 1, 0) != 1 || !(pfd.revents & POLLIN)) return -2;
+    return lcm_handle(ls->lcm) == 0 ? 1 : -1;
 }
 
 int sil_lockstep_wait(SilLockstep *ls, const adcs_sensor_sample_t *s,
@@ -114,7 +146,8 @@ int sil_lockstep_wait(SilLockstep *ls, const adcs_sensor_sample_t *s,
 
     for (;;) {
         /* Fast path: the answer usually arrives within one handle call, and no clock is read. */
-        int rc = lcm_handle_timeout(ls->lcm, ls->p.retry_ms);
+        int rc = memq_handle(ls);
+        if (rc == -2) rc = lcm_handle_timeout(ls->lcm, ls->p.retry_ms);
         if (rc < 0) {
             snprintf(err, errlen, "lockstep: LCM receive failed waiting for seq %d",
                      (int)s->seq);

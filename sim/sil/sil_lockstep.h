@@ -20,6 +20,9 @@ typedef struct {
     int    retry_ms;        /**< [ms] re-publish the sample after this long without answer */
     double timeout_s;       /**< [s] wall-clock bound on waiting for one answer */
     double first_timeout_s; /**< [s] the same for seq 0 (firmware process start-up) */
+    int    memq;            /**< 1: LCM memq:// in one process.  The lockstep subscribes to
+                                 its own sample, so the sample is always queued and the
+                                 handle calls until it is delivered need no select(). */
 } SilLockstepParams;
 
 typedef struct {
@@ -36,7 +39,8 @@ typedef struct {
     /* statistics */
     uint64_t n_exchanges, n_republish, n_duplicate, n_bad;
     int32_t  protocol_error_seq;      /**< >= 0: an answer from the future arrived */
-    lcm_subscription_t *sub;
+    int      sample_delivered;        /**< memq: the sample in flight was dispatched */
+    lcm_subscription_t *sub, *sub_self;
 } SilLockstep;
 
 void sil_lockstep_params_default(SilLockstepParams *p);

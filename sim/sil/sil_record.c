@@ -1,6 +1,8 @@
 /* Sim-time LCM log and CSV writers; see sil_record.h. */
 #include "sil/sil_record.h"
 
+#include "sil/sil_fmt.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -99,45 +101,72 @@ int sil_csv_open(SilCsv *c, const char *path)
     return 0;
 }
 
-static void put3(FILE *f, const double *v) { fprintf(f, ",%.9g,%.9g,%.9g", v[0], v[1], v[2]); }
-static void put3f(FILE *f, const float *v)
+/* One row is built in a line buffer with sil_fmt (printf's exact decimal expansion was a
+ * tenth of a single-process run) and written with one fwrite. */
+typedef struct {
+    char b[4096];
+    int  n;
+} Line;
+
+static void put_g(Line *l, double v, int sig)
 {
-    fprintf(f, ",%.7g,%.7g,%.7g", (double)v[0], (double)v[1], (double)v[2]);
+    l->b[l->n++] = ',';
+    l->n += sil_fmt_g(l->b + l->n, v, sig);
+}
+static void put_i(Line *l, long v)
+{
+    l->b[l->n++] = ',';
+    l->n += sil_fmt_int(l->b + l->n, v);
+}
+static void put3(Line *l, const double *v)
+{
+    for (int i = 0; i < 3; i++) put_g(l, v[i], 9);
+}
+static void put3f(Line *l, const float *v)
+{
+    for (int i = 0; i < 3; i++) put_g(l, (double)v[i], 7);
 }
 
 void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o,
                  const double i_on_A[3])
 {
-    FILE *f = c->f;
-    if (!f) return;
+    static Line l;
+    if (!c->f) return;
     double qw = fabs(t->q_BO[0]) > 1.0 ? 1.0 : fabs(t->q_BO[0]);
     double att_err_deg = 2.0 * acos(qw) * SIL_DEG_PER_RAD;
     double rate = sqrt(t->omega_BO_B[0] * t->omega_BO_B[0] + t->omega_BO_B[1] * t->omega_BO_B[1] +
                        t->omega_BO_B[2] * t->omega_BO_B[2]) * SIL_DEG_PER_RAD;
-    fprintf(f, "%.6f,%d,%.9g", 1e-6 * (double)t->t_us, (int)t->seq, t->u_rad);
-    put3(f, t->euler_yzx);
-    put3(f, t->omega_BO_B);
-    put3(f, t->omega_BN_B);
-    fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", t->q_BO[0], t->q_BO[1], t->q_BO[2], t->q_BO[3],
-            att_err_deg, rate);
-    put3(f, t->h_wheel_B);
-    put3(f, t->wheel_speed);
-    put3(f, t->wheel_voltage);
-    put3(f, t->b_B);
-    put3(f, t->dipole_B);
-    put3(f, t->coil_current);
-    put3(f, t->torque_mag_B);
-    put3(f, t->h_total_N);
-    fprintf(f, ",%.12g,%d,%d,%d,%d,%d", t->energy_J, (int)t->eclipse, (int)o->mode, (int)o->valid,
-            (int)o->att_valid, (int)o->faults);
-    put3f(f, o->dipole_B);
-    put3f(f, o->pwm_duty);
-    put3f(f, o->wheel_voltage);
-    fprintf(f, ",%.7g,%.7g,%.7g,%.7g", (double)o->q_BO_est[0], (double)o->q_BO_est[1],
-            (double)o->q_BO_est[2], (double)o->q_BO_est[3]);
-    put3f(f, o->omega_BO_est);
-    put3(f, i_on_A);
-    if (fputc('\n', f) == EOF) c->failed = 1;
+    l.n = sil_fmt_us_as_s(l.b, t->t_us);
+    put_i(&l, (long)t->seq);
+    put_g(&l, t->u_rad, 9);
+    put3(&l, t->euler_yzx);
+    put3(&l, t->omega_BO_B);
+    put3(&l, t->omega_BN_B);
+    for (int i = 0; i < 4; i++) put_g(&l, t->q_BO[i], 9);
+    put_g(&l, att_err_deg, 9);
+    put_g(&l, rate, 9);
+    put3(&l, t->h_wheel_B);
+    put3(&l, t->wheel_speed);
+    put3(&l, t->wheel_voltage);
+    put3(&l, t->b_B);
+    put3(&l, t->dipole_B);
+    put3(&l, t->coil_current);
+    put3(&l, t->torque_mag_B);
+    put3(&l, t->h_total_N);
+    put_g(&l, t->energy_J, 12);
+    put_i(&l, (long)t->eclipse);
+    put_i(&l, (long)o->mode);
+    put_i(&l, (long)o->valid);
+    put_i(&l, (long)o->att_valid);
+    put_i(&l, (long)o->faults);
+    put3f(&l, o->dipole_B);
+    put3f(&l, o->pwm_duty);
+    put3f(&l, o->wheel_voltage);
+    for (int i = 0; i < 4; i++) put_g(&l, (double)o->q_BO_est[i], 7);
+    put3f(&l, o->omega_BO_est);
+    put3(&l, i_on_A);
+    l.b[l.n++] = '\n';
+    if (fwrite(l.b, 1, (size_t)l.n, c->f) != (size_t)l.n) c->failed = 1;
 }
 
 int sil_csv_close(SilCsv *c) { return close_buffered(&c->f, &c->buf, c->failed); }
