@@ -79,16 +79,16 @@ static inline double wheel_tanh(double x)
         /* tanh(x) = x + x^3 P(x^2); coefficients from a weighted least-squares fit of
          * (tanh(x) - x) / x^3 at 200 Chebyshev nodes (50-digit arithmetic). */
         double u = x * x;
-        double p = 0.000056801393819045292941;
-        p = p * u - 0.00021783079014437703156;
-        p = p * u + 0.00058329968724095129008;
-        p = p * u - 0.0014544883916415392507;
-        p = p * u + 0.003591953638215406202;
-        p = p * u - 0.0088632209905529803645;
-        p = p * u + 0.021869487783081136244;
-        p = p * u - 0.053968253945757270579;
-        p = p * u + 0.13333333333299916441;
-        p = p * u - 0.33333333333333160265;
+        /* Estrin's scheme: four dependent multiply-adds instead of Horner's ten (this sits
+         * in every RK4 stage for three wheels); same coefficients, error still < 0.1 ulp of
+         * the result since x u p is at most an eighth of x. */
+        double u2 = u * u, u4 = u2 * u2;
+        double a0 = -0.33333333333333160265 + 0.13333333333299916441 * u;
+        double a1 = -0.053968253945757270579 + 0.021869487783081136244 * u;
+        double a2 = -0.0088632209905529803645 + 0.003591953638215406202 * u;
+        double a3 = -0.0014544883916415392507 + 0.00058329968724095129008 * u;
+        double a4 = -0.00021783079014437703156 + 0.000056801393819045292941 * u;
+        double p = (a0 + a1 * u2) + u4 * ((a2 + a3 * u2) + u4 * a4);
         return x + x * u * p;
     }
     if (a > 19.1) {

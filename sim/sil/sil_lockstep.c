@@ -21,6 +21,7 @@ void sil_lockstep_params_default(SilLockstepParams *p)
     p->timeout_s = 5.0;
     p->first_timeout_s = 20.0;
     p->memq = 0;
+    p->answers_published = NULL;
 }
 
 /* memq: our own sample came through the queue, so everything queued before it has too. */
@@ -37,6 +38,7 @@ static void on_answer(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     SilLockstep *ls = user;
     adcs_cycle_output_t msg;
     (void)channel;
+    ls->answers_seen++;
     if (adcs_cycle_output_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
         ls->n_bad++;
         return;
@@ -125,12 +127,15 @@ int sil_lockstep_exchange(SilLockstep *ls, const adcs_sensor_sample_t *s,
 }
 
 /* memq: one message without select() when one is known to be queued (our sample not yet
- * delivered) or a zero-timeout poll says so.  Returns lcm_handle()'s result, or -2 when
+ * delivered, or an answer the firmware published not yet dispatched) or a zero-timeout poll
+ * says so.  Returns lcm_handle()'s result, or -2 when
  * nothing is queued (the caller then waits with the bounded lcm_handle_timeout()). */
 static int memq_handle(SilLockstep *ls)
 {
     if (!ls->p.memq) return -2;
     if (!ls->sample_delivered) return lcm_handle(ls->lcm) == 0 ? 1 : -1;
+    if (ls->p.answers_published && (int32_t)(*ls->p.answers_published - ls->answers_seen) > 0)
+        return lcm_handle(ls->lcm) == 0 ? 1 : -1; /* an answer is still in the queue */
     struct pollfd pfd = {lcm_get_fileno(ls->lcm), POLLIN, 0};
     if (pfd.fd < 0 || poll(&pfd, 1, 0) != 1 || !(pfd.revents & POLLIN)) return -2;
     return lcm_handle(ls->lcm) == 0 ? 1 : -1;

@@ -23,6 +23,9 @@ typedef struct {
     int    memq;            /**< 1: LCM memq:// in one process.  The lockstep subscribes to
                                  its own sample, so the sample is always queued and the
                                  handle calls until it is delivered need no select(). */
+    const uint32_t *answers_published; /**< memq, optional: the in-process firmware's
+                                 count of answers it published; while it is ahead of the
+                                 answers dispatched to us, one is queued: no poll() either */
 } SilLockstepParams;
 
 typedef struct {
@@ -40,6 +43,7 @@ typedef struct {
     uint64_t n_exchanges, n_republish, n_duplicate, n_bad;
     int32_t  protocol_error_seq;      /**< >= 0: an answer from the future arrived */
     int      sample_delivered;        /**< memq: the sample in flight was dispatched */
+    uint32_t answers_seen;            /**< every message dispatched on the answer channel */
     lcm_subscription_t *sub, *sub_self;
 } SilLockstep;
 

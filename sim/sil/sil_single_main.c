@@ -55,6 +55,7 @@ int main(int argc, char **argv)
     signal(SIGTERM, on_signal);
     SilRunStats st;
     a.opt.fw_wall_s = &hl.fw_wall_s;
+    a.lp.answers_published = &hl.n_answers_published;
     rc = sil_plant_run(lcm, &run, &a.lp, &a.opt, &g_stop, &st, err, sizeof err);
     fprintf(stderr,
             "adcs_sil1[%s+%s]: %s: %.1f s simulated in %.2f s (%.0fx real time), %llu cycles\n",

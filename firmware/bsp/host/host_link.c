@@ -122,6 +122,12 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
     hl->answer_len = adcs_cycle_output_t_encode(hl->answer_raw, 0, (int)sizeof hl->answer_raw, &msg);
 }
 
+static void publish_answer(HostLink *hl)
+{
+    lcm_publish(hl->lcm, HOST_CH_CYCLE, hl->answer_raw, (unsigned)hl->answer_len);
+    hl->n_answers_published++;
+}
+
 static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel,
                       const adcs_sensor_sample_t *s, void *user)
 {
@@ -151,10 +157,9 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel,
             return;
         }
         if (hl->dup_every > 0 && s->seq % hl->dup_every == 0 && hl->answer_len > 0)
-            lcm_publish(hl->lcm, HOST_CH_CYCLE, hl->answer_raw, (unsigned)hl->answer_len);
+            publish_answer(hl);
     }
-    if (hl->answer_len > 0)
-        lcm_publish(hl->lcm, HOST_CH_CYCLE, hl->answer_raw, (unsigned)hl->answer_len);
+    if (hl->answer_len > 0) publish_answer(hl);
 }
 
 int host_link_init(HostLink *hl, lcm_t *lcm, int32_t tlm_every)

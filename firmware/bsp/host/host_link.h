@@ -51,6 +51,8 @@ typedef struct {
     int    (*hook_output)(void *ctx, const AdcsCycleOutput *out);
     /* counters */
     int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad, n_dropped;
+    uint32_t n_answers_published; /**< every publish on ADCS_CYCLE (the single-process
+                                       lockstep reads it to know an answer is queued) */
     double   fw_wall_s;        /**< [s] wall time inside fwb_cycle (benchmark only) */
     lcm_subscription_t *sub;
 } HostLink;
