@@ -84,6 +84,7 @@ $(BUILD)/$(1)/sil-standin/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o
 # The real thing: sim/plant + firmware/app.
 $(BUILD)/$(1)/sil/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
         $$(SIL_SIM_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
+        $(BUILD)/$(1)/obj/sim/sil/sil_field_ahead.o \
         $$(SIL_TCU_$(1)) $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
@@ -94,6 +95,7 @@ $(BUILD)/$(1)/sil/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
         $$(SIL_SIM_OBJS_$(1)) $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
+        $(BUILD)/$(1)/obj/sim/sil/sil_field_ahead.o \
         $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $(BUILD)/$(1)/obj/firmware/bsp/host/fw_scenario_params.o $$(SIL_TCU_$(1)) \
         $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)

@@ -551,12 +551,25 @@ double plant_time(const Plant *p)
 }
 
 /* ---------------------------------------------------------------- step */
-static void knot_eval(Plant *p, int i, double t)
+void plant_field_at(const Plant *p, double t_s, double b_N[3], double r_N[3])
 {
     OrbitSample os;
+    field_at(p, t_s, &os, b_N);
+    memcpy(r_N, os.r_N, sizeof os.r_N);
+}
+
+void plant_set_field_source(Plant *p, PlantFieldSource src, void *ctx)
+{
+    p->field_src = src;
+    p->field_src_ctx = ctx;
+}
+
+static void knot_eval(Plant *p, int i, double t)
+{
     p->knot_t[i] = t;
-    field_at(p, t, &os, p->knot_b_N[i]);
-    memcpy(p->knot_r_N[i], os.r_N, sizeof os.r_N);
+    if (p->field_src && p->field_src(p->field_src_ctx, t, p->knot_b_N[i], p->knot_r_N[i]))
+        return;
+    plant_field_at(p, t, p->knot_b_N[i], p->knot_r_N[i]);
 }
 
 /* Field and position at t_hold: exact, or linear between exact knots field_knot_s apart.

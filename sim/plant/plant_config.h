@@ -106,6 +106,8 @@ struct Plant {
     double         knot_b_N[2][3]; /**< [T] exact field at the knots */
     double         knot_r_N[2][3]; /**< [m] exact position at the knots */
     bool           knots_valid;
+    int          (*field_src)(void *ctx, double t_s, double b_N[3], double r_N[3]);
+    void          *field_src_ctx;  /**< plant_set_field_source() */
     uint32_t       input_rejects;  /**< non-finite commands replaced by 0 */
     uint32_t       step_errors;    /**< physics_step refusals */
 };

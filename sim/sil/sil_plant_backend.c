@@ -8,6 +8,7 @@
 #include "plant/plant.h"
 #include "plant/plant_config.h"
 #include "plant/scenario.h"
+#include "sil/sil_field_ahead.h"
 #include "sil/sil_proto.h"
 #include "tcu/tcu_lcm.h"
 #include "tcu/tcu_model.h"
@@ -152,9 +153,22 @@ void silp_can_cycle(double t_s)
     tcu_lcm_publish(&g_tcu_lcm, out, n);
 }
 
+int silp_field_ahead(char *err, size_t errlen)
+{
+    /* The ground stand has no orbit, and field_knot_s = 0 means exact field every step. */
+    if (g_pc.stand_enabled || !(g_pc.field_knot_s > 0.0)) return 0;
+    return sil_field_ahead_start(&g_plant, g_pc.field_knot_s, err, errlen);
+}
+
+void silp_field_ahead_stats(unsigned long *ahead, unsigned long *own)
+{
+    sil_field_ahead_stats(ahead, own);
+}
+
 const char *silp_name(void) { return g_can ? "plant+tcu" : "plant"; }
 void silp_close(void)
 {
+    sil_field_ahead_stop();
     if (g_can) tcu_lcm_detach(&g_tcu_lcm);
     g_can = 0;
 }

@@ -53,6 +53,12 @@ int  silp_can_attach(lcm_t *lcm, char *err, size_t errlen);
 /** Per firmware cycle at t_s, after silp_sample and before the sample goes out: the TCU's
  *  telemetry frames for this cycle (stamped t_s). */
 void silp_can_cycle(double t_s);
+/** Single-process runs: compute the orbit/field knots ahead in a helper process on the
+ *  second core (sil_field_ahead.h; same results).  0, or -1 with a message.  Stopped by
+ *  silp_close. */
+int  silp_field_ahead(char *err, size_t errlen);
+/** Knots taken from the helper, and computed by the plant itself (0, 0 if not started). */
+void silp_field_ahead_stats(unsigned long *ahead, unsigned long *own);
 const char *silp_name(void);  /**< "plant" or "standin" */
 void silp_close(void);
 

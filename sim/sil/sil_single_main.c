@@ -41,6 +41,10 @@ int main(int argc, char **argv)
         silp_close();
         return SIL_EXIT_OK;
     }
+    /* Before LCM exists: the helper is forked. Without it the plant computes every knot
+     * itself, with the same results, so a failure costs speed only. */
+    if (silp_field_ahead(err, sizeof err) != 0)
+        fprintf(stderr, "adcs_sil1: warning: %s (continuing without it)\n", err);
     lcm_t *lcm = lcm_create("memq://");
     static HostLink hl;
     if (!lcm || host_link_init(&hl, lcm, a.tlm_every) != 0) {
@@ -62,6 +66,12 @@ int main(int argc, char **argv)
             silp_name(), fwb_name(), rc == SIL_EXIT_OK ? "done" : "FAILED", st.sim_time_s,
             st.wall_time_s, st.real_time_factor, (unsigned long long)st.cycles);
     if (rc != SIL_EXIT_OK) fprintf(stderr, "adcs_sil1: %s\n", err);
+    if (a.opt.progress) {
+        unsigned long ahead, own;
+        silp_field_ahead_stats(&ahead, &own);
+        fprintf(stderr, "adcs_sil1: field knots computed ahead by the helper process: %lu, by "
+                "the plant itself: %lu\n", ahead, own);
+    }
     host_can_detach(&hl);
     host_link_fini(&hl);
     silp_close(); /* before lcm_destroy: the TCU endpoint unsubscribes */

@@ -143,3 +143,15 @@ void silp_can_cycle(double t_s) { (void)t_s; }
 
 const char *silp_name(void) { return "standin"; }
 void silp_close(void) {}
+
+int silp_field_ahead(char *err, size_t errlen)
+{
+    (void)err;
+    (void)errlen;
+    return 0; /* the stand-in's field is one cosine: nothing to compute ahead */
+}
+
+void silp_field_ahead_stats(unsigned long *ahead, unsigned long *own)
+{
+    *ahead = *own = 0;
+}
