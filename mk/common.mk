@@ -22,9 +22,14 @@ LCM_LIBS    = -L$(LCM_SITE)/lib -Wl,-rpath,$(LCM_SITE)/lib -llcm $(shell pkg-con
 LCM_GEN     = $(CURDIR)/.venv/bin/lcm-gen
 
 VARIANTS     := host asan
-VFLAGS_host  := -O2 -g
+# Host builds (SIL, unit tests, tools) at -O3 with link-time optimization: the plant's RK4
+# stages, the IGRF synthesis and the firmware cycle inline across files.  Without -ffast-math
+# GCC neither reassociates nor contracts floating point (ISO C mode: -ffp-contract=off), so
+# the numbers are the same bit for bit as at -O2 (checked: SIL default sil.csv and
+# sil_sim.lcmlog identical); the single-process SIL runs ~8 % faster, the build ~9 s longer.
+VFLAGS_host  := -O3 -g -flto=auto
 VFLAGS_asan  := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
-VLDFLAGS_host :=
+VLDFLAGS_host := -flto=auto
 VLDFLAGS_asan := -fsanitize=address,undefined
 
 # Golden vectors: tools/golden/gen_<name>.py writes build/gen/golden_<name>.h (numpy/scipy

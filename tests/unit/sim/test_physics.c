@@ -81,7 +81,7 @@ START_TEST(test_momentum_theorem_with_external_torques)
     PhysicsState s;
     PhysicsInputs in;
     golden_case(&p, &s, &in);
-    double h0[3], h[3], integral[3] = {0, 0, 0}, tau_prev[3];
+    double h0[3], h[3], integral[3] = {0, 0, 0}, tau_prev[3] = {0, 0, 0};
     physics_angular_momentum_N(&s, &p, h0);
     PhysicsOutputs o;
     physics_outputs(&s, &p, &in, &o);
