@@ -10,6 +10,11 @@
 #include "sil/sil_proto.h"
 #include "sil/sil_record.h"
 
+/* The exchange / plant wall-time split is measured on every SIL_TIMING_EVERY-th cycle and
+ * scaled: four clock reads per cycle were 3 % of a single-process run.  Cycle 0 (which in a
+ * two-process run includes the firmware process start-up) is never one of them. */
+#define SIL_TIMING_EVERY 8
+
 typedef struct {
     SilLog  *log;
     int64_t *t_us;
@@ -173,14 +178,14 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
             s.valid |= 1 << 5; /* ADCS_IN_ATT_EXT */
         }
 
-        const double w0 = sil_wall_s();
+        const int timed = k % SIL_TIMING_EVERY == 1;
+        const double w0 = timed ? sil_wall_s() : 0.0;
         /* Log order = lockstep order: sample, the cycle's frames/events, answer. */
         status = sil_lockstep_publish(&ls, &s, err, errlen);
         if (status != SIL_EXIT_OK) break;
         sil_log_write(&log, s.t_us, SIL_CH_SENSORS, ls.sample_raw, ls.sample_len);
         status = sil_lockstep_wait(&ls, &s, &out, err, errlen);
-        const double w1 = sil_wall_s();
-        st->wall_exchange_s += w1 - w0;
+        if (timed) st->wall_exchange_s += SIL_TIMING_EVERY * (sil_wall_s() - w0);
         if (status != SIL_EXIT_OK) break;
         sil_log_write(&log, s.t_us, SIL_CH_CYCLE, ls.answer_raw, ls.answer_len);
         silp_apply(&out);
@@ -210,7 +215,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
             }
             csv_row_due = 1;
         }
-        const double w2 = sil_wall_s();
+        const double w2 = timed ? sil_wall_s() : 0.0;
         /* Coils on for the commanded on-time, then off (TCU automatic stop). */
         const double on_s = (double)out.coil_on_time_s;
         /* Mean coil current over the on-time, trapezoid over the plant steps. */
@@ -233,7 +238,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
                 n_on++;
             }
         }
-        st->wall_plant_s += sil_wall_s() - w2;
+        if (timed) st->wall_plant_s += SIL_TIMING_EVERY * (sil_wall_s() - w2);
         for (int j = 0; j < 3; j++) {
             acc_m[j] += (double)out.dipole_B[j];
             acc_pwm[j] += (double)out.pwm_duty[j];

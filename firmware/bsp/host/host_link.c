@@ -82,11 +82,17 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
 
     if (hl->hook_input) hl->hook_input(hl->hook_ctx, in);
     memset(out, 0, sizeof *out);
+    /* Timed on every HOST_TIMING_EVERY-th cycle and scaled, as the plant's split: the clock
+     * reads would otherwise cost a fifth of the cycle they measure. */
+    const int timed = s->seq % HOST_TIMING_EVERY == 1;
     struct timespec w0, w1;
-    clock_gettime(CLOCK_MONOTONIC, &w0);
+    if (timed) clock_gettime(CLOCK_MONOTONIC, &w0);
     fwb_cycle(in, out);
-    clock_gettime(CLOCK_MONOTONIC, &w1);
-    hl->fw_wall_s += (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
+    if (timed) {
+        clock_gettime(CLOCK_MONOTONIC, &w1);
+        hl->fw_wall_s += HOST_TIMING_EVERY * ((double)(w1.tv_sec - w0.tv_sec) +
+                                              1e-9 * (double)(w1.tv_nsec - w0.tv_nsec));
+    }
     out->seq = in->seq; /* the answer always names the sample it belongs to */
     int n_frames = hl->hook_output ? hl->hook_output(hl->hook_ctx, out) : 0;
     hl->n_cycles++;

@@ -27,6 +27,7 @@
 #define HOST_CH_TLM     "ADCS_TLM"
 
 #define HOST_MSG_MAX 4096
+#define HOST_TIMING_EVERY 8 /* fw_wall_s: cycles with seq % 8 == 1, times 8 */
 
 typedef struct {
     lcm_t   *lcm;
@@ -53,7 +54,8 @@ typedef struct {
     int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad, n_dropped;
     uint32_t n_answers_published; /**< every publish on ADCS_CYCLE (the single-process
                                        lockstep reads it to know an answer is queued) */
-    double   fw_wall_s;        /**< [s] wall time inside fwb_cycle (benchmark only) */
+    double   fw_wall_s;        /**< [s] wall time inside fwb_cycle (benchmark only; measured
+                                    on every HOST_TIMING_EVERY-th cycle and scaled) */
     lcm_subscription_t *sub;
 } HostLink;
 
