@@ -57,6 +57,7 @@ int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int sing
     a->opt.sim_log = 1;
     a->opt.transport = single ? "memq" : "udpm";
     a->lp.memq = single;
+    a->opt.offload_records = single;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;

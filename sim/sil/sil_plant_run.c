@@ -141,6 +141,11 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         }
     }
 
+    if (opt->offload_records && (csv.f || log.f) && n_cycles_run > 0) {
+        char werr[256];
+        if (sil_record_offload_start(&log, &csv, werr, sizeof werr) != 0)
+            fprintf(stderr, "warning: %s; writing the outputs directly\n", werr);
+    }
     const double t0 = sil_wall_s();
     double t_next_progress = t0 + 1.0;
     adcs_sensor_sample_t s;
@@ -277,6 +282,8 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
             }
         }
     }
+    /* The writer catching up counts in the run's wall time, as writing directly would. */
+    int io = sil_record_offload_finish() != 0;
     st->cycles = (uint64_t)k;
     st->sim_time_s = 1e-6 * (double)(k * period_us);
     st->wall_time_s = sil_wall_s() - t0;
@@ -289,7 +296,6 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     if (csub) lcm_unsubscribe(lcm, csub);
     sil_lockstep_fini(&ls);
 
-    int io = 0;
     if (csv.f && sil_csv_close(&csv) != 0) io = 1;
     if (log.f && sil_log_close(&log) != 0) io = 1;
     if (io && status == SIL_EXIT_OK) {

@@ -23,6 +23,8 @@ typedef struct {
     int         can;         /**< coils and wheels through CAN frames and the TCU model */
     int         truth_att;   /**< give the firmware the true q_BO (ADCS_IN_ATT_EXT) */
     const double *fw_wall_s; /**< single process: the firmware's wall time, for the stats */
+    int         offload_records; /**< single process: CSV and log written by a helper
+                                      process (sil_record_offload_start) */
 } SilRunOptions;
 
 #define SIL_MAX_TRANSITIONS 64

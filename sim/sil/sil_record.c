@@ -1,11 +1,19 @@
 /* Sim-time LCM log and CSV writers; see sil_record.h. */
+#define _DEFAULT_SOURCE /* MAP_ANONYMOUS */
 #include "sil/sil_record.h"
 
 #include "sil/sil_fmt.h"
 
+#include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
 #define SIL_REC_BUF (1u << 20)
 #define SIL_DEG_PER_RAD 57.295779513082320876798
@@ -54,11 +62,26 @@ int sil_log_open(SilLog *lg, const char *path)
 
 /* LCM log event: magic, event number, timestamp [us], channel length, data length (all
  * big-endian), channel (no NUL), data. */
+#define OFF_MAX_DATA 65536 /* [bytes] largest log event handed to the writer */
+static int  offload_active(void);
+static void offload_log(const char *channel, size_t clen, int64_t t_us, const void *data,
+                        int len);
+static void offload_csv(const adcs_truth_t *t, const adcs_cycle_output_t *o,
+                        const double i_on_A[3]);
+
 void sil_log_write(SilLog *lg, int64_t t_us, const char *channel, const void *data, int len)
 {
     uint8_t hdr[28];
     size_t clen = strlen(channel);
     if (!lg->f || len < 0) return;
+    if (offload_active()) {
+        if (clen > SIL_MSG_CHANNEL_MAX || len > OFF_MAX_DATA) {
+            lg->failed = 1; /* cannot be handed over: reported as a write error */
+            return;
+        }
+        offload_log(channel, clen, t_us, data, len);
+        return;
+    }
     be32(hdr, 0xEDA1DA01u);
     be64(hdr + 4, (uint64_t)lg->eventnum++);
     be64(hdr + 12, (uint64_t)t_us);
@@ -132,6 +155,10 @@ void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o,
 {
     static Line l;
     if (!c->f) return;
+    if (offload_active()) {
+        offload_csv(t, o, i_on_A);
+        return;
+    }
     double qw = fabs(t->q_BO[0]) > 1.0 ? 1.0 : fabs(t->q_BO[0]);
     double att_err_deg = 2.0 * acos(qw) * SIL_DEG_PER_RAD;
     double rate = sqrt(t->omega_BO_B[0] * t->omega_BO_B[0] + t->omega_BO_B[1] * t->omega_BO_B[1] +
@@ -170,3 +197,209 @@ void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o,
 }
 
 int sil_csv_close(SilCsv *c) { return close_buffered(&c->f, &c->buf, c->failed); }
+
+/* ------------------------------------------------------------------ offload to a helper
+ * A byte ring in a shared anonymous mapping, one producer (the run loop) and one consumer
+ * (the forked writer).  head and tail count bytes ever read / written; each is written by
+ * one side only, on its own cache line, with release stores and acquire loads.  Records:
+ * OffHdr, then the payload (log: channel without NUL, then data; CSV: the row's inputs). */
+#define OFF_RING (8u << 20)
+
+typedef struct {
+    uint64_t v;
+    char     pad[64 - sizeof(uint64_t)];
+} OffLine;
+
+typedef struct {
+    OffLine head, tail, done;
+    int     log_failed, csv_failed, finished;
+    uint8_t ring[OFF_RING];
+} OffShared;
+
+typedef struct {
+    uint32_t type, len; /* payload bytes */
+    int64_t  t_us;
+    uint32_t clen, pad;
+} OffHdr;
+
+enum { OFF_LOG = 1, OFF_CSV = 2 };
+
+typedef struct {
+    adcs_truth_t        t;
+    adcs_cycle_output_t o;
+    double              i_on_A[3];
+} OffCsv;
+
+static struct {
+    OffShared *sh;
+    SilLog    *log;
+    SilCsv    *csv;
+    pid_t      pid;
+    int        active;
+} g_off;
+
+static int offload_active(void) { return g_off.active; }
+
+static void pause_us(long us)
+{
+    struct timespec ts = {0, us * 1000L};
+    nanosleep(&ts, NULL);
+}
+
+static void ring_copy_in(OffShared *sh, uint64_t pos, const void *src, size_t n)
+{
+    size_t at = (size_t)(pos % OFF_RING), first = n < OFF_RING - at ? n : OFF_RING - at;
+    memcpy(sh->ring + at, src, first);
+    memcpy(sh->ring, (const uint8_t *)src + first, n - first);
+}
+
+static void ring_copy_out(const OffShared *sh, uint64_t pos, void *dst, size_t n)
+{
+    size_t at = (size_t)(pos % OFF_RING), first = n < OFF_RING - at ? n : OFF_RING - at;
+    memcpy(dst, sh->ring + at, first);
+    memcpy((uint8_t *)dst + first, sh->ring, n - first);
+}
+
+/* Blocks while the ring is full (the writer is behind): nothing is dropped. */
+static void offload_put(const OffHdr *h, const void *a, size_t na, const void *b, size_t nb)
+{
+    OffShared *sh = g_off.sh;
+    const uint64_t need = sizeof *h + na + nb;
+    uint64_t tail = sh->tail.v; /* only we write it */
+    while (tail + need - __atomic_load_n(&sh->head.v, __ATOMIC_ACQUIRE) > OFF_RING) {
+        int st;
+        if (waitpid(g_off.pid, &st, WNOHANG) == g_off.pid) { /* the writer died: say so */
+            g_off.active = 0;
+            g_off.pid = -1;
+            g_off.log->failed = g_off.csv->failed = 1;
+            return;
+        }
+        pause_us(50);
+    }
+    ring_copy_in(sh, tail, h, sizeof *h);
+    ring_copy_in(sh, tail + sizeof *h, a, na);
+    if (nb) ring_copy_in(sh, tail + sizeof *h + na, b, nb);
+    __atomic_store_n(&sh->tail.v, tail + need, __ATOMIC_RELEASE);
+}
+
+static void offload_log(const char *channel, size_t clen, int64_t t_us, const void *data,
+                        int len)
+{
+    OffHdr h = {OFF_LOG, (uint32_t)(clen + (size_t)len), t_us, (uint32_t)clen, 0};
+    offload_put(&h, channel, clen, data, (size_t)len);
+}
+
+static void offload_csv(const adcs_truth_t *t, const adcs_cycle_output_t *o,
+                        const double i_on_A[3])
+{
+    static OffCsv r; /* static: no padding garbage differs between runs */
+    OffHdr h = {OFF_CSV, (uint32_t)sizeof r, 0, 0, 0};
+    r.t = *t;
+    r.o = *o;
+    memcpy(r.i_on_A, i_on_A, sizeof r.i_on_A);
+    offload_put(&h, &r, sizeof r, NULL, 0);
+}
+
+/* The writer: the real sil_log_write / sil_csv_row on its copies of the two writers (the
+ * same code and order as writing directly, so the same bytes). */
+static void writer_main(pid_t parent)
+{
+    OffShared *sh = g_off.sh;
+    static uint8_t payload[sizeof(OffCsv) + SIL_MSG_CHANNEL_MAX + OFF_MAX_DATA];
+    static char channel[SIL_MSG_CHANNEL_MAX + 1];
+    uint64_t head = 0;
+    g_off.active = 0; /* from here on the writers write */
+    for (;;) {
+        uint64_t tail = __atomic_load_n(&sh->tail.v, __ATOMIC_ACQUIRE);
+        if (head == tail) {
+            /* Done, or the run loop's process died (then what it handed over is kept). */
+            if (__atomic_load_n(&sh->done.v, __ATOMIC_ACQUIRE) || getppid() != parent) {
+                if (head == __atomic_load_n(&sh->tail.v, __ATOMIC_ACQUIRE)) break;
+                continue;
+            }
+            pause_us(200);
+            continue;
+        }
+        OffHdr h;
+        ring_copy_out(sh, head, &h, sizeof h);
+        if (h.len <= sizeof payload) ring_copy_out(sh, head + sizeof h, payload, h.len);
+        if (h.type == OFF_LOG && h.len <= sizeof payload && h.clen <= SIL_MSG_CHANNEL_MAX) {
+            memcpy(channel, payload, h.clen);
+            channel[h.clen] = '\0';
+            sil_log_write(g_off.log, h.t_us, channel, payload + h.clen, (int)(h.len - h.clen));
+        } else if (h.type == OFF_CSV && h.len == sizeof(OffCsv)) {
+            const OffCsv *r = (const OffCsv *)(const void *)payload;
+            sil_csv_row(g_off.csv, &r->t, &r->o, r->i_on_A);
+        }
+        head += sizeof h + h.len;
+        __atomic_store_n(&sh->head.v, head, __ATOMIC_RELEASE);
+    }
+    int lf = g_off.log->f ? sil_log_close(g_off.log) : 0;
+    int cf = g_off.csv->f ? sil_csv_close(g_off.csv) : 0;
+    sh->log_failed = lf != 0;
+    sh->csv_failed = cf != 0;
+    __atomic_store_n(&sh->finished, 1, __ATOMIC_RELEASE);
+}
+
+int sil_record_offload_start(SilLog *lg, SilCsv *c, char *err, size_t errlen)
+{
+    if (g_off.active) {
+        snprintf(err, errlen, "record writer: already running");
+        return -1;
+    }
+    void *m = mmap(NULL, sizeof(OffShared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS,
+                   -1, 0);
+    if (m == MAP_FAILED) {
+        snprintf(err, errlen, "record writer: cannot map %zu bytes of shared memory",
+                 sizeof(OffShared));
+        return -1;
+    }
+    memset(&g_off, 0, sizeof g_off);
+    g_off.sh = m;
+    g_off.log = lg;
+    g_off.csv = c;
+    /* Everything written so far (the CSV header) goes out before the writer owns the files;
+     * afterwards this process never touches their buffers. */
+    if (lg->f) fflush(lg->f);
+    if (c->f) fflush(c->f);
+    fflush(NULL);
+    pid_t parent = getpid();
+    pid_t pid = fork();
+    if (pid < 0) {
+        munmap(m, sizeof(OffShared));
+        g_off.sh = NULL;
+        snprintf(err, errlen, "record writer: cannot start the helper process");
+        return -1;
+    }
+    if (pid == 0) {
+        signal(SIGINT, SIG_IGN); /* the run loop handles ^C and then finishes us */
+        signal(SIGTERM, SIG_IGN);
+        writer_main(parent);
+        _exit(0);
+    }
+    g_off.pid = pid;
+    g_off.active = 1;
+    return 0;
+}
+
+int sil_record_offload_finish(void)
+{
+    if (!g_off.sh) return 0;
+    g_off.active = 0;
+    OffShared *sh = g_off.sh;
+    __atomic_store_n(&sh->done.v, 1, __ATOMIC_RELEASE);
+    int st = 0, ok = 0;
+    if (g_off.pid > 0) {
+        while (waitpid(g_off.pid, &st, 0) < 0 && errno == EINTR) {
+        }
+        ok = __atomic_load_n(&sh->finished, __ATOMIC_ACQUIRE) && WIFEXITED(st) &&
+             WEXITSTATUS(st) == 0;
+    }
+    if (!ok || sh->log_failed) g_off.log->failed = 1;
+    if (!ok || sh->csv_failed) g_off.csv->failed = 1;
+    /* The writer flushed and closed the files; our FILEs hold nothing unwritten and are
+     * closed by sil_*_close as usual (closing only this process's descriptors). */
+    munmap(sh, sizeof(OffShared));
+    g_off.sh = NULL;
+    return ok ? 0 : -1;
+}

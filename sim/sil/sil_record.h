@@ -41,4 +41,19 @@ int  sil_csv_close(SilCsv *c);
 /** The header line (column names, SI units in the name). */
 const char *sil_csv_header(void);
 
+/** Longest channel name a record carries (LCM's own limit is 63). */
+#define SIL_MSG_CHANNEL_MAX 255
+
+/** From now on lg's and c's writes (either may be unopened) are handed to a forked writer
+ *  process through a shared 8 MiB ring, so the run loop only copies bytes: formatting the
+ *  CSV and the write() calls move to the second core.  Same code, same order: the files
+ *  are byte-identical to writing directly.  A full ring makes the loop wait (nothing is
+ *  dropped); if this process dies, the writer still writes all it was handed.  Call once,
+ *  after opening; 0, or -1 with a message (then writes stay direct). */
+int sil_record_offload_start(SilLog *lg, SilCsv *c, char *err, size_t errlen);
+/** Hand over the rest, wait for the writer to flush and close the files, and fold its write
+ *  errors into lg/c's failed flags (then close them as usual).  0, or -1 if anything failed.
+ *  No-op when not started. */
+int sil_record_offload_finish(void);
+
 #endif
