@@ -27,7 +27,9 @@ VARIANTS     := host asan
 # GCC neither reassociates nor contracts floating point (ISO C mode: -ffp-contract=off), so
 # the numbers are the same bit for bit as at -O2 (checked: SIL default sil.csv and
 # sil_sim.lcmlog identical); the single-process SIL runs ~8 % faster, the build ~9 s longer.
-VFLAGS_host  := -O3 -g -flto=auto
+# Fat objects: a binary linked with -fno-lto still gets ordinary -O3 code (mk/flight.mk's
+# PIL host replay, where callgrind must find adcs_app_cycle as a function of its own).
+VFLAGS_host  := -O3 -g -flto=auto -ffat-lto-objects
 VFLAGS_asan  := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
 VLDFLAGS_host := -flto=auto
 VLDFLAGS_asan := -fsanitize=address,undefined

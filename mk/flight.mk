@@ -26,7 +26,7 @@ $(PIL_ELF): $(ARM_APP_OBJS) $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(PIL_BSP_SR
 	    -Lfirmware/bsp/cortexm -Wl,-Map=$(@:.elf=.map) -o $@ $(filter %.o,$^) -lm
 
 $(PIL_HOST): $(BUILD)/host/lib/libadcs_fw.a $(patsubst %.c,$(BUILD)/host/obj/%.o,$(wildcard firmware/pil/*.c firmware/bsp/host_pil/*.c))
-	$(CC) -o $@ $(filter %.o,$^) $(BUILD)/host/lib/libadcs_fw.a -lm
+	$(CC) -fno-lto -o $@ $(filter %.o,$^) $(BUILD)/host/lib/libadcs_fw.a -lm
 
 # Portability: the pure core (math, filters, estimation, control, protocol) for a Cortex-M0
 # without FPU (soft float).

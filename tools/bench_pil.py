@@ -50,7 +50,7 @@ def main():
     print(f"  {'build':<34}{'mean':>10}{'p99':>10}{'max':>10}{'budget':>10}{'mean/budget':>13}")
     print(f"  {'Cortex-M4F (QEMU icount, +-40)':<34}{tgt['mean']:>10.0f}{tgt['p99']:>10}"
           f"{tgt['max']:>10}{BUDGET:>10}{tgt['mean'] / BUDGET:>13.2f}")
-    print(f"  {'x86-64 host -O2 (callgrind)':<34}{host:>10.0f}{'-':>10}{'-':>10}{'-':>10}"
+    print(f"  {'x86-64 host -O3 (callgrind)':<34}{host:>10.0f}{'-':>10}{'-':>10}{'-':>10}"
           f"{'-':>13}")
     print(f"  target/host instruction ratio: {tgt['mean'] / host:.2f}")
     return 0 if tgt["max"] <= BUDGET else 1
