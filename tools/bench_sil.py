@@ -10,7 +10,9 @@ How each figure is measured (all side by side on this machine, same build):
     left is LCM transport + encode/decode + the two process wake-ups.
   - Firmware cycle = wall time inside the firmware's cycle in the real single-process run
     (timed on every 8th cycle and scaled).
-  - The single-process run is made twice; the faster one is checked against its target.
+  - The single-process run is made twice; the faster one is checked against its target.  It
+    uses the second core for two helper processes (orbit/field knots ahead, file writer);
+    the --no-helpers row is the same run on one core.
   - Plant = plant integration wall time per firmware cycle (10 steps at 100 Hz).
 The two-process run is measured without lcm-logger (it would compete for the 2 cores);
 `sil_run.py` runs with it by default.
@@ -78,6 +80,9 @@ def main():
         rows.append((f"{scn}, 2 processes (udpm)", r2, 1000.0))
         rows.append((f"{scn}, 1 process (memq)", r1a, 20000.0))
         rows.append((f"{scn}, 1 process (memq), again", r1b, 20000.0))
+        r1n = run(args.build, scn, tmp / "real1n", ["--single-process", "--no-helpers"],
+                  args.duration_s)
+        rows.append((f"{scn}, 1 process, --no-helpers", r1n, None))
         if not args.no_can:
             c2 = run(args.build, scn, tmp / "can2", ["--can"], args.duration_s)
             c1 = run(args.build, scn, tmp / "can1", ["--can", "--single-process"], args.duration_s)

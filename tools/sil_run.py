@@ -156,6 +156,8 @@ def run_processes(args, name, scn, out, bins):
         common += ["--can"]
     if args.truth_attitude:
         common += ["--truth-attitude"]
+    if args.no_helpers and args.single_process:
+        common += ["--no-helpers"]
     check_scenario(args, bins, scn)
     t0 = time.monotonic()
     if args.single_process:
@@ -362,6 +364,9 @@ def main(argv=None):
                     help="fail when the firmware does not answer within S s (default 5)")
     ap.add_argument("--single-process", action="store_true",
                     help="plant and firmware in one process over memq:// (no live log)")
+    ap.add_argument("--no-helpers", action="store_true",
+                    help="single process: no helper processes on the second core (orbit/field "
+                         "knots ahead, file writer); for many runs in parallel, same outputs")
     ap.add_argument("--can", action="store_true",
                     help="the firmware commands coils and wheels only through CAN frames "
                          "(channel CAN_TCU) to the torquer control unit model in the plant")

@@ -30,7 +30,10 @@ static void usage(FILE *f, const char *prog, int single)
             single ? "Plant and firmware in one process, lockstep over LCM memq://."
                    : "SIL plant process: the time authority of the lockstep over LCM.");
     if (!single) fprintf(f, "  --lcm-url URL      LCM provider (default: LCM's default udpm)\n");
-    else fprintf(f, "  --tlm-every N      firmware telemetry every N cycles (10)\n");
+    else
+        fprintf(f, "  --tlm-every N      firmware telemetry every N cycles (10)\n"
+                   "  --no-helpers       no helper processes on the second core (knots ahead,\n"
+                   "                     file writer): for many runs in parallel; same outputs\n");
 }
 
 static int num(const char *prog, const char *opt, const char *v, double lo, double hi,
@@ -58,6 +61,7 @@ int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int sing
     a->opt.transport = single ? "memq" : "udpm";
     a->lp.memq = single;
     a->opt.offload_records = single;
+    a->helpers = single;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -79,6 +83,10 @@ int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int sing
             continue;
         } else if (!strcmp(o, "--no-sim-log")) {
             a->opt.sim_log = 0;
+            continue;
+        } else if (single && !strcmp(o, "--no-helpers")) {
+            a->helpers = 0;
+            a->opt.offload_records = 0;
             continue;
         }
         if (!v) {

@@ -11,6 +11,7 @@ typedef struct {
     const char *lcm_url;
     int         tlm_every;
     int         check;      /**< --check: validate the scenario, run nothing */
+    int         helpers;    /**< single process: knot and writer helper processes (1) */
     SilRunOverrides ov;
     SilLockstepParams lp;
     SilRunOptions opt;

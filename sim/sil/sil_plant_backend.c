@@ -143,11 +143,12 @@ int silp_can_attach(lcm_t *lcm, char *err, size_t errlen)
     return 0;
 }
 
-void silp_can_cycle(double t_s)
+void silp_can_cycle(double t_s, int telemetry)
 {
     TcuModelMeas meas;
     TcuSimFrame out[8];
     tcu_lcm_set_time(&g_tcu_lcm, t_s); /* frames the firmware sends this cycle get t_s */
+    if (!telemetry) return;
     tcu_plant_meas(&g_last_ps, &meas);
     size_t n = tcu_model_step(&g_tcu, t_s, &meas, out, sizeof out / sizeof out[0]);
     tcu_lcm_publish(&g_tcu_lcm, out, n);

@@ -50,9 +50,10 @@ void silp_truth(adcs_truth_t *t);
  *  drives coils and wheels (silp_apply/silp_coils_off then leave them alone).  0, or -1
  *  with a message (the stand-in plant has no TCU). */
 int  silp_can_attach(lcm_t *lcm, char *err, size_t errlen);
-/** Per firmware cycle at t_s, after silp_sample and before the sample goes out: the TCU's
- *  telemetry frames for this cycle (stamped t_s). */
-void silp_can_cycle(double t_s);
+/** Per firmware cycle at t_s, after silp_sample and before the sample goes out: frames the
+ *  firmware sends this cycle are stamped t_s, and with telemetry != 0 the TCU model steps and
+ *  sends its telemetry frames for this cycle (stamped t_s). */
+void silp_can_cycle(double t_s, int telemetry);
 /** Single-process runs: compute the orbit/field knots ahead in a helper process on the
  *  second core (sil_field_ahead.h; same results).  0, or -1 with a message.  Stopped by
  *  silp_close. */

@@ -175,7 +175,11 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         s.flags = 0;
         s.t_us = k * period_us; /* exact: the firmware's clock has no float drift */
         t_now_us = s.t_us;
-        if (opt->can) silp_can_cycle(1e-6 * (double)s.t_us);
+        /* The TCU's telemetry starts with cycle 1: frames are never re-sent, and at cycle 0
+         * a firmware process started alongside the plant may not be listening yet (its
+         * sample is re-published until answered; the frames would be lost or not, by the
+         * race, and the two-process run would no longer match the single-process one). */
+        if (opt->can) silp_can_cycle(1e-6 * (double)s.t_us, k > 0);
         if (opt->truth_att) { /* controller-only run: the estimator is bypassed */
             adcs_truth_t tr;
             silp_truth(&tr);

@@ -43,7 +43,7 @@ int main(int argc, char **argv)
     }
     /* Before LCM exists: the helper is forked. Without it the plant computes every knot
      * itself, with the same results, so a failure costs speed only. */
-    if (silp_field_ahead(err, sizeof err) != 0)
+    if (a.helpers && silp_field_ahead(err, sizeof err) != 0)
         fprintf(stderr, "adcs_sil1: warning: %s (continuing without it)\n", err);
     lcm_t *lcm = lcm_create("memq://");
     static HostLink hl;

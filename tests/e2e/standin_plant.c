@@ -139,7 +139,11 @@ int silp_can_attach(lcm_t *lcm, char *err, size_t errlen)
     return -1;
 }
 
-void silp_can_cycle(double t_s) { (void)t_s; }
+void silp_can_cycle(double t_s, int telemetry)
+{
+    (void)t_s;
+    (void)telemetry;
+}
 
 const char *silp_name(void) { return "standin"; }
 void silp_close(void) {}

@@ -179,6 +179,26 @@ def test_can_path_frames_ride_the_lockstep_and_stay_deterministic(tmp_path):
     assert checked > 100 and n_tcu > 100
 
 
+def test_can_run_with_a_late_firmware_matches_the_single_process_run(tmp_path):
+    """The firmware process starts 0.3 s after the plant (the plant re-publishes sample 0
+    until it answers): the TCU's frames of that race must not change the run, so the
+    two-process sim log and CSV equal the single-process ones byte for byte."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.mkdir()
+    b.mkdir()
+    scn = su.ROOT / "sim" / "scenarios" / "default.scn"
+    r = su.in_netns(f"{su.real_bin('adcs_plant')} --scenario {scn} --out {a} --duration-s 30 "
+                    f"--can & sleep 0.3; {su.real_bin('adcs_fw')} --scenario {scn} --can; wait")
+    assert r.returncode == 0, r.stderr
+    assert re.search(r"[1-9]\d* re-publishes", r.stderr), r.stderr  # the race did happen
+    r = subprocess.run([str(su.real_bin("adcs_sil1")), "--scenario", str(scn), "--out", str(b),
+                        "--duration-s", "30", "--can"], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    for name in ("sil.csv", "sil_sim.lcmlog"):
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
 def test_truth_attitude_reaches_the_firmware(tmp_path):
     """--truth-attitude: the sample carries the plant's q_BO with ADCS_IN_ATT_EXT and the
     firmware reports it as its attitude (the estimator bypassed)."""

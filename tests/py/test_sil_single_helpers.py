@@ -76,3 +76,16 @@ def test_killed_run_loop_keeps_every_row_it_handed_over(tmp_path):
     seqs = [int(r.split(",")[1]) for r in rows]
     assert all(len(r.split(",")) == N_CSV_FIELDS for r in rows)
     assert seqs == list(range(0, 10 * len(rows), 10))  # nothing lost in between
+
+
+def test_no_helpers_same_bytes_on_one_core(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.mkdir()
+    b.mkdir()
+    ra = sil1("--scenario", DEFAULT, "--out", a, "--duration-s", 300, "--progress")
+    rb = sil1("--scenario", DEFAULT, "--out", b, "--duration-s", 300, "--progress",
+              "--no-helpers")
+    assert ra.returncode == 0 and rb.returncode == 0, ra.stderr + rb.stderr
+    assert "helper process: 0, by the plant itself: 3001" in rb.stderr
+    for f in ("sil.csv", "sil_sim.lcmlog"):
+        assert (a / f).read_bytes() == (b / f).read_bytes(), f
