@@ -66,7 +66,9 @@ int main(int argc, char **argv)
             silp_name(), fwb_name(), rc == SIL_EXIT_OK ? "done" : "FAILED", st.sim_time_s,
             st.wall_time_s, st.real_time_factor, (unsigned long long)st.cycles);
     if (rc != SIL_EXIT_OK) fprintf(stderr, "adcs_sil1: %s\n", err);
-    if (a.opt.progress) {
+    if (a.opt.progress && !a.helpers) {
+        fprintf(stderr, "adcs_sil1: no helper processes (--no-helpers)\n");
+    } else if (a.opt.progress) {
         unsigned long ahead, own;
         silp_field_ahead_stats(&ahead, &own);
         fprintf(stderr, "adcs_sil1: field knots computed ahead by the helper process: %lu, by "

@@ -86,6 +86,7 @@ def test_no_helpers_same_bytes_on_one_core(tmp_path):
     rb = sil1("--scenario", DEFAULT, "--out", b, "--duration-s", 300, "--progress",
               "--no-helpers")
     assert ra.returncode == 0 and rb.returncode == 0, ra.stderr + rb.stderr
-    assert "helper process: 0, by the plant itself: 3001" in rb.stderr
+    assert "no helper processes (--no-helpers)" in rb.stderr
+    assert "computed ahead by the helper process" in ra.stderr
     for f in ("sil.csv", "sil_sim.lcmlog"):
         assert (a / f).read_bytes() == (b / f).read_bytes(), f
