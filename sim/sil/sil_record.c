@@ -1,19 +1,13 @@
 /* Sim-time LCM log and CSV writers; see sil_record.h. */
-#define _DEFAULT_SOURCE /* MAP_ANONYMOUS */
 #include "sil/sil_record.h"
 
-#include "sil/sil_fmt.h"
-
-#include <errno.h>
 #include <math.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
+
+#include "sil/sil_fmt.h"
+#include "sil/sil_helper.h"
 
 #define SIL_REC_BUF (1u << 20)
 #define SIL_DEG_PER_RAD 57.295779513082320876798
@@ -199,21 +193,15 @@ void sil_csv_row(SilCsv *c, const adcs_truth_t *t, const adcs_cycle_output_t *o,
 int sil_csv_close(SilCsv *c) { return close_buffered(&c->f, &c->buf, c->failed); }
 
 /* ------------------------------------------------------------------ offload to a helper
- * A byte ring in a shared anonymous mapping, one producer (the run loop) and one consumer
- * (the forked writer).  head and tail count bytes ever read / written; each is written by
- * one side only, on its own cache line, with release stores and acquire loads.  Records:
- * OffHdr, then the payload (log: channel without NUL, then data; CSV: the row's inputs). */
+ * A byte ring in memory shared with the forked writer (sil_helper.h), one producer (the run
+ * loop) and one consumer (the writer).  head and tail count bytes ever read / written; each
+ * is written by one side only.  Records: OffHdr, then the payload (log: channel without NUL,
+ * then data; CSV: the row's inputs). */
 #define OFF_RING (8u << 20)
 
 typedef struct {
-    uint64_t v;
-    char     pad[64 - sizeof(uint64_t)];
-} OffLine;
-
-typedef struct {
-    OffLine head, tail, done;
-    int     log_failed, csv_failed, finished;
-    uint8_t ring[OFF_RING];
+    SilSharedWord head, tail, done, result; /* result: 1 + 2 (log failed) + 4 (CSV failed) */
+    uint8_t       ring[OFF_RING];
 } OffShared;
 
 typedef struct {
@@ -240,20 +228,14 @@ static struct {
 
 static int offload_active(void) { return g_off.active; }
 
-static void pause_us(long us)
-{
-    struct timespec ts = {0, us * 1000L};
-    nanosleep(&ts, NULL);
-}
-
-static void ring_copy_in(OffShared *sh, uint64_t pos, const void *src, size_t n)
+static void ring_copy_in(OffShared *sh, int64_t pos, const void *src, size_t n)
 {
     size_t at = (size_t)(pos % OFF_RING), first = n < OFF_RING - at ? n : OFF_RING - at;
     memcpy(sh->ring + at, src, first);
     memcpy(sh->ring, (const uint8_t *)src + first, n - first);
 }
 
-static void ring_copy_out(const OffShared *sh, uint64_t pos, void *dst, size_t n)
+static void ring_copy_out(const OffShared *sh, int64_t pos, void *dst, size_t n)
 {
     size_t at = (size_t)(pos % OFF_RING), first = n < OFF_RING - at ? n : OFF_RING - at;
     memcpy(dst, sh->ring + at, first);
@@ -264,22 +246,21 @@ static void ring_copy_out(const OffShared *sh, uint64_t pos, void *dst, size_t n
 static void offload_put(const OffHdr *h, const void *a, size_t na, const void *b, size_t nb)
 {
     OffShared *sh = g_off.sh;
-    const uint64_t need = sizeof *h + na + nb;
-    uint64_t tail = sh->tail.v; /* only we write it */
-    while (tail + need - __atomic_load_n(&sh->head.v, __ATOMIC_ACQUIRE) > OFF_RING) {
-        int st;
-        if (waitpid(g_off.pid, &st, WNOHANG) == g_off.pid) { /* the writer died: say so */
+    const int64_t need = (int64_t)(sizeof *h + na + nb);
+    int64_t tail = sh->tail.v; /* only we write it */
+    while (tail + need - sil_word_get(&sh->head) > (int64_t)OFF_RING) {
+        if (sil_helper_gone(g_off.pid)) { /* the writer died: say so */
             g_off.active = 0;
             g_off.pid = -1;
             g_off.log->failed = g_off.csv->failed = 1;
             return;
         }
-        pause_us(50);
+        sil_pause_us(50);
     }
     ring_copy_in(sh, tail, h, sizeof *h);
-    ring_copy_in(sh, tail + sizeof *h, a, na);
-    if (nb) ring_copy_in(sh, tail + sizeof *h + na, b, nb);
-    __atomic_store_n(&sh->tail.v, tail + need, __ATOMIC_RELEASE);
+    ring_copy_in(sh, tail + (int64_t)sizeof *h, a, na);
+    if (nb) ring_copy_in(sh, tail + (int64_t)(sizeof *h + na), b, nb);
+    sil_word_set(&sh->tail, tail + need);
 }
 
 static void offload_log(const char *channel, size_t clen, int64_t t_us, const void *data,
@@ -302,27 +283,27 @@ static void offload_csv(const adcs_truth_t *t, const adcs_cycle_output_t *o,
 
 /* The writer: the real sil_log_write / sil_csv_row on its copies of the two writers (the
  * same code and order as writing directly, so the same bytes). */
-static void writer_main(pid_t parent)
+static int writer_main(void *shared, pid_t parent)
 {
-    OffShared *sh = g_off.sh;
+    OffShared *sh = shared;
     static uint8_t payload[sizeof(OffCsv) + SIL_MSG_CHANNEL_MAX + OFF_MAX_DATA];
     static char channel[SIL_MSG_CHANNEL_MAX + 1];
-    uint64_t head = 0;
+    int64_t head = 0;
     g_off.active = 0; /* from here on the writers write */
     for (;;) {
-        uint64_t tail = __atomic_load_n(&sh->tail.v, __ATOMIC_ACQUIRE);
+        int64_t tail = sil_word_get(&sh->tail);
         if (head == tail) {
             /* Done, or the run loop's process died (then what it handed over is kept). */
-            if (__atomic_load_n(&sh->done.v, __ATOMIC_ACQUIRE) || getppid() != parent) {
-                if (head == __atomic_load_n(&sh->tail.v, __ATOMIC_ACQUIRE)) break;
+            if (sil_word_get(&sh->done) || getppid() != parent) {
+                if (head == sil_word_get(&sh->tail)) break;
                 continue;
             }
-            pause_us(200);
+            sil_pause_us(200);
             continue;
         }
         OffHdr h;
         ring_copy_out(sh, head, &h, sizeof h);
-        if (h.len <= sizeof payload) ring_copy_out(sh, head + sizeof h, payload, h.len);
+        if (h.len <= sizeof payload) ring_copy_out(sh, head + (int64_t)sizeof h, payload, h.len);
         if (h.type == OFF_LOG && h.len <= sizeof payload && h.clen <= SIL_MSG_CHANNEL_MAX) {
             memcpy(channel, payload, h.clen);
             channel[h.clen] = '\0';
@@ -331,14 +312,13 @@ static void writer_main(pid_t parent)
             const OffCsv *r = (const OffCsv *)(const void *)payload;
             sil_csv_row(g_off.csv, &r->t, &r->o, r->i_on_A);
         }
-        head += sizeof h + h.len;
-        __atomic_store_n(&sh->head.v, head, __ATOMIC_RELEASE);
+        head += (int64_t)(sizeof h + h.len);
+        sil_word_set(&sh->head, head);
     }
     int lf = g_off.log->f ? sil_log_close(g_off.log) : 0;
     int cf = g_off.csv->f ? sil_csv_close(g_off.csv) : 0;
-    sh->log_failed = lf != 0;
-    sh->csv_failed = cf != 0;
-    __atomic_store_n(&sh->finished, 1, __ATOMIC_RELEASE);
+    sil_word_set(&sh->result, 1 + (lf ? 2 : 0) + (cf ? 4 : 0));
+    return 0;
 }
 
 int sil_record_offload_start(SilLog *lg, SilCsv *c, char *err, size_t errlen)
@@ -347,37 +327,18 @@ int sil_record_offload_start(SilLog *lg, SilCsv *c, char *err, size_t errlen)
         snprintf(err, errlen, "record writer: already running");
         return -1;
     }
-    void *m = mmap(NULL, sizeof(OffShared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS,
-                   -1, 0);
-    if (m == MAP_FAILED) {
-        snprintf(err, errlen, "record writer: cannot map %zu bytes of shared memory",
-                 sizeof(OffShared));
-        return -1;
-    }
+    OffShared *sh = sil_helper_map(sizeof(OffShared), "record writer", err, errlen);
+    if (!sh) return -1;
     memset(&g_off, 0, sizeof g_off);
-    g_off.sh = m;
     g_off.log = lg;
     g_off.csv = c;
-    /* Everything written so far (the CSV header) goes out before the writer owns the files;
-     * afterwards this process never touches their buffers. */
-    if (lg->f) fflush(lg->f);
-    if (c->f) fflush(c->f);
-    fflush(NULL);
-    pid_t parent = getpid();
-    pid_t pid = fork();
-    if (pid < 0) {
-        munmap(m, sizeof(OffShared));
-        g_off.sh = NULL;
-        snprintf(err, errlen, "record writer: cannot start the helper process");
+    /* Everything written so far (the CSV header) goes out before the writer owns the files
+     * (sil_helper_fork flushes every stream); afterwards this process never touches their
+     * buffers. */
+    if (sil_helper_fork(sh, sizeof(OffShared), SIL_HELPER_OUTLIVES_PARENT, writer_main,
+                        &g_off.pid, "record writer", err, errlen) != 0)
         return -1;
-    }
-    if (pid == 0) {
-        signal(SIGINT, SIG_IGN); /* the run loop handles ^C and then finishes us */
-        signal(SIGTERM, SIG_IGN);
-        writer_main(parent);
-        _exit(0);
-    }
-    g_off.pid = pid;
+    g_off.sh = sh;
     g_off.active = 1;
     return 0;
 }
@@ -387,19 +348,15 @@ int sil_record_offload_finish(void)
     if (!g_off.sh) return 0;
     g_off.active = 0;
     OffShared *sh = g_off.sh;
-    __atomic_store_n(&sh->done.v, 1, __ATOMIC_RELEASE);
-    int st = 0, ok = 0;
-    if (g_off.pid > 0) {
-        while (waitpid(g_off.pid, &st, 0) < 0 && errno == EINTR) {
-        }
-        ok = __atomic_load_n(&sh->finished, __ATOMIC_ACQUIRE) && WIFEXITED(st) &&
-             WEXITSTATUS(st) == 0;
-    }
-    if (!ok || sh->log_failed) g_off.log->failed = 1;
-    if (!ok || sh->csv_failed) g_off.csv->failed = 1;
+    sil_word_set(&sh->done, 1);
+    int ok = g_off.pid > 0 && sil_helper_wait(g_off.pid);
+    int64_t result = sil_word_get(&sh->result);
+    ok = ok && result != 0;
+    if (!ok || (result & 2)) g_off.log->failed = 1;
+    if (!ok || (result & 4)) g_off.csv->failed = 1;
     /* The writer flushed and closed the files; our FILEs hold nothing unwritten and are
      * closed by sil_*_close as usual (closing only this process's descriptors). */
-    munmap(sh, sizeof(OffShared));
+    sil_helper_unmap(sh, sizeof(OffShared));
     g_off.sh = NULL;
-    return ok ? 0 : -1;
+    return ok && !(result & 6) ? 0 : -1;
 }
