@@ -56,6 +56,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->slewP.accel_min_s = p->slew_accel_min_s;
     d->slewP.k_rate = p->slew_k_rate;
     d->slewP.k_att = p->slew_k_att;
+    d->slewP.rate_mean = (uint8_t)(p->slew_rate_mean > 0.5f);
     d->slewP.att_err_max = p->slew_att_err_max;
     d->slewP.done_att_rad = p->slew_done_deg * DEG;
     d->slewP.done_rate = p->slew_done_rate;

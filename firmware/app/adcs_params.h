@@ -126,7 +126,8 @@
     X(est_sigma_sun_rad,"est.sigma_sun_rad","rad",      1e-5f, 1.0f, 0.0087266f, "sun sensor noise 1 sigma (0.5 deg)") \
     X(est_gyro_arw,     "est.gyro_arw",     "rad/sqrt(s)", 1e-8f, 1e-1f, 4.4e-5f, "gyro angle random walk") \
     X(est_gyro_rrw,     "est.gyro_rrw",     "rad/s^1.5", 1e-12f, 1e-2f, 3e-7f, "gyro rate random walk") \
-    X(est_gate_chi2,    "est.gate_chi2",    "-",        1.0f, 1000.0f, 16.3f, "innovation gate, chi^2 3 dof (99.9 %)")
+    X(est_gate_chi2,    "est.gate_chi2",    "-",        1.0f, 1000.0f, 16.3f, "innovation gate, chi^2 3 dof (99.9 %)") \
+    X(slew_rate_mean,   "slew.rate_mean",   "-",        0.0f, 1.0f, 1.0f, "1: the gyro rate is the mean over the last cycle (integrating gyro, the plant's); the slew loop compares it with the reference's mean")
 
 typedef struct {
 #define ADCS_PARAM_FIELD(f, n, u, lo, hi, d, doc) float f;

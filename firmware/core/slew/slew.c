@@ -75,6 +75,7 @@ void slew_params_default(SlewParams *p)
     p->accel_min_s = 0.0f;
     p->k_rate = 0.5f;
     p->k_att = 1.0f;
+    p->rate_mean = 1u;
     p->att_err_max = 0.2f;
     p->done_att_rad = 0.2f * ADCS_PI_F / 180.0f;
     p->done_rate = 0.02f * ADCS_PI_F / 180.0f;
@@ -102,7 +103,7 @@ AdcsStatus slew_params_check(const SlewParams *p)
         return ADCS_E_PARAM;
     }
     if ((p->brake != (uint8_t)SLEW_BRAKE_MIRRORED && p->brake != (uint8_t)SLEW_BRAKE_BANG) ||
-        p->rotor_coupling > 1u) {
+        p->rotor_coupling > 1u || p->rate_mean > 1u) {
         return ADCS_E_PARAM;
     }
     if (!pos_finite(p->k_rate) || p->k_rate > 1.0f || !adcs_isfinitef(p->k_att) ||
@@ -618,12 +619,27 @@ AdcsStatus slew_update(SlewState *s, const SlewParams *p, const SlewInput *in, S
         if (thn > p->att_err_max) {
             th = v3_scale(th, p->att_err_max / thn);
         }
-        out->rate_err_B = v3_sub(in->omega_BR_B, r0.omega_B);
-        /* Body momentum is K - H: raising H by I (w_err + k_att th) removes that much body
-         * rate.  k_rate < 1 spreads it over cycles (gyro noise, model error). */
-        dh_fb = v3_scale(v3_hadamard(pl->inertia_B,
-                                     v3_add(out->rate_err_B, v3_scale(th, p->k_att))),
-                         p->k_rate);
+        /* An integrating gyro's rate is the mean over the last cycle.  Against the
+         * instantaneous reference the loop saw the body half a cycle of acceleration late,
+         * drove it on and overshot phi'_m by 10 % after the acceleration; compared with the
+         * reference's mean over the same cycle, both lag alike. */
+        Vec3f w_ref = r0.omega_B;
+        if (p->rate_mean != 0u) {
+            SlewRef rp;
+            slew_reference(pl, t - p->cycle_dt_s, &rp); /* before the start: at rest */
+            w_ref = v3_scale(pl->e_B, (r0.phi - rp.phi) / p->cycle_dt_s);
+        }
+        out->rate_err_B = v3_sub(in->omega_BR_B, w_ref);
+        /* The loop tracks the rate command w_c = w_ref - k_att th, held within the slew rate
+         * limit so that catching up an attitude lag never drives the body past phi'_m.
+         * Body momentum is K - H: raising H by I (w - w_c) removes that much body rate;
+         * k_rate < 1 spreads it over cycles (gyro noise, model error). */
+        Vec3f w_c = v3_sub(w_ref, v3_scale(th, p->k_att));
+        float wcn = v3_norm(w_c);
+        if (wcn > p->rate_max) {
+            w_c = v3_scale(w_c, p->rate_max / wcn);
+        }
+        dh_fb = v3_scale(v3_hadamard(pl->inertia_B, v3_sub(in->omega_BR_B, w_c)), p->k_rate);
         out->feedback = true;
         if (t >= pl->T && v3_norm(out->att_err_B) <= p->done_att_rad &&
             v3_norm(out->rate_err_B) <= p->done_rate) {

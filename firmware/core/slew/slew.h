@@ -32,8 +32,9 @@
  *  planner lowers the acceleration fraction f by bisection (then the coast rate), bounded:
  *  at most SLEW_PLAN_MAX_EVALS reference evaluations, once per slew.
  *
- *  Per cycle (slew_update): one reference evaluation (one expf, one sinf/cosf pair, a
- *  quaternion product), no iteration.
+ *  Per cycle (slew_update): three reference evaluations (now, one cycle ahead for the
+ *  feedforward, one cycle back for the mean-rate comparison; each one expf and one
+ *  sinf/cosf pair), a quaternion product, no iteration.
  *
  *  How the firmware app (SLEW mode) calls this module:
  *    on entering SLEW:
@@ -79,6 +80,9 @@ typedef struct {
                                 overshoots the rate limit: the planner lowers f until t1 >= this */
     float k_rate;          /**< [-] fraction of the body-rate error removed per cycle, (0, 1] */
     float k_att;           /**< [1/s] attitude-error to rate-command gain */
+    uint8_t rate_mean;     /**< 1: SlewInput.omega_BR_B is the mean rate over the last cycle
+                                (integrating gyro): compared with the reference's mean over
+                                that cycle; 0: an instantaneous rate */
     float att_err_max;     /**< [rad] attitude error used by feedback is clamped to this */
     float done_att_rad;    /**< [rad] done when |attitude error| below this after T ... */
     float done_rate;       /**< [rad/s] ... and |rate error| below this */

@@ -375,14 +375,29 @@ static void plant_step(const PlantPar *pp, Plant *x, double dt)
 
 typedef struct {
     double err_deg, w_end, u_peak, t_done;
+    double phidot_peak; /* [rad/s] largest body rate along e, sampled every 1 ms */
     uint32_t saturated;
 } LoopResult;
 
+/* How the loop is flown: the gyro either reports the instantaneous rate or (gyro_mean) the
+ * mean over the last cycle, as the plant's integrating gyro; rate_mean and accel_min_s go to
+ * SlewParams. */
+typedef struct {
+    bool  gyro_mean;
+    uint8_t rate_mean;
+    float accel_min_s;
+} LoopGyro;
+
+static const LoopGyro GYRO_INSTANT = {false, 0u, 0.0f};
+static const LoopGyro GYRO_MEAN = {true, 1u, 0.0f};
+
 /* Run SLEW from q0 for T + 15 s at 10 Hz.  inertia_scale perturbs the true plant, w0 is an
  * initial body rate, use_att = false runs the feedforward alone. */
-static LoopResult run_loop(double inertia_scale, const double w0[3], bool use_att)
+static LoopResult run_loop_g(double inertia_scale, const double w0[3], bool use_att, LoopGyro g)
 {
     SlewParams p = params();
+    p.rate_mean = g.rate_mean;
+    p.accel_min_s = g.accel_min_s;
     Vec3f I = v3_make(50, 70, 90);
     Quatf q0 = {{0.9f, 0.1f, -0.3f, 0.2f}};
     q_normalize(q0, &q0);
@@ -399,7 +414,8 @@ static LoopResult run_loop(double inertia_scale, const double w0[3], bool use_at
                    (double)p.speed_gain * (double)p.wheel_inertia, (double)p.motor_tau_s,
                    (double)p.wheel_inertia, {0, 0, 0}};
     Plant x = {{q0.q[0], q0.q[1], q0.q[2], q0.q[3]}, {w0[0], w0[1], w0[2]}, {20.0, 0, 0}};
-    LoopResult res = {0, 0, 0, -1, 0};
+    LoopResult res = {0, 0, 0, -1, 0, 0};
+    double w_sum[3] = {w0[0], w0[1], w0[2]}; /* mean rate over the last cycle */
     int n_cycles = (int)((pl.T + 15.0f) / p.cycle_dt_s);
     for (int k = 0; k <= n_cycles; k++) {
         SlewInput in;
@@ -408,7 +424,7 @@ static LoopResult run_loop(double inertia_scale, const double w0[3], bool use_at
             in.q_BR.q[i] = (float)x.q[i];
         }
         for (int i = 0; i < 3; i++) {
-            in.omega_BR_B.v[i] = (float)x.w[i];
+            in.omega_BR_B.v[i] = (float)(g.gyro_mean ? w_sum[i] : x.w[i]);
             in.wheel_speed.v[i] = (float)(x.h[i] / (double)p.wheel_inertia);
         }
         in.att_valid = use_att;
@@ -423,8 +439,18 @@ static LoopResult run_loop(double inertia_scale, const double w0[3], bool use_at
         if (out.done && res.t_done < 0) {
             res.t_done = out.t_s;
         }
+        for (int i = 0; i < 3; i++) {
+            w_sum[i] = 0.0;
+        }
         for (int j = 0; j < 100; j++) {
+            double wa[3] = {x.w[0], x.w[1], x.w[2]};
             plant_step(&pp, &x, 1e-3);
+            double pd = 0.0;
+            for (int i = 0; i < 3; i++) {
+                w_sum[i] += 0.5 * (wa[i] + x.w[i]) / 100.0; /* trapezoid, as sim/plant */
+                pd += x.w[i] * (double)pl.e_B.v[i];
+            }
+            res.phidot_peak = fmax(res.phidot_peak, pd);
         }
     }
     Quatf qf = {{(float)x.q[0], (float)x.q[1], (float)x.q[2], (float)x.q[3]}};
@@ -432,6 +458,11 @@ static LoopResult run_loop(double inertia_scale, const double w0[3], bool use_at
     res.w_end = sqrt(x.w[0] * x.w[0] + x.w[1] * x.w[1] + x.w[2] * x.w[2]);
     res.saturated = st.n_saturated;
     return res;
+}
+
+static LoopResult run_loop(double inertia_scale, const double w0[3], bool use_att)
+{
+    return run_loop_g(inertia_scale, w0, use_att, GYRO_MEAN);
 }
 
 /* Momentum conservation, computed here in double: H0 stays fixed inertially, so in body
@@ -491,6 +522,34 @@ START_TEST(test_closed_loop_perturbed_needs_feedback)
     ck_assert(fb.t_done > 0.0);
     ck_assert_msg(ff.err_deg > 10.0 * fb.err_deg && ff.err_deg > 1.0,
                   "feedforward alone %g deg vs %g", ff.err_deg, fb.err_deg);
+}
+END_TEST
+
+START_TEST(test_closed_loop_instantaneous_gyro_lands_too)
+{
+    const double w0[3] = {0, 0, 0};
+    LoopResult r = run_loop_g(1.0, w0, true, GYRO_INSTANT);
+    ck_assert_msg(r.err_deg < 0.05, "final error %g deg", r.err_deg);
+    ck_assert(r.w_end < 1e-4 && r.t_done > 0.0);
+}
+END_TEST
+
+START_TEST(test_closed_loop_keeps_the_rate_limit)
+{
+    /* The app's shortest acceleration (0.4 s), an integrating gyro (the mean rate over the
+     * last cycle, as sim/plant's) and a start off rest (0.2 deg/s per axis, as a SLEW entered
+     * from STABILIZE): the body stays within phi'_m.  Compared with the instantaneous
+     * reference (rate_mean = 0) the same gyro makes the loop overshoot it. */
+    const double w0[3] = {3.5e-3, -3.5e-3, 3.5e-3};
+    const float lim = params().rate_max;
+    LoopGyro g = {true, 1u, 0.4f}, g_inst_ref = {true, 0u, 0.4f};
+    LoopResult r = run_loop_g(1.0, w0, true, g);
+    LoopResult bad = run_loop_g(1.0, w0, true, g_inst_ref);
+    printf("slew peak rate along e (limit %.3f): %.4f 1/s with the mean-rate comparison, %.4f "
+           "against the instantaneous reference\n", (double)lim, r.phidot_peak, bad.phidot_peak);
+    ck_assert_msg(r.phidot_peak <= 1.01 * lim, "peak %g", r.phidot_peak);
+    ck_assert_msg(bad.phidot_peak > 1.05 * lim, "peak %g", bad.phidot_peak);
+    ck_assert_msg(r.err_deg < 0.05 && r.t_done > 0.0, "final error %g deg", r.err_deg);
 }
 END_TEST
 
@@ -570,6 +629,8 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_reference_conserves_momentum);
     tcase_add_test(tc, test_closed_loop_nominal);
     tcase_add_test(tc, test_closed_loop_perturbed_needs_feedback);
+    tcase_add_test(tc, test_closed_loop_instantaneous_gyro_lands_too);
+    tcase_add_test(tc, test_closed_loop_keeps_the_rate_limit);
     tcase_add_test(tc, test_update_bad_input);
     suite_add_tcase(s, tc);
     return s;
