@@ -207,20 +207,28 @@ static int seg_of(const SlewPlan *pl, float t)
     return 2;
 }
 
+/* Before the start (or a non-finite t): the start state. */
+static float ref_time(float t) { return (!adcs_isfinitef(t) || t < 0.0f) ? 0.0f : t; }
+
 void slew_reference(const SlewPlan *plan, float t, SlewRef *ref)
 {
-    if (!adcs_isfinitef(t) || t < 0.0f) {
-        t = 0.0f;
-    }
+    t = ref_time(t);
     eval_seg(plan, seg_of(plan, t), t, ref);
+}
+
+/* phi(t) alone: the group I profile, without the other groups and the voltages. */
+static float reference_phi(const SlewPlan *pl, float t)
+{
+    float phi, phid, phidd;
+    t = ref_time(t);
+    profile_seg(pl, seg_of(pl, t), t, &phi, &phid, &phidd);
+    return phi;
 }
 
 Quatf slew_reference_attitude(const SlewPlan *plan, Quatf q_start_BR, float t)
 {
-    SlewRef r;
-    slew_reference(plan, t, &r);
     /* The body turns about its own fixed axis: q_B'R = q_BR (x) q_B'B. */
-    return q_mul(q_start_BR, q_from_axis_angle(plan->e_B, r.phi));
+    return q_mul(q_start_BR, q_from_axis_angle(plan->e_B, reference_phi(plan, t)));
 }
 
 /* ---- planning ----------------------------------------------------------------------- */
@@ -624,10 +632,9 @@ AdcsStatus slew_update(SlewState *s, const SlewParams *p, const SlewInput *in, S
          * drove it on and overshot phi'_m by 10 % after the acceleration; compared with the
          * reference's mean over the same cycle, both lag alike. */
         Vec3f w_ref = r0.omega_B;
-        if (p->rate_mean != 0u) {
-            SlewRef rp;
-            slew_reference(pl, t - p->cycle_dt_s, &rp); /* before the start: at rest */
-            w_ref = v3_scale(pl->e_B, (r0.phi - rp.phi) / p->cycle_dt_s);
+        if (p->rate_mean != 0u) { /* before the start the reference is at rest */
+            float phi_prev = reference_phi(pl, t - p->cycle_dt_s);
+            w_ref = v3_scale(pl->e_B, (r0.phi - phi_prev) / p->cycle_dt_s);
         }
         out->rate_err_B = v3_sub(in->omega_BR_B, w_ref);
         /* The loop tracks the rate command w_c = w_ref - k_att th, held within the slew rate

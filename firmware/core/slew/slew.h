@@ -32,9 +32,9 @@
  *  planner lowers the acceleration fraction f by bisection (then the coast rate), bounded:
  *  at most SLEW_PLAN_MAX_EVALS reference evaluations, once per slew.
  *
- *  Per cycle (slew_update): three reference evaluations (now, one cycle ahead for the
- *  feedforward, one cycle back for the mean-rate comparison; each one expf and one
- *  sinf/cosf pair), a quaternion product, no iteration.
+ *  Per cycle (slew_update): two reference evaluations (now, and one cycle ahead for the
+ *  feedforward; each one expf and one sinf/cosf pair), the angle one cycle back for the
+ *  mean-rate comparison (one expf), a quaternion product, no iteration.
  *
  *  How the firmware app (SLEW mode) calls this module:
  *    on entering SLEW:
