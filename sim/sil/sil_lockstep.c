@@ -128,16 +128,18 @@ int sil_lockstep_exchange(SilLockstep *ls, const adcs_sensor_sample_t *s,
 
 /* memq: one message without select() when one is known to be queued (our sample not yet
  * delivered, or an answer the firmware published not yet dispatched) or a zero-timeout poll
- * says so.  Returns lcm_handle()'s result, or -2 when
- * nothing is queued (the caller then waits with the bounded lcm_handle_timeout()). */
+ * says so.  Returns 1 (handled) or -1 (LCM failed), or -2 when nothing is queued (the
+ * caller then waits with the bounded lcm_handle_timeout()). */
 static int memq_handle(SilLockstep *ls)
 {
     if (!ls->p.memq) return -2;
-    if (!ls->sample_delivered) return lcm_handle(ls->lcm) == 0 ? 1 : -1;
-    if (ls->p.answers_published && (int32_t)(*ls->p.answers_published - ls->answers_seen) > 0)
-        return lcm_handle(ls->lcm) == 0 ? 1 : -1; /* an answer is still in the queue */
-    struct pollfd pfd = {lcm_get_fileno(ls->lcm), POLLIN, 0};
-    if (pfd.fd < 0 || poll(&pfd, 1, 0) != 1 || !(pfd.revents & POLLIN)) return -2;
+    int queued = !ls->sample_delivered ||
+                 (ls->p.answers_published &&
+                  (int32_t)(*ls->p.answers_published - ls->answers_seen) > 0);
+    if (!queued) {
+        struct pollfd pfd = {lcm_get_fileno(ls->lcm), POLLIN, 0};
+        if (pfd.fd < 0 || poll(&pfd, 1, 0) != 1 || !(pfd.revents & POLLIN)) return -2;
+    }
     return lcm_handle(ls->lcm) == 0 ? 1 : -1;
 }
 

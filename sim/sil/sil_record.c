@@ -54,8 +54,8 @@ int sil_log_open(SilLog *lg, const char *path)
     return open_buffered(&lg->f, &lg->buf, path);
 }
 
-/* LCM log event: magic, event number, timestamp [us], channel length, data length (all
- * big-endian), channel (no NUL), data. */
+/* The writer offload (end of this file): while it is active the two writers hand their
+ * calls to it. */
 #define OFF_MAX_DATA 65536 /* [bytes] largest log event handed to the writer */
 static int  offload_active(void);
 static void offload_log(const char *channel, size_t clen, int64_t t_us, const void *data,
@@ -63,6 +63,8 @@ static void offload_log(const char *channel, size_t clen, int64_t t_us, const vo
 static void offload_csv(const adcs_truth_t *t, const adcs_cycle_output_t *o,
                         const double i_on_A[3]);
 
+/* LCM log event: magic, event number, timestamp [us], channel length, data length (all
+ * big-endian), channel (no NUL), data. */
 void sil_log_write(SilLog *lg, int64_t t_us, const char *channel, const void *data, int len)
 {
     uint8_t hdr[28];
