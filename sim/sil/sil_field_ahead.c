@@ -22,11 +22,10 @@ typedef struct {
 } Shared;
 
 static struct {
-    Shared       *sh;       /* shared with the helper */
+    Shared       *sh;       /* shared with the helper; NULL: not running */
     Plant        *plant;
     double        h;
     pid_t         helper;
-    int           running;
     unsigned long ahead, own;
 } g;
 
@@ -78,7 +77,7 @@ static int lookup(void *ctx, double t, double b_N[3], double r_N[3])
 
 int sil_field_ahead_start(Plant *p, double h, char *err, size_t errlen)
 {
-    if (g.running) {
+    if (g.sh) {
         snprintf(err, errlen, "field ahead: already running");
         return -1;
     }
@@ -89,29 +88,26 @@ int sil_field_ahead_start(Plant *p, double h, char *err, size_t errlen)
     memset(&g, 0, sizeof g);
     g.plant = p; /* the helper reads its fork-time copy: the orbit and field models only */
     g.h = h;
-    g.sh = sil_helper_map(sizeof(Shared), "field ahead", err, errlen);
-    if (!g.sh) return -1;
-    g.sh->wanted.v = -1;
-    for (int i = 0; i < SIL_FIELD_AHEAD_RING; i++) g.sh->ring[i].t = -1.0; /* no knot */
-    if (sil_helper_fork(g.sh, sizeof(Shared), SIL_HELPER_DIES_WITH_PARENT, helper_main,
-                        &g.helper, "field ahead", err, errlen) != 0) {
-        g.sh = NULL;
+    Shared *sh = sil_helper_map(sizeof(Shared), "field ahead", err, errlen);
+    if (!sh) return -1;
+    sh->wanted.v = -1;
+    for (int i = 0; i < SIL_FIELD_AHEAD_RING; i++) sh->ring[i].t = -1.0; /* no knot */
+    if (sil_helper_fork(sh, sizeof(Shared), SIL_HELPER_DIES_WITH_PARENT, helper_main,
+                        &g.helper, "field ahead", err, errlen) != 0)
         return -1;
-    }
-    g.running = 1;
+    g.sh = sh;
     plant_set_field_source(p, lookup, NULL);
     return 0;
 }
 
 void sil_field_ahead_stop(void)
 {
-    if (!g.running) return;
+    if (!g.sh) return;
     plant_set_field_source(g.plant, NULL, NULL);
     sil_word_set(&g.sh->stop, 1);
     (void)sil_helper_wait(g.helper);
     sil_helper_unmap(g.sh, sizeof(Shared));
     g.sh = NULL;
-    g.running = 0;
 }
 
 void sil_field_ahead_stats(unsigned long *ahead, unsigned long *own)
