@@ -25,12 +25,14 @@ help:
 	@echo "make flight                cross-compile the firmware for the Cortex-M4F board"
 	@echo "make pil | bench | report | fuzz"
 
-include mk/common.mk
-include mk/firmware.mk
-include mk/sim.mk
-include mk/tests.mk
-# Subsystem fragments added by later work (sil, can, flight, pil, report, ...).
-include $(filter-out mk/common.mk mk/firmware.mk mk/sim.mk mk/tests.mk,$(sort $(wildcard mk/*.mk)))
+# In dependency order: a fragment may use in its prerequisite lists (expanded when a rule
+# is read) what the fragments before it define -- pil.mk needs sil.mk's binaries and
+# flight.mk's images, so it comes after both.
+MK_FRAGMENTS := common firmware sim tests sil can flight pil report plantenv plantagg slew
+include $(patsubst %,mk/%.mk,$(MK_FRAGMENTS))
+ifneq ($(sort $(MK_FRAGMENTS)),$(sort $(patsubst mk/%.mk,%,$(wildcard mk/*.mk))))
+$(error mk/ holds fragments not in MK_FRAGMENTS (or the list names missing ones): $(sort $(patsubst mk/%.mk,%,$(wildcard mk/*.mk))))
+endif
 
 # After every fragment, so that what they appended to ALL_TARGETS, EXTRA_TESTS and
 # EXTRA_TEST_DEPS is in (prerequisites are expanded when a rule is read).

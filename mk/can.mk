@@ -87,6 +87,7 @@ EXTRA_TEST_DEPS += $(BUILD)/host/can/can_tcu_driver
 # with the golden vectors.  `make test` runs it CAN_FUZZ_SMOKE_S seconds, `make fuzz`
 # CAN_FUZZ_SECONDS (crashes land in $(BUILD)/can/fuzz_artifacts/).
 FUZZ_CC          ?= clang
+EXTERNAL_PROGS   += $(FUZZ_CC) llvm-symbolizer
 CAN_FUZZ_SMOKE_S ?= 20
 CAN_FUZZ_SECONDS ?= 300
 CAN_FUZZ_BIN     := $(BUILD)/can/fuzz_tcu_decode

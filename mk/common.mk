@@ -5,6 +5,12 @@ CC       := gcc
 ARM_CC   := arm-none-eabi-gcc
 ARM_SIZE := arm-none-eabi-size
 
+# External programs the build and the tests run, each fragment adding its own: the test
+# tools/check_deps.py resolves every one to the Debian package that tools/deps.sh must
+# install (compiler internals, runtimes, headers and built binaries' libraries it finds
+# by itself).
+EXTERNAL_PROGS := $(CC) ar make bash pkg-config ldd
+
 CSTD     := -std=c99 -Wall -Wextra -Werror -pedantic
 # Firmware: float only (no silent double), no implicit narrowing, no shadowing.
 FW_WARN  := -Wdouble-promotion -Wconversion -Wshadow -Wfloat-equal -Wcast-qual -Wstrict-prototypes

@@ -14,6 +14,7 @@ PIL_HOST   := $(BUILD)/host/pil_host
 FLIGHT_HAL_OPS := $(addprefix firmware/bsp/stm32f4/board.c:,board_time_us board_read_sensors \
     board_write_coils board_can_send board_can_recv board_watchdog_kick)
 HAVE_APP := $(wildcard firmware/app/adcs_app.h)
+EXTERNAL_PROGS += $(ARM_CC) $(ARM_SIZE) arm-none-eabi-nm
 
 $(FLIGHT_ELF): $(ARM_APP_OBJS) $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(FLIGHT_BSP_SRC)) \
         firmware/bsp/stm32f4/stm32f405rg.ld firmware/bsp/cortexm/sections.ld

@@ -2,6 +2,7 @@
 # mps2-an386 image and through the host build, compared (tools/pil.py).
 PIL_SCENARIO ?= default
 PIL_SECONDS  ?= 7200  # past the DETUMBLE -> STABILIZE switch (~6000 s) of default
+EXTERNAL_PROGS += qemu-system-arm valgrind callgrind_annotate
 PIL_DEPS = $(PIL_ELF) $(PIL_HOST) $(SIL_REAL_BINS) $(SIL_GEN_STAMP)
 
 .PHONY: _pil

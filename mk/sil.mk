@@ -118,7 +118,7 @@ $(SIL_JAR): $(SIL_LCM_SRC)
 	$(LCM_GEN) -j --jpath $(@D)/src $(SIL_LCM_SRC)
 	javac -nowarn -d $(@D)/classes -cp $(SIL_LCM_JAR) $$(find $(@D)/src -name "*.java")
 	jar cf $@ -C $(@D)/classes .
-SIL_JAR_IF := $(if $(shell command -v javac 2>/dev/null),$(SIL_JAR))
+EXTERNAL_PROGS += javac jar $(LCM_GEN) unshare ip pgrep git
 
 .PHONY: _sil-bins _sil-standin _sil-java bench-sil
 _sil-java: $(SIL_JAR)
@@ -126,10 +126,10 @@ _sil-standin: $(SIL_STANDIN_BINS) $(SIL_GEN_STAMP)
 _sil-bins: $(SIL_BINS) $(SIL_GEN_STAMP)
 
 ALL_TARGETS     += $(SIL_BINS)
-EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP)
+EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR)
 
 ifneq ($(SIL_REAL),)
-_sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR_IF)
+_sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR)
 	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SIL_ARGS) $(SCENARIO)
 else
 _sil: $(SIL_STANDIN_BINS)

@@ -23,6 +23,12 @@ UNIT_BINS := $(foreach v,$(VARIANTS),$(addprefix $(BUILD)/$(v)/tests/,$(UNIT_NAM
 EXTRA_TESTS ?=
 EXTRA_TEST_DEPS ?=
 
+# Everything used comes from tools/deps.sh (a package installed by hand fails here, not on
+# a new user's machine).  Expanded in _test's recipe, after every fragment has added to it.
+EMPTY :=
+SPACE := $(EMPTY) $(EMPTY)
+EXTRA_TESTS += deps_check=$(VENV_PY)~tools/check_deps.py~--build~$(BUILD)~--cc~$(CC)~--fuzz-cc~$(FUZZ_CC)~--arm-cc~$(ARM_CC)~--arm-flags~"$(subst $(SPACE),~,$(ARM_M4F_FLAGS))"~--programs~"$(subst $(SPACE),~,$(strip $(EXTERNAL_PROGS)))"
+
 .PHONY: _all _test _unit
 
 _unit: $(UNIT_BINS)

@@ -5,8 +5,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PKGS="build-essential check libsubunit-dev pkg-config libglib2.0-dev gcc-arm-none-eabi \
-libnewlib-arm-none-eabi qemu-system-arm clang llvm lld valgrind afl++ iproute2 util-linux \
-python3-venv"
+libnewlib-arm-none-eabi qemu-system-arm clang libclang-rt-14-dev llvm valgrind iproute2 \
+util-linux procps default-jdk-headless python3-venv"
+# What a new machine is assumed to have before the first `make` (README): these and the
+# packages of Debian's minimal base (Priority: required). tools/check_deps.py reads both.
+BASE_PKGS="gcc make python3-venv git"
+
+if [ "${1:-}" = "--list" ]; then echo $APT_PKGS; exit 0; fi
+if [ "${1:-}" = "--base" ]; then echo $BASE_PKGS; exit 0; fi
 
 missing=""
 for p in $APT_PKGS; do
@@ -28,13 +34,17 @@ if [ -n "$missing" ]; then
     fi
 fi
 
-PY=${PYTHON:-}
-if [ -z "$PY" ]; then
-    for c in python3.11 python3; do
-        if command -v "$c" >/dev/null 2>&1; then PY=$c; break; fi
-    done
+# Debian's own python3 (3.11 on Debian 12), not whichever python3.11 is first on PATH
+# (pyenv, a hand-built one): the venv must be what a new machine gets.
+PY=${PYTHON:-/usr/bin/python3}
+if ! "$PY" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' 2>/dev/null; then
+    echo "deps: $PY is not Python 3.11 (set PYTHON=/path/to/python3.11)" >&2
+    exit 1
 fi
-if [ ! -f .venv/.stamp ] || [ requirements.txt -nt .venv/.stamp ]; then
+py_real=$(readlink -f "$(command -v "$PY")")
+venv_base=$(sed -n 's/^executable = //p' .venv/pyvenv.cfg 2>/dev/null || true)
+if [ ! -f .venv/.stamp ] || [ requirements.txt -nt .venv/.stamp ] \
+        || [ "$(readlink -f "$venv_base" 2>/dev/null)" != "$py_real" ]; then
     echo "deps: creating .venv from requirements.txt with $PY" >&2
     rm -rf .venv
     "$PY" -m venv .venv

@@ -19,13 +19,35 @@ DRIVER = BUILD / "host/can/can_tcu_driver"
 
 # Background jobs of a non-interactive shell ignore SIGINT, and Python then installs no
 # KeyboardInterrupt handler: restore it so can.logger closes its file cleanly on SIGINT.
+# The log writer flushes each line, so the script can wait until every frame is in the file
+# (a condition) instead of sleeping a guessed time before stopping the logger.
 LOGGER = ("import signal, runpy; signal.signal(signal.SIGINT, signal.default_int_handler); "
+          "import can.io.canutils as cu; w = cu.CanutilsLogWriter.on_message_received; "
+          "cu.CanutilsLogWriter.on_message_received = lambda s, m: (w(s, m), s.file.flush()); "
           "runpy.run_module('can.logger', run_name='__main__')")
+
+# Waits (bounded) until the logger's file holds as many command frames (ID < 0x200) as the
+# driver reports having sent.
+WAIT_LOGGED = r"""
+import json, sys, time
+sent = json.load(open(sys.argv[2]))["counters"]["tx_frames"]
+deadline = time.monotonic() + 30.0
+while True:
+    try:
+        lines = open(sys.argv[1]).read().splitlines()
+    except OSError:
+        lines = []
+    n = sum(1 for ln in lines if len(ln.split()) == 3 and int(ln.split()[2].split("#")[0], 16) < 0x200)
+    if n >= sent or time.monotonic() > deadline:
+        print(f"logged {n} of {sent} command frames", file=sys.stderr)
+        break
+    time.sleep(0.05)
+"""
 
 SCRIPT = r"""
 set -e
 ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
-D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"
+D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"; WAIT_LOGGED="$5"
 "$PY" hil/ptypair.py > "$D/ptys" & PP=$!
 for i in $(seq 100); do [ -s "$D/ptys" ] && break; sleep 0.05; done
 read A B < "$D/ptys"
@@ -33,9 +55,11 @@ read A B < "$D/ptys"
 "$PY" hil/bridge.py -i slcan -c "$A" --direction lcm-to-can 2> "$D/bridge.err" & BR=$!
 "$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 30 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
 for i in $(seq 600); do grep -q ready "$D/emu.err" && grep -q bridge "$D/bridge.err" && grep -q Started "$D/logger.out" && break; sleep 0.05; done
-sleep 0.5  # "Started" comes after python-can slcan's 2 s wait after opening the port
-"$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 > "$D/fw.json"
-sleep 0.5
+# The telemetry timeout is generous: this test is about the tool seeing every frame, and a
+# loaded machine may delay the Python emulator's answers past the flight default (100 ms).
+"$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 \
+    --tlm-timeout-ms 5000 > "$D/fw.json"
+"$PY" -c "$WAIT_LOGGED" "$D/bus.log" "$D/fw.json"
 kill -INT $LG; wait $LG || true
 kill $EMU $BR $PP; wait $EMU $BR $PP || true
 """
@@ -50,7 +74,7 @@ def test_can_logger_sees_the_lcm_can_channel(tmp_path):
     (tmp_path / "run.sh").write_text(SCRIPT)
     with open(tmp_path / "out.txt", "w") as out:
         proc = subprocess.Popen(["unshare", "-n", "bash", str(tmp_path / "run.sh"), str(tmp_path),
-                                 sys.executable, str(DRIVER), LOGGER], cwd=ROOT, stdout=out,
+                                 sys.executable, str(DRIVER), LOGGER, WAIT_LOGGED], cwd=ROOT, stdout=out,
                                 stderr=subprocess.STDOUT, start_new_session=True)
         try:
             rc = proc.wait(timeout=90)
@@ -60,7 +84,8 @@ def test_can_logger_sees_the_lcm_can_channel(tmp_path):
             pytest.fail("bridge/logger run did not finish in 90 s")
     assert rc == 0, (tmp_path / "out.txt").read_text()
     fw = json.loads((tmp_path / "fw.json").read_text())
-    assert fw["healthy"]
+    assert fw["healthy"], fw  # the emulator answered (alive, telemetry within the timeout)
+    assert fw["counters"]["rx_ok"] > 0
     p = Protocol()
     n_cmd = 0
     duty_seen = False

@@ -21,13 +21,14 @@ DRIVER = BUILD / "host/can/can_tcu_driver"
 SCRIPT = r"""
 set -e
 ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
-D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"
-"$LOGGER" -q -c CAN_TCU "$D/can.lcmlog" & LOG=$!
+D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"; SENDER_ADCS="$5"
+"$LOGGER" -q -c "CAN_TCU|ADCS_TEST_PROBE" "$D/can.lcmlog" & LOG=$!
 "$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 20 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
 for i in $(seq 200); do grep -q ready "$D/emu.err" && break; sleep 0.05; done
-sleep 0.2
+"$PY" tests/e2e/lcm_wait.py ready "$D/can.lcmlog"
 "$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 > "$D/fw.json"
-sleep 0.3
+N=$("$PY" -c 'import json, sys; print(json.load(open(sys.argv[1]))["counters"]["tx_frames"])' "$D/fw.json")
+"$PY" tests/e2e/lcm_wait.py count "$D/can.lcmlog" CAN_TCU "$N" --sender "$SENDER_ADCS"
 kill $EMU; wait $EMU || true
 kill -INT $LOG; wait $LOG || true
 """
@@ -46,7 +47,8 @@ def test_lcm_can_two_processes_logged(tmp_path):
     (tmp_path / "run.sh").write_text(SCRIPT)
     with open(tmp_path / "out.txt", "w") as out:
         proc = subprocess.Popen(["unshare", "-n", "bash", str(tmp_path / "run.sh"),
-                                 str(tmp_path), sys.executable, str(DRIVER), str(logger)],
+                                 str(tmp_path), sys.executable, str(DRIVER), str(logger),
+                                 str(lcm_can.SENDER_ADCS)],
                                 cwd=ROOT, stdout=out, stderr=subprocess.STDOUT,
                                 start_new_session=True)
         try:

@@ -196,11 +196,17 @@ def test_sim_log_replays_with_lcm_logplayer(tmp_path):
     import lcm
     bindir = Path(lcm.__file__).resolve().parent.parent / "bin"
     src, dst = tmp_path / "sil_sim.lcmlog", tmp_path / "replay.lcmlog"
-    script = (f"{bindir / 'lcm-logger'} -q -f {dst} & LG=$!; while [ ! -e {dst} ]; do sleep 0.02; "
-              f"done; sleep 0.2; {bindir / 'lcm-logplayer'} -s 100 {src}; sleep 0.5; "
-              f"kill -TERM $LG; wait $LG")
-    r = su.in_netns(script, timeout=60)
-    assert dst.exists(), r.stderr
     want = [(ch, m.encode() if hasattr(m, "encode") else m) for _, ch, m in su.read_log(src)]
-    got = [(ch, m.encode() if hasattr(m, "encode") else m) for _, ch, m in su.read_log(dst)]
+    last = want[-1][0]
+    n_last = sum(1 for ch, _ in want if ch == last)
+    wait = f"{su.PY} {su.ROOT / 'tests/e2e/lcm_wait.py'}"
+    # Conditions, not sleeps: the logger records (probe) before the replay starts, and holds
+    # every event of the last channel before it is stopped.
+    script = (f"{bindir / 'lcm-logger'} -q -f {dst} & LG=$!; {wait} ready {dst} && "
+              f"{bindir / 'lcm-logplayer'} -s 100 {src} && {wait} count {dst} {last} {n_last}; "
+              f"kill -TERM $LG; wait $LG")
+    r = su.in_netns(script, timeout=120)
+    assert dst.exists(), r.stderr
+    got = [(ch, m.encode() if hasattr(m, "encode") else m) for _, ch, m in su.read_log(dst)
+           if ch != "ADCS_TEST_PROBE"]
     assert got == want

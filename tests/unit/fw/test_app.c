@@ -388,7 +388,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("app");
     TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_boot_safe_then_detumble_commands);
     tcase_add_test(tc, test_deterministic_bit_for_bit);
     tcase_add_test(tc, test_stale_time_gives_safe_output);

@@ -616,7 +616,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("slew");
     TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_defaults_valid_and_speed_gain_within_wheel_limit);
     tcase_add_test(tc, test_paper_example_geometry);
     tcase_add_test(tc, test_group1_sign_and_major_axis_voltage);

@@ -191,7 +191,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("sim_coils");
     TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_defaults_are_realistic);
     tcase_add_test(tc, test_current_step_63_percent_at_L_over_R);
     tcase_add_test(tc, test_current_at_plant_rate_100hz);

@@ -409,7 +409,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("geomag");
     TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_igrf_vs_ppigrf_geocentric);
     tcase_add_test(tc, test_igrf_geodetic_vs_ppigrf);
     tcase_add_test(tc, test_igrf_time_interpolation);

@@ -160,7 +160,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("sim_physics");
     TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_coupled_step_matches_scipy);
     tcase_add_test(tc, test_momentum_theorem_with_external_torques);
     tcase_add_test(tc, test_outputs_bookkeeping);

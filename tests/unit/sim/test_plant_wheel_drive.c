@@ -72,7 +72,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("plant_wheel_drive");
     TCase *tc = tcase_create("drive");
-    tcase_set_timeout(tc, 30);
     tcase_add_test(tc, test_drive_off_keeps_wheel_momentum);
     tcase_add_test(tc, test_zero_volts_brakes_with_tg);
     suite_add_tcase(s, tc);

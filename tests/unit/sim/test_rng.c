@@ -160,7 +160,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("sim_rng");
     TCase *tc = tcase_create("rng");
-    tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_known_answers);
     tcase_add_test(tc, test_reproducible_and_distinct);
     tcase_add_test(tc, test_uniform_moments_and_chi2);

@@ -27,13 +27,15 @@ static void expect_fail(const char *text, const char *want)
     int r = scenario_parse_text(text, "t.scn", &pc, &rc, err, sizeof err);
     ck_assert_msg(r == -1, "accepted: %s", text);
     ck_assert_msg(strstr(err, want) != NULL, "error '%s' lacks '%s'", err, want);
-    const unsigned char *a = (const unsigned char *)&pc, *b = (const unsigned char *)&rc;
-    for (size_t i = 0; i < sizeof pc; i++) {
-        ck_assert_msg(a[i] == 0xAB, "PlantConfig written on error (%s)", text);
-    }
-    for (size_t i = 0; i < sizeof rc; i++) {
-        ck_assert_msg(b[i] == 0xAB, "RunConfig written on error (%s)", text);
-    }
+    /* One comparison per struct (a ck_assert per byte took seconds under load). */
+    static PlantConfig pc_untouched;
+    static RunConfig rc_untouched;
+    memset(&pc_untouched, 0xAB, sizeof pc_untouched);
+    memset(&rc_untouched, 0xAB, sizeof rc_untouched);
+    ck_assert_msg(memcmp(&pc, &pc_untouched, sizeof pc) == 0, "PlantConfig written on error (%s)",
+                  text);
+    ck_assert_msg(memcmp(&rc, &rc_untouched, sizeof rc) == 0, "RunConfig written on error (%s)",
+                  text);
 }
 
 static void expect_ok(const char *text)

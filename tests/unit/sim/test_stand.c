@@ -270,7 +270,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("sim_stand");
     TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_paper_model_matches_quadrature_12);
     tcase_add_test(tc, test_exact_model_conserves_energy_paper_does_not);
     tcase_add_test(tc, test_exact_model_constant_torque_parabola);

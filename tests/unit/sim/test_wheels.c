@@ -268,7 +268,6 @@ Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("sim_wheels");
     TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_speed_gain_consistent_with_speed_limit);
     tcase_add_test(tc, test_step_response_time_constant_tg);
     tcase_add_test(tc, test_step_response_on_a_free_body);
