@@ -7,7 +7,7 @@
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 
-USER_GOALS := all sil test flight pil bench report fuzz
+USER_GOALS := all sil test flight pil bench report fuzz coverage
 .PHONY: $(USER_GOALS) deps clean help
 
 $(USER_GOALS): deps
@@ -23,12 +23,12 @@ help:
 	@echo "make sil [SCENARIO=name]   build everything, run a SIL scenario (default: default)"
 	@echo "make test                  build and run every test suite"
 	@echo "make flight                cross-compile the firmware for the Cortex-M4F board"
-	@echo "make pil | bench | report | fuzz"
+	@echo "make pil | bench | report | fuzz | coverage"
 
 # In dependency order: a fragment may use in its prerequisite lists (expanded when a rule
 # is read) what the fragments before it define -- pil.mk needs sil.mk's binaries and
 # flight.mk's images, so it comes after both.
-MK_FRAGMENTS := common firmware sim tests sil can flight pil report plantenv plantagg slew
+MK_FRAGMENTS := common firmware sim tests io sil can flight pil report plantenv plantagg slew coverage
 include $(patsubst %,mk/%.mk,$(MK_FRAGMENTS))
 ifneq ($(sort $(MK_FRAGMENTS)),$(sort $(patsubst mk/%.mk,%,$(wildcard mk/*.mk))))
 $(error mk/ holds fragments not in MK_FRAGMENTS (or the list names missing ones): $(sort $(patsubst mk/%.mk,%,$(wildcard mk/*.mk))))

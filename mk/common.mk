@@ -16,6 +16,7 @@ CSTD     := -std=c99 -Wall -Wextra -Werror -pedantic
 FW_WARN  := -Wdouble-promotion -Wconversion -Wshadow -Wfloat-equal -Wcast-qual -Wstrict-prototypes
 FW_CFLAGS   = $(CSTD) $(FW_WARN) -ffreestanding -fno-math-errno -Ifirmware
 SIM_CFLAGS  = $(CSTD) -D_POSIX_C_SOURCE=200809L -Isim
+TOOL_CFLAGS = $(CSTD) -D_POSIX_C_SOURCE=200809L -Ifirmware -Isim
 TEST_CFLAGS = $(CSTD) -D_POSIX_C_SOURCE=200809L -Wno-overlength-strings -Ifirmware -Isim -Itests/unit -I$(BUILD)/gen $(CHECK_CFLAGS)
 
 CHECK_CFLAGS = $(shell pkg-config --cflags check 2>/dev/null)
@@ -53,6 +54,9 @@ $(BUILD)/$(1)/obj/firmware/%.o: firmware/%.c
 $(BUILD)/$(1)/obj/sim/%.o: sim/%.c
 	@mkdir -p $$(@D)
 	$$(CC) $$(SIM_CFLAGS) $$(SIM_EXTRA_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
+$(BUILD)/$(1)/obj/tools/%.o: tools/%.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(TOOL_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
 $(BUILD)/$(1)/obj/tests/%.o: tests/%.c | $$(GOLDEN_HDRS)
 	@mkdir -p $$(@D)
 	$$(CC) $$(TEST_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@

@@ -3,7 +3,7 @@
 PIL_SCENARIO ?= default
 PIL_SECONDS  ?= 7200  # past the DETUMBLE -> STABILIZE switch (~6000 s) of default
 EXTERNAL_PROGS += qemu-system-arm valgrind callgrind_annotate
-PIL_DEPS = $(PIL_ELF) $(PIL_HOST) $(SIL_REAL_BINS) $(SIL_GEN_STAMP)
+PIL_DEPS = $(PIL_ELF) $(PIL_HOST) $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(IO_JSON)
 
 .PHONY: _pil
 _pil: $(PIL_DEPS)

@@ -17,7 +17,7 @@ $(REPORT_LOOP): tools/report_loop.c firmware/bsp/host/fw_scenario_params.c \
 report-loop: $(REPORT_LOOP)
 
 # (sil.mk is read after this fragment: name its single-process runner directly)
-_report: $(REPORT_LOOP) $(BUILD)/host/sil/adcs_sil1 $(BUILD)/host/sil/adcs_fw
+_report: $(REPORT_LOOP) $(BUILD)/host/sil/adcs_sil1 $(BUILD)/host/sil/adcs_fw $(IO_JSON)
 	$(VENV_PY) tools/report.py --build $(BUILD) --out $(REPORT_OUT)
 
 ALL_TARGETS     += $(REPORT_LOOP)

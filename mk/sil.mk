@@ -129,7 +129,7 @@ ALL_TARGETS     += $(SIL_BINS)
 EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR)
 
 ifneq ($(SIL_REAL),)
-_sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR)
+_sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR) $(IO_JSON)
 	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SIL_ARGS) $(SCENARIO)
 else
 _sil: $(SIL_STANDIN_BINS)
@@ -140,7 +140,7 @@ _sil: $(SIL_STANDIN_BINS)
 	@exit 1
 endif
 
-bench-sil: $(SIL_BINS) $(SIL_GEN_STAMP)
+bench-sil: $(SIL_BINS) $(SIL_GEN_STAMP) $(IO_JSON)
 	@$(VENV_PY) tools/bench_sil.py --build $(BUILD) $(if $(SIL_REAL),,--standin)
 _bench: bench-sil
 

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 APT_PKGS="build-essential check libsubunit-dev pkg-config libglib2.0-dev gcc-arm-none-eabi \
 libnewlib-arm-none-eabi qemu-system-arm clang libclang-rt-14-dev llvm valgrind iproute2 \
-util-linux procps default-jdk-headless python3-venv"
+util-linux procps lcov default-jdk-headless python3-venv"
 # What a new machine is assumed to have before the first `make` (README): these and the
 # packages of Debian's minimal base (Priority: required). tools/check_deps.py reads both.
 BASE_PKGS="gcc make python3-venv git"

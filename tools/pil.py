@@ -16,21 +16,25 @@ Exit status 0 when the two agree, 1 when they do not, 2 on a usage or run error.
 import argparse
 import json
 import shutil
-import struct
 import subprocess
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-IN_FMT = "<IQ15fI4f"       # seq, t_us, mag, gyro, sun, wheel, coil_current, valid, att_q_BO
-OUT_FMT = "<IBBH3f3ff3f4f3f3fIBBBBHHII"
-IN_SIZE, OUT_SIZE = struct.calcsize(IN_FMT), struct.calcsize(OUT_FMT)
-OUT_FIELDS = ("seq mode valid cmd_counter dip0 dip1 dip2 pwm0 pwm1 pwm2 on_time "
-              "wv0 wv1 wv2 q0 q1 q2 q3 om0 om1 om2 b0 b1 b2 faults att_valid coil_enable "
-              "wheel_enable mode_reason coil_seq wheel_seq mode_events insns").split()
-EXACT = ("seq", "mode", "valid", "cmd_counter", "faults", "att_valid", "coil_enable",
-         "wheel_enable", "mode_reason", "coil_seq", "wheel_seq", "mode_events")
-COMMANDS = ("pwm0", "pwm1", "pwm2", "wv0", "wv1", "wv2", "dip0", "dip1", "dip2", "on_time")
+sys.path.insert(0, str(ROOT / "tools"))
+import adcs_io  # noqa: E402  (the record layouts, from firmware/hal/adcs_io.h via the build)
+
+# The commands compared within --tol; every integer field of the output record is compared
+# exactly (decisions, enables, counters: derived from the contract, so a new one is too).
+COMMAND_FIELDS = ("pwm_duty", "wheel_voltage", "dipole_B", "coil_on_time_s")
+
+
+def exact_fields(io):
+    return [n for n in io.cycle_output.int_names if n != "insns"]
+
+
+def command_fields(io):
+    return [e for f in COMMAND_FIELDS for e in io.cycle_output.elements(f)]
 
 
 def fail(msg, code=2):
@@ -38,7 +42,7 @@ def fail(msg, code=2):
     sys.exit(code)
 
 
-def extract(log_path: Path, out_path: Path, build: Path, max_cycles: int) -> int:
+def extract(log_path: Path, out_path: Path, build: Path, max_cycles: int, io) -> int:
     sys.path.insert(0, str(build / "gen" / "lcm" / "py"))
     try:
         import lcm
@@ -54,33 +58,43 @@ def extract(log_path: Path, out_path: Path, build: Path, max_cycles: int) -> int
             if s.flags & sensor_sample_t.FLAG_END or s.seq in seen:
                 continue  # end marker, or a re-publish of a sample already taken
             seen.add(s.seq)
-            f.write(struct.pack(IN_FMT, s.seq & 0xFFFFFFFF, s.t_us, *s.mag_B, *s.gyro_B,
-                                *s.sun_B, *s.wheel_speed, *s.coil_current,
-                                s.valid & 0xFFFFFFFF, 0.0, 0.0, 0.0, 0.0))
+            f.write(io.sensor_input.pack(sample_values(s, io.sensor_input)))
             n += 1
             if max_cycles and n >= max_cycles:
                 break
     return n
 
 
-def read_out(path: Path):
-    data = path.read_bytes()
-    if len(data) % OUT_SIZE:
-        fail(f"{path}: {len(data)} bytes is not a whole number of {OUT_SIZE}-byte records")
-    return [dict(zip(OUT_FIELDS, struct.unpack_from(OUT_FMT, data, i)))
-            for i in range(0, len(data), OUT_SIZE)]
+def sample_values(s, rec):
+    """An LCM sensor_sample_t as the record's flattened values, field by field by name
+    (integers as the unsigned C fields hold them)."""
+    vals = {}
+    for f in rec.fields:
+        v = getattr(s, f["name"])
+        elems = [v] if f["n"] == 1 else list(v)
+        if not f["float"]:
+            elems = [int(x) & ((1 << (8 * f["esize"])) - 1) for x in elems]
+        vals.update(zip(rec.elements(f["name"]), elems))
+    return vals
 
 
-def compare(host, target, tol):
+def read_out(path: Path, io):
+    try:
+        return io.cycle_output.unpack_all(path.read_bytes())
+    except ValueError as e:
+        fail(f"{path}: {e}")
+
+
+def compare(host, target, tol, exact, commands):
     if len(host) != len(target):
         return {"ok": False, "why": f"{len(host)} host records vs {len(target)} target records"}
     mismatch_exact, max_diff, worst = 0, 0.0, None
     for h, t in zip(host, target):
-        if any(h[k] != t[k] for k in EXACT):
+        if any(h[k] != t[k] for k in exact):
             mismatch_exact += 1
             if worst is None:
-                worst = {k: (h[k], t[k]) for k in EXACT if h[k] != t[k]} | {"seq": h["seq"]}
-        for k in COMMANDS:
+                worst = {k: (h[k], t[k]) for k in exact if h[k] != t[k]} | {"seq": h["seq"]}
+        for k in commands:
             d = abs(h[k] - t[k])
             if d > max_diff:
                 max_diff = d
@@ -106,6 +120,10 @@ def main():
     args = ap.parse_args()
 
     build = args.build.resolve()
+    try:
+        io = adcs_io.load(build)
+    except adcs_io.IoContractError as e:
+        fail(str(e))
     work = (args.work or build / "pil").resolve()
     work.mkdir(parents=True, exist_ok=True)
     pil_elf = build / "arm-m4f" / "adcs_pil_mps2.elf"
@@ -127,7 +145,7 @@ def main():
         log = sil_out / "sil_sim.lcmlog"
     if not log.exists():
         fail(f"no SIL log at {log}")
-    n = extract(log, work / "pil_in.bin", build, args.max_cycles)
+    n = extract(log, work / "pil_in.bin", build, args.max_cycles, io)
     if n == 0:
         fail(f"no sensor samples in {log}")
 
@@ -147,8 +165,8 @@ def main():
         fail(f"target PIL run failed with status {rc}")
     shutil.move(work / "pil_out.bin", work / "target_out.bin")
 
-    host, target = read_out(work / "host_out.bin"), read_out(work / "target_out.bin")
-    res = compare(host, target, args.tol)
+    host, target = read_out(work / "host_out.bin", io), read_out(work / "target_out.bin", io)
+    res = compare(host, target, args.tol, exact_fields(io), command_fields(io))
     insns = sorted(t["insns"] for t in target)
     if insns:
         res["target_insns_per_cycle"] = {

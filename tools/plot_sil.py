@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 
-MODES = ["SAFE", "DETUMBLE", "STABILIZE", "SLEW", "POINT"]
 AX = "xyz"
 
 
@@ -24,7 +23,8 @@ def _plt():
     return plt
 
 
-def plot_all(csv, out, name):
+def plot_all(csv, out, name, modes):
+    """modes: the mode names in AdcsMode order (tools/adcs_io.py)."""
     plt = _plt()
     out = Path(out)
     t = csv["t_s"]
@@ -64,8 +64,8 @@ def plot_all(csv, out, name):
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     a1.step(t, csv["fw_mode"], where="post")
-    a1.set_yticks(range(len(MODES)))
-    a1.set_yticklabels(MODES)
+    a1.set_yticks(range(len(modes)))
+    a1.set_yticklabels(modes)
     a1.set_title(f"{name}: firmware mode")
     a1.grid(alpha=0.3)
     a2.semilogy(t, np.maximum(csv["att_err_deg"], 1e-4), label="attitude error [deg]", lw=0.8)
@@ -101,9 +101,17 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("outdir", help="a SIL output directory (holds sil.csv)")
     ap.add_argument("--name", help="title (default: the directory name)")
+    ap.add_argument("--build", type=Path, default=Path(__file__).resolve().parents[1] / "build",
+                    help="build directory (for the mode names of firmware/hal/adcs_io.h)")
     args = ap.parse_args()
     sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import adcs_io
     from sil_run import load_csv
+    try:
+        io = adcs_io.load(args.build)
+    except adcs_io.IoContractError as e:
+        print(f"plot_sil: {e}", file=sys.stderr)
+        return 2
     d = Path(args.outdir)
     if not (d / "sil.csv").is_file():
         print(f"plot_sil: {d / 'sil.csv'} not found", file=sys.stderr)
@@ -112,7 +120,7 @@ def main():
     if csv is None:
         print(f"plot_sil: {d / 'sil.csv'} has no rows", file=sys.stderr)
         return 2
-    for p in plot_all(csv, d, args.name or d.name):
+    for p in plot_all(csv, d, args.name or d.name, io.mode_names):
         print(p)
     return 0
 

@@ -30,6 +30,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tools"))
+import adcs_io  # noqa: E402  (mode names from firmware/hal/adcs_io.h, via the build)
+
 SCENARIO_DIR = ROOT / "sim" / "scenarios"
 NETNS_ENV = "ADCS_SIL_IN_NETNS"
 NETNS_SETUP = ["ip link set lo up", "ip link set lo multicast on",
@@ -46,7 +49,6 @@ EXIT_MEANING = {
     5: "stopped by a signal",
     6: "lockstep protocol violation",
 }
-MODE_NAMES = {0: "SAFE", 1: "DETUMBLE", 2: "STABILIZE", 3: "SLEW", 4: "POINT"}
 
 
 class SilError(Exception):
@@ -272,7 +274,8 @@ def live_log_coverage(path, stats, build):
     return round(min(len(seqs), stats["cycles"]) / stats["cycles"], 4)
 
 
-def summarize(csv, stats, name, transport, wall_total_s):
+def summarize(csv, stats, name, transport, wall_total_s, modes):
+    """modes: AdcsMode value -> name (tools/adcs_io.py, from firmware/hal/adcs_io.h)."""
     import numpy as np
     s = {
         "scenario": name,
@@ -290,8 +293,8 @@ def summarize(csv, stats, name, transport, wall_total_s):
         "max_abs_pwm": stats.get("max_abs_pwm"),
         "max_abs_voltage_V": stats.get("max_abs_voltage_V"),
         "mode_transitions": [
-            {"t_s": m["t_s"], "from": MODE_NAMES.get(m["from"], m["from"]),
-             "to": MODE_NAMES.get(m["to"], m["to"])} for m in stats.get("mode_transitions", [])],
+            {"t_s": m["t_s"], "from": modes.get(m["from"], m["from"]),
+             "to": modes.get(m["to"], m["to"])} for m in stats.get("mode_transitions", [])],
         "n_mode_transitions": stats.get("n_mode_transitions"),
     }
     if csv is None or len(csv["t_s"]) == 0:
@@ -393,6 +396,10 @@ def main(argv=None):
         if args.standin_fw and args.single_process:
             raise SilError("--standin-fw works with two processes only", 2)
         bins = binaries(args.build, args.standin, args.standin_fw, args.single_process)
+        try:
+            io = adcs_io.load(args.build)
+        except adcs_io.IoContractError as e:
+            raise SilError(str(e), 2)
         need_ns = not args.single_process and not args.host_net and os.environ.get(NETNS_ENV) != "1"
         if need_ns:
             if shutil.which("unshare") is None or shutil.which("ip") is None:
@@ -436,13 +443,13 @@ def main(argv=None):
                                     for k in ("axis_x", "axis_y", "axis_z", "angle_deg")]
         csv = load_csv(out / "sil.csv") if (out / "sil.csv").exists() else None
         if stats:
-            summary = summarize(csv, stats, name, transport, wall)
+            summary = summarize(csv, stats, name, transport, wall, io.modes)
             summary["live_log_coverage"] = live_log_coverage(out / "sil_live.lcmlog", stats, args.build)
             (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
             if not args.no_plots and csv is not None:
                 try:
                     import plot_sil
-                    plot_sil.plot_all(csv, out, name)
+                    plot_sil.plot_all(csv, out, name, io.mode_names)
                 except Exception as e:  # the run's data is fine; say what failed
                     raise SilError(f"plotting failed ({type(e).__name__}: {e}); the logs, CSV "
                                    f"and summary.json in {out} are complete", 4)

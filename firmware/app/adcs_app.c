@@ -525,7 +525,10 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
     memset(out, 0, sizeof *out);
     out->seq = in->seq;
     out->mode = mode;
-    out->valid = (uint8_t)(lst == ADCS_OK && (mode == ADCS_MODE_SAFE || a->mag.valid || mode >= ADCS_MODE_SLEW));
+    /* Valid: the law ran, and a coils-only mode had this period's magnetometer sample (a
+     * wheel mode's command does not wait for it; SAFE commands nothing). */
+    const AdcsModeSpec *spec = adcs_mode_spec(mode);
+    out->valid = (uint8_t)(lst == ADCS_OK && (!spec->coils || spec->wheels || a->mag.valid));
     out->cmd_counter = a->coil.seq;
     out->dipole_B = coil_dipole_from_duty(&a->d.coilP, a->coil.duty);
     for (int i = 0; i < 3; i++) {

@@ -26,7 +26,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "app/adcs_io.h"
+#include "hal/adcs_io.h"
 #include "app/adcs_modes.h"
 #include "app/adcs_params.h"
 #include "core/control/actuators.h"

@@ -1,14 +1,13 @@
 /* Mode manager; see adcs_modes.h. */
 #include "app/adcs_modes.h"
 
-static const char *const k_mode_names[] = {"SAFE", "DETUMBLE", "STABILIZE", "SLEW", "POINT"};
 static const char *const k_reason_names[] = {
     "none", "boot", "ground_cmd", "cmd_refused", "safe_hold_done", "rate_low", "rate_high",
     "mag_lost", "gyro_lost", "est_invalid", "act_fault", "wheels_lost", "slew_done", "slew_failed", "params"};
 
 const char *adcs_mode_name(uint8_t mode)
 {
-    return mode < sizeof k_mode_names / sizeof k_mode_names[0] ? k_mode_names[mode] : "?";
+    return adcs_io_mode_name(mode);
 }
 
 const char *adcs_mode_reason_name(uint8_t reason)
@@ -74,16 +73,33 @@ static bool dwell(AdcsModeState *s, bool cond, uint64_t t_us, float dwell_s)
     return secs(t_us, s->t_cond_us) >= dwell_s;
 }
 
+/* What each mode needs and drives: the preconditions, the fallbacks and the app's actuator
+ * choice all read this row instead of comparing mode numbers.
+ *                        mag   gyro  att   wheels | coils wheels */
+static const AdcsModeSpec k_mode_spec[ADCS_MODE_COUNT] = {
+    [ADCS_MODE_SAFE]      = {false, false, false, false, false, false},
+    [ADCS_MODE_DETUMBLE]  = {true,  false, false, false, true,  false},
+    [ADCS_MODE_STABILIZE] = {true,  true,  true,  false, true,  false},
+    [ADCS_MODE_SLEW]      = {true,  true,  true,  true,  true,  true},
+    [ADCS_MODE_POINT]     = {true,  true,  true,  true,  true,  true},
+};
+
+const AdcsModeSpec *adcs_mode_spec(uint8_t mode)
+{
+    return mode < (uint8_t)ADCS_MODE_COUNT ? &k_mode_spec[mode] : &k_mode_spec[ADCS_MODE_SAFE];
+}
+
+static bool drives_actuators(const AdcsModeSpec *sp) { return sp->coils || sp->wheels; }
+
 static bool preconditions(uint8_t mode, const AdcsModeInputs *in)
 {
-    switch (mode) {
-    case ADCS_MODE_SAFE: return true;
-    case ADCS_MODE_DETUMBLE: return in->mag_ok && !in->act_fault;
-    case ADCS_MODE_STABILIZE: return in->mag_ok && in->gyro_ok && in->att_valid && !in->act_fault;
-    case ADCS_MODE_SLEW:
-    case ADCS_MODE_POINT: return in->mag_ok && in->gyro_ok && in->att_valid && in->wheels_ok && !in->act_fault;
-    default: return false;
+    if (mode >= (uint8_t)ADCS_MODE_COUNT) {
+        return false;
     }
+    const AdcsModeSpec *sp = &k_mode_spec[mode];
+    return (!sp->needs_mag || in->mag_ok) && (!sp->needs_gyro || in->gyro_ok) &&
+           (!sp->needs_att || in->att_valid) && (!sp->needs_wheels || in->wheels_ok) &&
+           (!drives_actuators(sp) || !in->act_fault);
 }
 
 uint8_t adcs_modes_update(AdcsModeState *s, const AdcsModeParams *p, const AdcsModeInputs *in)
@@ -95,7 +111,7 @@ uint8_t adcs_modes_update(AdcsModeState *s, const AdcsModeParams *p, const AdcsM
         s->t_enter_us = t;
     }
     uint8_t m = s->mode;
-    bool attitude_mode = m == ADCS_MODE_STABILIZE || m == ADCS_MODE_SLEW || m == ADCS_MODE_POINT;
+    const AdcsModeSpec *sp = adcs_mode_spec(m);
 
     /* Attitude-invalid run length (for the estimator-loss fallback). */
     if (in->att_valid && !in->est_diverged) {
@@ -106,30 +122,30 @@ uint8_t adcs_modes_update(AdcsModeState *s, const AdcsModeParams *p, const AdcsM
     }
 
     /* 1. Faults first, always. */
-    if (m != ADCS_MODE_SAFE && in->act_fault) {
+    if (drives_actuators(sp) && in->act_fault) {
         go(s, t, ADCS_MODE_SAFE, ADCS_REASON_ACT_FAULT);
         return s->mode;
     }
-    if (m != ADCS_MODE_SAFE && !in->mag_ok) {
+    if (sp->needs_mag && !in->mag_ok) {
         go(s, t, ADCS_MODE_SAFE, ADCS_REASON_MAG_LOST);
         return s->mode;
     }
-    if (attitude_mode && !in->gyro_ok) {
+    if (sp->needs_gyro && !in->gyro_ok) {
         go(s, t, ADCS_MODE_DETUMBLE, ADCS_REASON_GYRO_LOST);
         return s->mode;
     }
-    if (attitude_mode && (in->est_diverged || (s->att_bad_active && secs(t, s->t_att_bad_us) >= p->est_loss_s))) {
+    if (sp->needs_att && (in->est_diverged || (s->att_bad_active && secs(t, s->t_att_bad_us) >= p->est_loss_s))) {
         go(s, t, ADCS_MODE_DETUMBLE, ADCS_REASON_EST_INVALID);
         return s->mode;
     }
-    if ((m == ADCS_MODE_SLEW || m == ADCS_MODE_POINT) && !in->wheels_ok) {
+    if (sp->needs_wheels && !in->wheels_ok) {
         go(s, t, in->att_valid ? ADCS_MODE_STABILIZE : ADCS_MODE_DETUMBLE, ADCS_REASON_WHEELS_LOST);
         return s->mode;
     }
 
     /* 2. Ground command. */
     if (in->cmd_mode != ADCS_MODE_NONE) {
-        if (in->cmd_mode <= ADCS_MODE_POINT && preconditions(in->cmd_mode, in)) {
+        if (preconditions(in->cmd_mode, in)) {
             go(s, t, in->cmd_mode, ADCS_REASON_GROUND_CMD);
         } else {
             push(s, t, m, m, ADCS_REASON_CMD_REFUSED);

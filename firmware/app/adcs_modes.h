@@ -22,7 +22,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "app/adcs_io.h"
+#include "hal/adcs_io.h"
 
 typedef enum {
     ADCS_REASON_NONE = 0,
@@ -81,6 +81,16 @@ typedef struct {
     uint32_t n_events;        /**< total ever logged; ring index = n_events % size */
     uint8_t  last_reason;
 } AdcsModeState;
+
+/** One row per AdcsMode: what it needs (preconditions; losing one is a fallback) and which
+ *  actuators it drives. */
+typedef struct {
+    bool needs_mag, needs_gyro, needs_att, needs_wheels;
+    bool coils, wheels;
+} AdcsModeSpec;
+
+/** The row of mode (SAFE's for an unknown mode). */
+const AdcsModeSpec *adcs_mode_spec(uint8_t mode);
 
 void adcs_modes_reset(AdcsModeState *s);
 /** One cycle; returns the mode to run this cycle. */

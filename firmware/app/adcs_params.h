@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "core/math/adcs_status.h"
+#include "hal/adcs_io.h"
 
 /* X(field, "name", "units", min, max, default, "what it is") */
 #define ADCS_PARAM_TABLE(X) \
@@ -109,7 +110,7 @@
     X(mode_auto,        "mode.auto",        "-",        0.0f, 1.0f, 1.0f, "1: autonomous transitions; 0: ground commands only (faults still fall back)") \
     X(mode_safe_hold_s, "mode.safe_hold_s", "s",        0.0f, 36000.0f, 10.0f, "time in SAFE after boot before DETUMBLE (auto)") \
     X(mode_est_loss_s,  "mode.est_loss_s",  "s",        0.0f, 36000.0f, 30.0f, "attitude invalid this long in STABILIZE/SLEW/POINT = divergence") \
-    X(mode_tt_mode,     "mode.tt_mode",     "-",        -1.0f, 4.0f, -1.0f, "time-tagged mode command (AdcsMode 0..4; -1 = none), e.g. a stored SLEW") \
+    X(mode_tt_mode,     "mode.tt_mode",     "-",        -1.0f, (float)(ADCS_MODE_COUNT - 1), -1.0f, "time-tagged mode command (an AdcsMode; -1 = none), e.g. a stored SLEW") \
     X(mode_tt_t_s,      "mode.tt_t_s",      "s",        0.0f, 1e9f, 0.0f, "on-board time of the time-tagged command; retried every 10 s (10 tries) if refused") \
     X(orbit_sma_m,      "orbit.sma_m",      "m",        6.5e6f, 5e7f, 6.921e6f, "semi-major axis (paper 000: 550 km altitude)") \
     X(orbit_ecc,        "orbit.ecc",        "-",        0.0f, 0.9f, 0.0f, "eccentricity") \

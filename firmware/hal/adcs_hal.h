@@ -16,7 +16,7 @@
 
 #include <stdint.h>
 
-#include "app/adcs_io.h"
+#include "hal/adcs_io.h"
 #include "core/control/actuators.h"
 #include "core/math/adcs_status.h"
 #include "proto/can_frame.h"

@@ -1,109 +1,108 @@
-/** @file pil_record.c  @brief PIL record packing (little-endian, IEEE-754 binary32). */
+/** @file pil_record.c  @brief PIL record packing (little-endian, IEEE-754 binary32), field by
+ *  field from the tables of hal/adcs_io.h. */
 #include "pil/pil_record.h"
 
 #include <string.h>
 
-static void put_u32(uint8_t *p, uint32_t v)
+/* n elements of esize bytes (1, 2, 4 or 8; a float is its 4-byte pattern) from host memory
+ * to little-endian bytes and back.  Returns the bytes written/read. */
+static size_t put_elems(uint8_t *p, const void *src, size_t n, size_t esize)
 {
-    p[0] = (uint8_t)v;
-    p[1] = (uint8_t)(v >> 8);
-    p[2] = (uint8_t)(v >> 16);
-    p[3] = (uint8_t)(v >> 24);
-}
-
-static uint32_t get_u32(const uint8_t *p)
-{
-    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
-}
-
-static void put_f32(uint8_t *p, float f)
-{
-    uint32_t v;
-    memcpy(&v, &f, sizeof v);
-    put_u32(p, v);
-}
-
-static float get_f32(const uint8_t *p)
-{
-    uint32_t v = get_u32(p);
-    float f;
-    memcpy(&f, &v, sizeof f);
-    return f;
-}
-
-static size_t put_vec(uint8_t *p, Vec3f v)
-{
-    for (int k = 0; k < 3; k++) {
-        put_f32(p + 4 * k, v.v[k]);
+    const unsigned char *s = src;
+    for (size_t k = 0; k < n; k++) {
+        uint64_t v = 0;
+        if (esize == 1u) {
+            uint8_t x;
+            memcpy(&x, s + k, 1u);
+            v = x;
+        } else if (esize == 2u) {
+            uint16_t x;
+            memcpy(&x, s + 2u * k, 2u);
+            v = x;
+        } else if (esize == 4u) {
+            uint32_t x;
+            memcpy(&x, s + 4u * k, 4u);
+            v = x;
+        } else {
+            memcpy(&v, s + 8u * k, 8u);
+        }
+        for (size_t b = 0; b < esize; b++) {
+            p[k * esize + b] = (uint8_t)(v >> (8u * b));
+        }
     }
-    return 12u;
+    return n * esize;
 }
 
-static size_t get_vec(const uint8_t *p, Vec3f *v)
+static size_t get_elems(const uint8_t *p, void *dst, size_t n, size_t esize)
 {
-    for (int k = 0; k < 3; k++) {
-        v->v[k] = get_f32(p + 4 * k);
+    unsigned char *d = dst;
+    for (size_t k = 0; k < n; k++) {
+        uint64_t v = 0;
+        for (size_t b = 0; b < esize; b++) {
+            v |= (uint64_t)p[k * esize + b] << (8u * b);
+        }
+        if (esize == 1u) {
+            uint8_t x = (uint8_t)v;
+            memcpy(d + k, &x, 1u);
+        } else if (esize == 2u) {
+            uint16_t x = (uint16_t)v;
+            memcpy(d + 2u * k, &x, 2u);
+        } else if (esize == 4u) {
+            uint32_t x = (uint32_t)v;
+            memcpy(d + 4u * k, &x, 4u);
+        } else {
+            memcpy(d + 8u * k, &v, 8u);
+        }
     }
-    return 12u;
+    return n * esize;
 }
+
+/* A member's size must be its table shape's (no padding inside Vec3f/Quatf). */
+#define PIL_SHAPE_CHECK(rec, name, kind) \
+    ((void)sizeof(char[(sizeof((rec)->name) == ADCS_IO_N_##kind * ADCS_IO_ESIZE_##kind) ? 1 : -1]))
 
 void pil_pack_input(const AdcsSensorInput *in, uint8_t rec[PIL_IN_RECORD_BYTES])
 {
     size_t o = 0;
-    put_u32(rec + o, in->seq);                          o += 4;
-    put_u32(rec + o, (uint32_t)in->t_us);               o += 4;
-    put_u32(rec + o, (uint32_t)(in->t_us >> 32));       o += 4;
-    o += put_vec(rec + o, in->mag_B);
-    o += put_vec(rec + o, in->gyro_B);
-    o += put_vec(rec + o, in->sun_B);
-    o += put_vec(rec + o, in->wheel_speed);
-    o += put_vec(rec + o, in->coil_current);
-    put_u32(rec + o, in->valid);                        o += 4;
-    for (int k = 0; k < 4; k++) { put_f32(rec + o, in->att_q_BO.q[k]); o += 4; }
+#define PIL_PUT(name, kind, units, doc) \
+    PIL_SHAPE_CHECK(in, name, kind); \
+    o += put_elems(rec + o, &in->name, ADCS_IO_N_##kind, ADCS_IO_ESIZE_##kind);
+    ADCS_SENSOR_INPUT_FIELDS(PIL_PUT)
+#undef PIL_PUT
 }
 
 void pil_unpack_input(const uint8_t rec[PIL_IN_RECORD_BYTES], AdcsSensorInput *in)
 {
     size_t o = 0;
     memset(in, 0, sizeof *in);
-    in->seq = get_u32(rec + o);                                         o += 4;
-    in->t_us = (uint64_t)get_u32(rec + o);                              o += 4;
-    in->t_us |= (uint64_t)get_u32(rec + o) << 32;                       o += 4;
-    o += get_vec(rec + o, &in->mag_B);
-    o += get_vec(rec + o, &in->gyro_B);
-    o += get_vec(rec + o, &in->sun_B);
-    o += get_vec(rec + o, &in->wheel_speed);
-    o += get_vec(rec + o, &in->coil_current);
-    in->valid = get_u32(rec + o);                                       o += 4;
-    for (int k = 0; k < 4; k++) { in->att_q_BO.q[k] = get_f32(rec + o); o += 4; }
+#define PIL_GET(name, kind, units, doc) \
+    o += get_elems(rec + o, &in->name, ADCS_IO_N_##kind, ADCS_IO_ESIZE_##kind);
+    ADCS_SENSOR_INPUT_FIELDS(PIL_GET)
+#undef PIL_GET
 }
 
 void pil_pack_output(const AdcsCycleOutput *out, uint32_t cycle_insns,
                      uint8_t rec[PIL_OUT_RECORD_BYTES])
 {
     size_t o = 0;
-    memset(rec, 0, PIL_OUT_RECORD_BYTES);
-    put_u32(rec + o, out->seq);                                                  o += 4;
-    rec[o] = out->mode;
-    rec[o + 1] = out->valid;
-    rec[o + 2] = (uint8_t)out->cmd_counter;
-    rec[o + 3] = (uint8_t)(out->cmd_counter >> 8);                               o += 4;
-    o += put_vec(rec + o, out->dipole_B);
-    for (int k = 0; k < 3; k++) { put_f32(rec + o, out->pwm_duty[k]); o += 4; }
-    put_f32(rec + o, out->coil_on_time_s);                                       o += 4;
-    for (int k = 0; k < 3; k++) { put_f32(rec + o, out->wheel_voltage[k]); o += 4; }
-    for (int k = 0; k < 4; k++) { put_f32(rec + o, out->q_BO_est.q[k]); o += 4; }
-    o += put_vec(rec + o, out->omega_BO_est);
-    o += put_vec(rec + o, out->gyro_bias_est);
-    put_u32(rec + o, out->faults);                                               o += 4;
-    rec[o] = out->att_valid;
-    rec[o + 1] = out->coil_enable;
-    rec[o + 2] = out->wheel_enable;
-    rec[o + 3] = out->mode_reason;                                               o += 4;
-    rec[o] = (uint8_t)out->coil_seq;
-    rec[o + 1] = (uint8_t)(out->coil_seq >> 8);
-    rec[o + 2] = (uint8_t)out->wheel_seq;
-    rec[o + 3] = (uint8_t)(out->wheel_seq >> 8);                                 o += 4;
-    put_u32(rec + o, out->mode_events);                                          o += 4;
-    put_u32(rec + o, cycle_insns);
+#define PIL_PUT(name, kind, units, doc) \
+    PIL_SHAPE_CHECK(out, name, kind); \
+    o += put_elems(rec + o, &out->name, ADCS_IO_N_##kind, ADCS_IO_ESIZE_##kind);
+    ADCS_CYCLE_OUTPUT_FIELDS(PIL_PUT)
+#undef PIL_PUT
+    (void)put_elems(rec + o, &cycle_insns, 1u, 4u);
+}
+
+void pil_unpack_output(const uint8_t rec[PIL_OUT_RECORD_BYTES], AdcsCycleOutput *out,
+                       uint32_t *cycle_insns)
+{
+    size_t o = 0;
+    memset(out, 0, sizeof *out);
+#define PIL_GET(name, kind, units, doc) \
+    o += get_elems(rec + o, &out->name, ADCS_IO_N_##kind, ADCS_IO_ESIZE_##kind);
+    ADCS_CYCLE_OUTPUT_FIELDS(PIL_GET)
+#undef PIL_GET
+    if (cycle_insns != NULL) {
+        (void)get_elems(rec + o, cycle_insns, 1u, 4u);
+    }
 }

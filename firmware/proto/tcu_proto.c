@@ -4,8 +4,17 @@
 #include <math.h>
 #include <string.h>
 
+#include "hal/adcs_io.h"
 #include "proto/tcu_dbc.h"
 #include "proto/tcu_e2e.h"
+
+/* The heartbeat carries an AdcsMode: every mode of hal/adcs_io.h must be the DBC's choice of
+ * the same name and value (a mode missing from tcu.dbc's VAL_ table does not compile). */
+#define TCU_MODE_CHECK(name, value, doc) \
+    typedef char tcu_mode_is_dbc_choice_##name[(TCU_DBC_ADCS_HEARTBEAT_A_HB_MODE_##name##_CHOICE == (unsigned)(value)) ? 1 : -1];
+ADCS_MODE_TABLE(TCU_MODE_CHECK)
+#undef TCU_MODE_CHECK
+#define TCU_MODE_MAX ((unsigned)ADCS_MODE_COUNT - 1u)
 
 /* Scales from tcu.dbc (tests check them against cantools). */
 #define S_DUTY    0.0005f
@@ -189,8 +198,8 @@ AdcsStatus tcu_pack_adcs_heartbeat(const TcuAdcsHeartbeatMsg *m, uint8_t counter
     struct tcu_dbc_adcs_heartbeat_t r;
     tcu_dbc_adcs_heartbeat_init(&r);
     frame_init(f, TCU_ID_ADCS_HEARTBEAT);
-    r.a_hb_mode = m->mode <= 4u ? m->mode : 0u;
-    if (m->mode > 4u) {
+    r.a_hb_mode = m->mode <= TCU_MODE_MAX ? m->mode : TCU_DBC_ADCS_HEARTBEAT_A_HB_MODE_SAFE_CHOICE;
+    if (m->mode > TCU_MODE_MAX) {
         st = ADCS_E_RANGE;
     }
     r.a_hb_link_faults = m->link_faults;
@@ -389,7 +398,7 @@ TcuFrameCheck tcu_unpack_adcs_heartbeat(const CanFrame *f, TcuAdcsHeartbeatMsg *
     }
     struct tcu_dbc_adcs_heartbeat_t r;
     (void)tcu_dbc_adcs_heartbeat_unpack(&r, f->data, 8u);
-    if (r.a_hb_mode > 4u) {
+    if (r.a_hb_mode > TCU_MODE_MAX) {
         return reject(m, sizeof(*m), counter);
     }
     m->mode = r.a_hb_mode;

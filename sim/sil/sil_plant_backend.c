@@ -4,7 +4,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "app/adcs_io.h"
+#include "bsp/host/adcs_io_lcm.h"
+#include "hal/adcs_io.h"
 #include "plant/plant.h"
 #include "plant/plant_config.h"
 #include "plant/scenario.h"
@@ -51,18 +52,23 @@ void silp_sample(adcs_sensor_sample_t *s)
     PlantSensors ps;
     plant_sample_sensors(&g_plant, &ps);
     g_last_ps = ps;
-    memset(s, 0, sizeof *s);
-    f3(s->mag_B, ps.mag_B);
-    f3(s->gyro_B, ps.gyro_B);
-    f3(s->sun_B, ps.sun_B);
-    f3(s->wheel_speed, ps.wheel_speed);
-    f3(s->coil_current, ps.coil_current); /* replaced by the run loop's on-time mean */
-    f3(s->coil_temp_C, ps.coil_temp_C);
-    s->supply_V = (float)ps.supply_V;
+    /* The firmware's record first (hal/adcs_io.h), then its LCM message; seq, t_us and the
+     * external attitude are the run loop's. */
+    AdcsSensorInput in;
+    memset(&in, 0, sizeof in);
+    f3(in.mag_B.v, ps.mag_B);
+    f3(in.gyro_B.v, ps.gyro_B);
+    f3(in.sun_B.v, ps.sun_B);
+    f3(in.wheel_speed.v, ps.wheel_speed);
+    f3(in.coil_current.v, ps.coil_current); /* replaced by the run loop's on-time mean */
     /* Coil current comes straight from the plant until the CAN path carries TCU telemetry. */
-    s->valid = (int32_t)((ps.mag_valid ? ADCS_IN_MAG : 0u) | (ps.gyro_valid ? ADCS_IN_GYRO : 0u) |
-                         (ps.sun_valid ? ADCS_IN_SUN : 0u) |
-                         (ps.wheel_valid ? ADCS_IN_WHEELS : 0u) | ADCS_IN_TCU);
+    in.valid = (ps.mag_valid ? ADCS_IN_MAG : 0u) | (ps.gyro_valid ? ADCS_IN_GYRO : 0u) |
+               (ps.sun_valid ? ADCS_IN_SUN : 0u) | (ps.wheel_valid ? ADCS_IN_WHEELS : 0u) |
+               ADCS_IN_TCU;
+    memset(s, 0, sizeof *s);
+    adcs_io_input_to_lcm(&in, s);
+    f3(s->coil_temp_C, ps.coil_temp_C); /* the transport's own fields */
+    s->supply_V = (float)ps.supply_V;
 }
 
 void silp_apply(const adcs_cycle_output_t *o)

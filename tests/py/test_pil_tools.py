@@ -1,55 +1,57 @@
 """The PIL comparison must catch what it claims to: a different mode decision, a command
 outside the tolerance, a missing record; and the record layout must match the C side."""
-import struct
 from pathlib import Path
 
 import pytest
+from conftest import BUILD
 
+import adcs_io
 import pil
 import stack_usage
 
 ROOT = Path(__file__).resolve().parents[2]
+IO = adcs_io.load(BUILD)
 
 
 def rec(**kw):
-    r = {k: 0 for k in pil.OUT_FIELDS}
+    r = {k: 0 for k in IO.cycle_output.names}
     r.update(kw)
     return r
 
 
+def compare(a, b, tol):
+    return pil.compare(a, b, tol, pil.exact_fields(IO), pil.command_fields(IO))
+
+
 def test_identical_sequences_pass():
-    a = [rec(seq=i, mode=1, pwm0=0.25) for i in range(5)]
-    assert pil.compare(a, [dict(x) for x in a], 1e-3)["ok"]
+    a = [rec(seq=i, mode=1, **{"pwm_duty[0]": 0.25}) for i in range(5)]
+    assert compare(a, [dict(x) for x in a], 1e-3)["ok"]
 
 
 def test_mode_difference_fails():
     a = [rec(seq=i, mode=1) for i in range(5)]
     b = [dict(x) for x in a]
     b[3]["mode"] = 2
-    res = pil.compare(a, b, 1e-3)
+    res = compare(a, b, 1e-3)
     assert not res["ok"] and res["exact_mismatches"] == 1
     assert res["first_exact_mismatch"]["seq"] == 3
 
 
+def test_every_integer_output_field_is_compared_exactly():
+    for name in pil.exact_fields(IO):
+        a, b = [rec(seq=1)], [rec(seq=1)]
+        b[0][name] = 1 if name != "seq" else 2
+        assert not compare(a, b, 1e-3)["ok"], name
+
+
 def test_command_outside_tolerance_fails_inside_passes():
-    a = [rec(seq=0, wv1=10.0)]
-    assert pil.compare(a, [rec(seq=0, wv1=10.0 + 5e-4)], 1e-3)["ok"]
-    assert not pil.compare(a, [rec(seq=0, wv1=10.0 + 2e-3)], 1e-3)["ok"]
+    a = [rec(seq=0, **{"wheel_voltage[1]": 10.0})]
+    assert compare(a, [rec(seq=0, **{"wheel_voltage[1]": 10.0 + 5e-4})], 1e-3)["ok"]
+    assert not compare(a, [rec(seq=0, **{"wheel_voltage[1]": 10.0 + 2e-3})], 1e-3)["ok"]
 
 
 def test_length_mismatch_fails():
-    assert not pil.compare([rec()], [rec(), rec()], 1e-3)["ok"]
-
-
-def test_record_sizes_match_the_c_header():
-    h = (ROOT / "firmware" / "pil" / "pil_record.h").read_text()
-    def define(name):
-        for line in h.splitlines():
-            if line.startswith(f"#define {name}"):
-                return int(line.split()[2].rstrip("u"))
-        raise AssertionError(name)
-    assert define("PIL_IN_RECORD_BYTES") == struct.calcsize(pil.IN_FMT)
-    assert define("PIL_OUT_RECORD_BYTES") == struct.calcsize(pil.OUT_FMT)
+    assert not compare([rec()], [rec(), rec()], 1e-3)["ok"]
 
 
 def test_stack_tool_finds_recursion_and_deepest_path(tmp_path):

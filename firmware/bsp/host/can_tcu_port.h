@@ -1,5 +1,5 @@
 /** @file can_tcu_port.h  @brief The firmware host process's TCU port: the app's cycle I/O
- *  (app/adcs_io.h) over the TCU link manager and a host CAN backend.
+ *  (hal/adcs_io.h) over the TCU link manager and a host CAN backend.
  *
  *  In the firmware process, each cycle:
  *      can_tcu_port_input(&port, &in);    // drain CAN, fill coil_current, ADCS_IN_TCU
@@ -13,7 +13,7 @@
 
 #include <stddef.h>
 
-#include "app/adcs_io.h"
+#include "hal/adcs_io.h"
 #include "bsp/host/can_backend.h"
 #include "proto/tcu_link.h"
 

@@ -8,7 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "app/adcs_io.h"
+#include "hal/adcs_io.h"
 
 #define FW_HEALTH_N 16
 

@@ -7,20 +7,8 @@
 
 #include "adcs_event_t.h"
 #include "adcs_telemetry_t.h"
+#include "bsp/host/adcs_io_lcm.h"
 #include "bsp/host/fw_backend.h"
-
-static const char *mode_name(unsigned m)
-{
-    static const char *const names[] = {"SAFE", "DETUMBLE", "STABILIZE", "SLEW", "POINT"};
-    return m < sizeof names / sizeof names[0] ? names[m] : "?";
-}
-
-static void copy3f(float *dst, const float *src)
-{
-    dst[0] = src[0];
-    dst[1] = src[1];
-    dst[2] = src[2];
-}
 
 static void publish_event(HostLink *hl, const AdcsSensorInput *in, uint8_t from, uint8_t to)
 {
@@ -30,7 +18,7 @@ static void publish_event(HostLink *hl, const AdcsSensorInput *in, uint8_t from,
     adcs_event_t ev;
     fwb_health(counters, &reason);
     reason = hl->out.mode_reason;
-    snprintf(text, sizeof text, "mode %s -> %s (reason %d)", mode_name(from), mode_name(to),
+    snprintf(text, sizeof text, "mode %s -> %s (reason %d)", adcs_io_mode_name(from), adcs_io_mode_name(to),
              (int)reason);
     memset(&ev, 0, sizeof ev);
     ev.t_us = (int64_t)in->t_us;
@@ -70,15 +58,7 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
     AdcsCycleOutput *out = &hl->out;
     adcs_cycle_output_t msg;
 
-    in->seq = (uint32_t)s->seq;
-    in->t_us = (uint64_t)s->t_us;
-    copy3f(in->mag_B.v, s->mag_B);
-    copy3f(in->gyro_B.v, s->gyro_B);
-    copy3f(in->sun_B.v, s->sun_B);
-    copy3f(in->wheel_speed.v, s->wheel_speed);
-    copy3f(in->coil_current.v, s->coil_current);
-    in->valid = (uint32_t)s->valid;
-    memcpy(in->att_q_BO.q, s->att_q_BO, sizeof in->att_q_BO.q);
+    adcs_io_input_from_lcm(in, s);
 
     if (hl->hook_input) hl->hook_input(hl->hook_ctx, in);
     memset(out, 0, sizeof *out);
@@ -105,26 +85,8 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
     if (hl->tlm_every > 0 && s->seq % hl->tlm_every == 0) publish_tlm(hl, in, out);
 
     memset(&msg, 0, sizeof msg);
-    msg.seq = s->seq;
-    msg.mode = (int8_t)out->mode;
-    msg.valid = (int8_t)out->valid;
-    msg.att_valid = (int8_t)out->att_valid;
-    msg.cmd_counter = (int16_t)out->cmd_counter;
-    msg.n_can_frames = (int16_t)n_frames;
-    copy3f(msg.dipole_B, out->dipole_B.v);
-    copy3f(msg.pwm_duty, out->pwm_duty);
-    msg.coil_on_time_s = out->coil_on_time_s;
-    copy3f(msg.wheel_voltage, out->wheel_voltage);
-    memcpy(msg.q_BO_est, out->q_BO_est.q, sizeof msg.q_BO_est);
-    copy3f(msg.omega_BO_est, out->omega_BO_est.v);
-    copy3f(msg.gyro_bias_est, out->gyro_bias_est.v);
-    msg.faults = (int32_t)out->faults;
-    msg.coil_enable = (int8_t)out->coil_enable;
-    msg.wheel_enable = (int8_t)out->wheel_enable;
-    msg.coil_seq = (int16_t)out->coil_seq;
-    msg.wheel_seq = (int16_t)out->wheel_seq;
-    msg.mode_reason = (int8_t)out->mode_reason;
-    msg.mode_events = (int32_t)out->mode_events;
+    adcs_io_output_to_lcm(out, &msg);
+    msg.n_can_frames = (int16_t)n_frames; /* the transport's own field */
     hl->answer_len = adcs_cycle_output_t_encode(hl->answer_raw, 0, (int)sizeof hl->answer_raw, &msg);
 }
 

@@ -18,7 +18,7 @@
 
 #include "adcs_cycle_output_t.h"
 #include "adcs_sensor_sample_t.h"
-#include "app/adcs_io.h"
+#include "hal/adcs_io.h"
 
 /* Same values as sim/sil/sil_proto.h (checked by the single-process runner). */
 #define HOST_CH_SENSORS "ADCS_SENSORS"

@@ -27,7 +27,7 @@
 #include "core/estimation/est_orbit.h"
 #include "core/math/adcs_math.h"
 
-/* EstInput.valid bits; numerically equal to ADCS_IN_MAG/GYRO/SUN of firmware/app/adcs_io.h. */
+/* EstInput.valid bits; numerically equal to ADCS_IN_MAG/GYRO/SUN of firmware/hal/adcs_io.h. */
 #define EST_IN_MAG  (1u << 0)
 #define EST_IN_GYRO (1u << 1)
 #define EST_IN_SUN  (1u << 2)

@@ -550,7 +550,7 @@ START_TEST(test_time_and_params)
     ck_assert_int_eq(estimator_update(&s, &q, &in, &o), ADCS_E_STATE);
     ck_assert(o.faults & EST_FAULT_ORBIT);
     ck_assert(!o.valid);
-    /* Valid bits match the application's ADCS_IN_* (firmware/app/adcs_io.h). */
+    /* Valid bits match the application's ADCS_IN_* (firmware/hal/adcs_io.h). */
     ck_assert_uint_eq(EST_IN_MAG, 1u);
     ck_assert_uint_eq(EST_IN_GYRO, 2u);
     ck_assert_uint_eq(EST_IN_SUN, 4u);

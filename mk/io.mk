@@ -1,0 +1,26 @@
+# The firmware cycle's I/O contract (firmware/hal/adcs_io.h: sample, cycle output, valid
+# bits, modes) as JSON for the Python tools (tools/adcs_io.py): printed by a host program
+# compiled from the same X-macro tables, so the tools cannot drift from the C structs.
+IO_DUMP := $(BUILD)/host/tools/adcs_io_dump
+IO_JSON := $(BUILD)/gen/adcs_io.json
+
+$(IO_DUMP): $(BUILD)/host/obj/tools/adcs_io_dump.o $(BUILD)/host/obj/firmware/pil/pil_record.o
+	@mkdir -p $(@D)
+	$(CC) $(VLDFLAGS_host) -o $@ $^
+
+$(IO_JSON): $(IO_DUMP)
+	@mkdir -p $(@D)
+	$< $@.tmp && mv $@.tmp $@
+
+ALL_TARGETS     += $(IO_JSON)
+EXTRA_TEST_DEPS += $(IO_JSON)
+
+# The round-trip suite (tests/unit/sim/test_io_contract.c) speaks LCM and packs PIL records.
+define IO_TEST_RULES
+$(BUILD)/$(1)/obj/tests/unit/sim/test_io_contract.o: $(BUILD)/gen/lcm/.stamp
+$(BUILD)/$(1)/obj/tests/unit/sim/test_io_contract.o: TEST_CFLAGS += $$(SIL_LCM_INC)
+$(BUILD)/$(1)/tests/sim/test_io_contract: $(BUILD)/$(1)/obj/firmware/pil/pil_record.o \
+        $(BUILD)/$(1)/lib/libsil_lcmtypes.a
+$(BUILD)/$(1)/tests/sim/test_io_contract: CHECK_LIBS += $$(LCM_LIBS)
+endef
+$(foreach v,$(VARIANTS),$(eval $(call IO_TEST_RULES,$(v))))
