@@ -37,7 +37,8 @@ while True:
         lines = open(sys.argv[1]).read().splitlines()
     except OSError:
         lines = []
-    n = sum(1 for ln in lines if len(ln.split()) == 3 and int(ln.split()[2].split("#")[0], 16) < 0x200)
+    # "(timestamp) channel ID#DATA [R|T]"
+    n = sum(1 for ln in lines if len(ln.split()) >= 3 and int(ln.split()[2].split("#")[0], 16) < 0x200)
     if n >= sent or time.monotonic() > deadline:
         print(f"logged {n} of {sent} command frames", file=sys.stderr)
         break
