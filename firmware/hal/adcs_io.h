@@ -6,8 +6,8 @@
  *  table; everything else is derived from it:
  *    - the C structs below (field order = table order);
  *    - the LCM <-> struct conversions (firmware/bsp/host/adcs_io_lcm.h): one memcpy per
- *      field by name, so a field missing from the .lcm types (sim/lcmtypes), or of another size, does
- *      not compile;
+ *      field by name, so a field missing from the .lcm types (sim/lcmtypes), or of another
+ *      size, does not compile;
  *    - the PIL byte records (firmware/pil/pil_record.c), packed field by field in table
  *      order, little-endian;
  *    - the Python view (record layouts, struct formats, bit and mode names): the host tool

@@ -182,7 +182,11 @@ int sil_lockstep_wait(SilLockstep *ls, const adcs_sensor_sample_t *s,
                      ls->have_answer ? ", answer came without all its CAN frames" : "");
             return SIL_EXIT_TIMEOUT;
         }
-        if (rc == 0 || now - t_pub >= retry_s) {
+        /* Re-publish when retry_ms passed with nothing arriving, or (udpm: other traffic keeps
+         * arriving) retry_ms after the last publish.  In memq a handled message is progress
+         * on our own in-process queue, never a lost sample: re-publishing on the clock there
+         * only made a loaded machine's logs differ (telemetry n_repeat). */
+        if (rc == 0 || (!ls->p.memq && now - t_pub >= retry_s)) {
             lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)ls->sample_len);
             t_pub = now;
             tries++;
