@@ -1,6 +1,5 @@
 # Flight image (STM32F405, Cortex-M4F), PIL image (QEMU mps2-an386) and the Cortex-M0
-# portability build.  Until the application layer exists (firmware/app/adcs_app.h), `make
-# flight` cross-compiles the portable core only.
+# portability build.
 ARM_LIBC      := --specs=nano.specs -nostartfiles -Wl,--gc-sections
 ARM_APP_SRC    = $(FW_CORE_SRC) $(FW_PROTO_SRC) $(FW_APP_SRC)
 ARM_APP_OBJS   = $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(ARM_APP_SRC))
@@ -13,7 +12,6 @@ PIL_HOST   := $(BUILD)/host/pil_host
 # The HAL operations the board registers (reached through the AdcsHal function pointers).
 FLIGHT_HAL_OPS := $(addprefix firmware/bsp/stm32f4/board.c:,board_time_us board_read_sensors \
     board_write_coils board_can_send board_can_recv board_watchdog_kick)
-HAVE_APP := $(wildcard firmware/app/adcs_app.h)
 EXTERNAL_PROGS += $(ARM_CC) $(ARM_SIZE) arm-none-eabi-nm
 
 $(FLIGHT_ELF): $(ARM_APP_OBJS) $(patsubst %.c,$(BUILD)/arm-m4f/obj/%.o,$(FLIGHT_BSP_SRC)) \
@@ -49,9 +47,5 @@ _flight-board: $(FLIGHT_ELF)
 	    --root TIM5_IRQHandler --limit 8192 $(foreach f,$(FLIGHT_HAL_OPS),--indirect $(f))
 	@echo "map file: $(FLIGHT_ELF:.elf=.map)"
 
-ifneq ($(HAVE_APP),)
 _flight: _flight-core _flight-board _flight-m0
 ALL_TARGETS += $(FLIGHT_ELF) $(PIL_ELF) $(PIL_HOST)
-else
-_flight: _flight-core _flight-m0
-endif

@@ -9,12 +9,9 @@ PIL_DEPS = $(PIL_ELF) $(PIL_HOST) $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(IO_JSON)
 _pil: $(PIL_DEPS)
 	$(VENV_PY) tools/pil.py --build $(BUILD) --scenario $(PIL_SCENARIO) --duration-s $(PIL_SECONDS)
 
-# make test: a short replay (10 simulated minutes of the default scenario).  mk/sil.mk is
-# read after this file, so test for the SIL sources directly.
-ifneq ($(and $(HAVE_APP),$(wildcard firmware/bsp/host/fw_backend_app.c)),)
+# make test: a short replay (10 simulated minutes of the default scenario).
 EXTRA_TEST_DEPS += $(PIL_DEPS)
 EXTRA_TESTS += pil_short=$(VENV_PY)~tools/pil.py~--build~$(BUILD)~--work~$(BUILD)/pil-short~--duration-s~600
-endif
 
 .PHONY: bench-pil
 bench-pil: $(PIL_DEPS)
