@@ -32,7 +32,7 @@ $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 	@rm -rf $(SIL_GEN) && mv $(SIL_GEN).tmp $(SIL_GEN) && touch $@
 
 SIL_SIM_COMMON := sil_lockstep sil_record sil_fmt sil_helper sil_plant_run sil_args
-SIL_FW_COMMON  := host_link host_can
+SIL_FW_COMMON  := host_link host_can fw_ground
 # The real backends exist once the plant (sim/plant) and firmware app (firmware/app) APIs do.
 SIL_REAL_PLANT := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard sim/plant/scenario.c))
 SIL_REAL_FW    := $(and $(wildcard firmware/bsp/host/fw_backend_app.c),$(wildcard firmware/app/adcs_app.c))

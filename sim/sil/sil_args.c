@@ -33,7 +33,14 @@ static void usage(FILE *f, const char *prog, int single)
     else
         fprintf(f, "  --tlm-every N      firmware telemetry every N cycles (10)\n"
                    "  --no-helpers       no helper processes on the second core (knots ahead,\n"
-                   "                     file writer): for many runs in parallel; same outputs\n");
+                   "                     file writer): for many runs in parallel; same outputs\n"
+                   "  --command-mode T:MODE  ground-command firmware mode MODE (0..4 or SAFE,\n"
+                   "                     DETUMBLE, STABILIZE, SLEW, POINT) at the first cycle\n"
+                   "                     at or after T s, once more next cycle if refused\n"
+                   "                     (repeatable, up to 8)\n"
+                   "  --plan FILE        the slew plan the firmware made on entering SLEW (JSON)\n"
+                   "  --fw-stats FILE    the firmware's accounting of the run (JSON: cycles per\n"
+                   "                     mode, law saturation in STABILIZE, counters, mode events)\n");
 }
 
 static int num(const char *prog, const char *opt, const char *v, double lo, double hi,
@@ -99,6 +106,16 @@ int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int sing
         else if (!strcmp(o, "--out")) a->opt.out_dir = v;
         else if (!strcmp(o, "--name")) a->opt.scenario = v;
         else if (!single && !strcmp(o, "--lcm-url")) a->lcm_url = v;
+        else if (single && !strcmp(o, "--plan")) a->plan_path = v;
+        else if (single && !strcmp(o, "--fw-stats")) a->fw_stats_path = v;
+        else if (single && !strcmp(o, "--command-mode")) {
+            if (a->n_ground_cmd >= SIL_MAX_GROUND_CMDS) {
+                fprintf(stderr, "%s: --command-mode: at most %d commands\n", prog,
+                        SIL_MAX_GROUND_CMDS);
+                return SIL_EXIT_USAGE;
+            }
+            a->ground_cmd[a->n_ground_cmd++] = v;
+        }
         else if (!strcmp(o, "--seed")) {
             char *end = NULL;
             unsigned long long s = strtoull(v, &end, 10);

@@ -6,12 +6,19 @@
 #include "sil/sil_plant_backend.h"
 #include "sil/sil_plant_run.h"
 
+#define SIL_MAX_GROUND_CMDS 8
+
 typedef struct {
     const char *scenario_path;
     const char *lcm_url;
     int         tlm_every;
     int         check;      /**< --check: validate the scenario, run nothing */
     int         helpers;    /**< single process: knot and writer helper processes (1) */
+    /* single process, ground segment (firmware/bsp/host/fw_ground.h): checked there */
+    const char *ground_cmd[SIL_MAX_GROUND_CMDS]; /**< --command-mode T:MODE */
+    int         n_ground_cmd;
+    const char *plan_path;     /**< --plan FILE */
+    const char *fw_stats_path; /**< --fw-stats FILE */
     SilRunOverrides ov;
     SilLockstepParams lp;
     SilRunOptions opt;

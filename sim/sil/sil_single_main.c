@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "bsp/host/fw_backend.h"
+#include "bsp/host/fw_ground.h"
 #include "bsp/host/host_can.h"
 #include "bsp/host/host_link.h"
 #include "sil/sil_args.h"
@@ -33,6 +34,25 @@ int main(int argc, char **argv)
     }
     if (fwb_open(a.scenario_path, err, sizeof err) != 0) {
         fprintf(stderr, "adcs_sil1: %s\n", err);
+        silp_close();
+        return SIL_EXIT_USAGE;
+    }
+    /* Ground segment: mode commands, slew plan, firmware accounting (fw_ground.h). */
+    static FwGround ground;
+    fw_ground_init(&ground);
+    ground.plan_path = a.plan_path;
+    for (int i = 0; i < a.n_ground_cmd; i++) {
+        if (fw_ground_add_command(&ground, a.ground_cmd[i], err, sizeof err) != 0) {
+            fprintf(stderr, "adcs_sil1: %s\n", err);
+            fwb_close();
+            silp_close();
+            return SIL_EXIT_USAGE;
+        }
+    }
+    if ((a.n_ground_cmd || a.plan_path || a.fw_stats_path) && fwb_set_ground(&ground) != 0) {
+        fprintf(stderr, "adcs_sil1: --command-mode, --plan and --fw-stats need the firmware "
+                        "app (this is the %s backend)\n", fwb_name());
+        fwb_close();
         silp_close();
         return SIL_EXIT_USAGE;
     }
@@ -66,6 +86,10 @@ int main(int argc, char **argv)
             silp_name(), fwb_name(), rc == SIL_EXIT_OK ? "done" : "FAILED", st.sim_time_s,
             st.wall_time_s, st.real_time_factor, (unsigned long long)st.cycles);
     if (rc != SIL_EXIT_OK) fprintf(stderr, "adcs_sil1: %s\n", err);
+    if (fwb_ground_stats(a.fw_stats_path, err, sizeof err) != 0) {
+        fprintf(stderr, "adcs_sil1: %s\n", err);
+        if (rc == SIL_EXIT_OK) rc = SIL_EXIT_IO;
+    }
     if (a.opt.progress && !a.helpers) {
         fprintf(stderr, "adcs_sil1: no helper processes (--no-helpers)\n");
     } else if (a.opt.progress) {

@@ -77,4 +77,17 @@ int fwb_param(const char *name, float *value)
     *value = 0.5f;
     return 0;
 }
+/* no firmware app: nothing for a ground segment to command */
+int fwb_set_ground(struct FwGround *g)
+{
+    (void)g;
+    return -1;
+}
+int fwb_ground_stats(const char *path, char *err, size_t errlen)
+{
+    (void)path;
+    (void)err;
+    (void)errlen;
+    return 0;
+}
 void fwb_close(void) {}

@@ -25,6 +25,12 @@ const char *fwb_health_name(int slot);  /**< NULL for a spare slot */
 /** Effective value of a parameter by table name (after fwb_open).  0, or -1 if unknown. */
 int  fwb_param(const char *name, float *value);
 const char *fwb_name(void);              /**< "app" or "standin" */
+struct FwGround;
+/** Runs a ground segment (fw_ground.h) around every cycle from now on; NULL: none.  Returns
+ *  0, or -1 when the backend has no firmware app to command (the stand-in). */
+int  fwb_set_ground(struct FwGround *g);
+/** Writes the ground segment's accounting (fw_ground_write_stats) to path. 0, or -1. */
+int  fwb_ground_stats(const char *path, char *err, size_t errlen);
 void fwb_close(void);
 
 #endif

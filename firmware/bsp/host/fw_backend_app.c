@@ -13,11 +13,13 @@
 #include "hal/adcs_hal.h"
 #include "plant/plant_config.h"
 #include "plant/scenario.h"
+#include "bsp/host/fw_ground.h"
 #include "bsp/host/fw_scenario_params.h"
 
 static AdcsApp g_app;
 static const AdcsSensorInput *g_in; /* the sample of the cycle in progress */
 static AdcsCycleOutput *g_out;
+static FwGround *g_ground; /* adcs_sil1 --command-mode/--plan/--fw-stats; NULL: none */
 
 static uint64_t host_time_us(void *ctx)
 {
@@ -95,7 +97,10 @@ void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
 {
     g_in = in;
     g_out = out;
+    const uint8_t mode_before = g_app.modes.mode;
+    if (g_ground) fw_ground_before(g_ground, &g_app, in);
     (void)adcs_app_step_hal(&g_app, &k_host_hal); /* its errors are counted by the app */
+    if (g_ground) fw_ground_after(g_ground, &g_app, in, mode_before, out);
     g_in = NULL;
     g_out = NULL;
 }
@@ -130,6 +135,18 @@ const char *fwb_health_name(int slot)
 int fwb_param(const char *name, float *value)
 {
     return adcs_params_get(&g_app.active, name, value) == ADCS_OK ? 0 : -1;
+}
+
+int fwb_set_ground(struct FwGround *g)
+{
+    g_ground = g;
+    return 0;
+}
+
+int fwb_ground_stats(const char *path, char *err, size_t errlen)
+{
+    if (!g_ground) return 0;
+    return fw_ground_write_stats(g_ground, &g_app, path, err, errlen);
 }
 
 const char *fwb_name(void) { return "app"; }
