@@ -15,6 +15,9 @@ Outputs in out/<scenario>/:
                   runs only); both logs replay with lcm-logplayer
   sil.csv         main signals every --csv-every firmware cycles (byte-identical like above)
   run_stats.json  the plant's own accounting; summary.json  the run's figures; *.png  plots
+  slew_plan.json, fw_stats.json  (--slew-plan, --fw-stats, single process) the firmware's
+                  slew plan and its own accounting of the run (cycles per mode, law
+                  saturation, counters, mode events)
 Exit status: 0 on success; non-zero with a message on a bad scenario, a failed or hung
 process (what was logged so far is kept).
 """
@@ -158,7 +161,13 @@ def run_processes(args, name, scn, out, bins):
         common += ["--truth-attitude"]
     if args.no_helpers and args.single_process:
         common += ["--no-helpers"]
-    check_scenario(args, bins, scn)
+    ground = [a for c in args.command_mode for a in ("--command-mode", c)]
+    if args.slew_plan:
+        ground += ["--plan", str(out / "slew_plan.json")]
+    if args.fw_stats:
+        ground += ["--fw-stats", str(out / "fw_stats.json")]
+    common += ground
+    check_scenario(args, bins, scn, ground)
     t0 = time.monotonic()
     if args.single_process:
         rc = subprocess.call([str(bins["single"]), *common])
@@ -215,16 +224,19 @@ def run_processes(args, name, scn, out, bins):
         stop_proc(logger, signal.SIGTERM)
 
 
-def check_scenario(args, bins, scn):
-    """Both sides load and validate the scenario before anything starts, so a bad file is
-    one clear message (file, line, key) and exit status 2."""
-    checks = [[str(bins["single"]), "--scenario", str(scn), "--check"]] if args.single_process \
-        else [[str(bins["plant"]), "--scenario", str(scn), "--check"],
-              [str(bins["fw"]), "--scenario", str(scn), "--check"]]
+def check_scenario(args, bins, scn, ground=()):
+    """Both sides load and validate the scenario (and the single-process runner its ground
+    options) before anything starts, so a bad file is one clear message (file, line, key)
+    and exit status 2."""
+    checks = [[str(bins["single"]), "--scenario", str(scn), "--check", *ground]] \
+        if args.single_process else [[str(bins["plant"]), "--scenario", str(scn), "--check"],
+                                     [str(bins["fw"]), "--scenario", str(scn), "--check"]]
     for cmd in checks:
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
-            raise SilError("scenario rejected: " + (r.stderr.strip() or f"exit {r.returncode}"), 2)
+            msg = r.stderr.strip() or f"exit {r.returncode}"
+            raise SilError(("scenario or options rejected: " if ground else
+                            "scenario rejected: ") + msg, 2)
 
 
 def fw_param(bins, scn, name):
@@ -373,6 +385,16 @@ def main(argv=None):
     ap.add_argument("--truth-attitude", action="store_true",
                     help="controller-only run: the firmware gets the plant's true attitude "
                          "(ADCS_IN_ATT_EXT) instead of its estimate")
+    ap.add_argument("--command-mode", action="append", default=[], metavar="T:MODE",
+                    help="single process: ground-command firmware mode MODE (0..4 or SAFE, "
+                         "DETUMBLE, STABILIZE, SLEW, POINT) at the first cycle at or after T s, "
+                         "once more on the next cycle if refused (repeatable)")
+    ap.add_argument("--slew-plan", action="store_true",
+                    help="single process: write the slew plan the firmware made on entering "
+                         "SLEW to <out>/slew_plan.json")
+    ap.add_argument("--fw-stats", action="store_true",
+                    help="single process: write the firmware's accounting of the run to "
+                         "<out>/fw_stats.json")
     ap.add_argument("--host-net", action="store_true",
                     help="use the host network (lcm-spy can watch) instead of a namespace")
     ap.add_argument("--no-live-log", action="store_true", help="do not start lcm-logger")
@@ -392,6 +414,9 @@ def main(argv=None):
         name, scn = resolve_scenario(args.scenario)
         if args.standin_fw and args.single_process:
             raise SilError("--standin-fw works with two processes only", 2)
+        if (args.command_mode or args.slew_plan or args.fw_stats) and not args.single_process:
+            raise SilError("--command-mode, --slew-plan and --fw-stats need --single-process "
+                           "(the firmware app runs inside the runner)", 2)
         bins = binaries(args.build, args.standin, args.standin_fw, args.single_process)
         need_ns = not args.single_process and not args.host_net and os.environ.get(NETNS_ENV) != "1"
         if need_ns:
@@ -410,7 +435,7 @@ def main(argv=None):
         out = Path(args.out) if args.out else ROOT / "out" / name
         out.mkdir(parents=True, exist_ok=True)
         for stale in ("summary.json", "run_stats.json", "sil.csv", "sil_sim.lcmlog",
-                      "sil_live.lcmlog"):
+                      "sil_live.lcmlog", "slew_plan.json", "fw_stats.json"):
             (out / stale).unlink(missing_ok=True)
         transport = "memq" if args.single_process else (
             "udpm-host-net" if args.host_net else "udpm-netns")
