@@ -166,6 +166,8 @@ def run_processes(args, name, scn, out, bins):
         ground += ["--plan", str(out / "slew_plan.json")]
     if args.fw_stats:
         ground += ["--fw-stats", str(out / "fw_stats.json")]
+    if args.through_end:
+        ground += ["--through-end"]
     common += ground
     check_scenario(args, bins, scn, ground)
     t0 = time.monotonic()
@@ -395,6 +397,9 @@ def main(argv=None):
     ap.add_argument("--fw-stats", action="store_true",
                     help="single process: write the firmware's accounting of the run to "
                          "<out>/fw_stats.json")
+    ap.add_argument("--through-end", action="store_true",
+                    help="single process: also fly and record the cycle at t = duration (a run "
+                         "of D s otherwise ends with the cycle at D minus one cycle)")
     ap.add_argument("--host-net", action="store_true",
                     help="use the host network (lcm-spy can watch) instead of a namespace")
     ap.add_argument("--no-live-log", action="store_true", help="do not start lcm-logger")
@@ -414,8 +419,10 @@ def main(argv=None):
         name, scn = resolve_scenario(args.scenario)
         if args.standin_fw and args.single_process:
             raise SilError("--standin-fw works with two processes only", 2)
-        if (args.command_mode or args.slew_plan or args.fw_stats) and not args.single_process:
-            raise SilError("--command-mode, --slew-plan and --fw-stats need --single-process "
+        if (args.command_mode or args.slew_plan or args.fw_stats or args.through_end) \
+                and not args.single_process:
+            raise SilError("--command-mode, --slew-plan, --fw-stats and --through-end need "
+                           "--single-process "
                            "(the firmware app runs inside the runner)", 2)
         bins = binaries(args.build, args.standin, args.standin_fw, args.single_process)
         need_ns = not args.single_process and not args.host_net and os.environ.get(NETNS_ENV) != "1"

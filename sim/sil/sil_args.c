@@ -39,6 +39,8 @@ static void usage(FILE *f, const char *prog, int single)
                    "                     at or after T s, once more next cycle if refused\n"
                    "                     (repeatable, up to 8)\n"
                    "  --plan FILE        the slew plan the firmware made on entering SLEW (JSON)\n"
+                   "  --through-end      also fly and record the cycle at t = duration (a run of\n"
+                   "                     D s otherwise ends with the cycle at D - one cycle)\n"
                    "  --fw-stats FILE    the firmware's accounting of the run (JSON: cycles per\n"
                    "                     mode, law saturation in STABILIZE, counters, mode events)\n");
 }
@@ -90,6 +92,9 @@ int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int sing
             continue;
         } else if (!strcmp(o, "--no-sim-log")) {
             a->opt.sim_log = 0;
+            continue;
+        } else if (single && !strcmp(o, "--through-end")) {
+            a->through_end = 1;
             continue;
         } else if (single && !strcmp(o, "--no-helpers")) {
             a->helpers = 0;

@@ -19,6 +19,7 @@ typedef struct {
     int         n_ground_cmd;
     const char *plan_path;     /**< --plan FILE */
     const char *fw_stats_path; /**< --fw-stats FILE */
+    int         through_end;   /**< --through-end: also the cycle at t = duration */
     SilRunOverrides ov;
     SilLockstepParams lp;
     SilRunOptions opt;

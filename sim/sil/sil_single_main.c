@@ -32,6 +32,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs_sil1: %s\n", err);
         return SIL_EXIT_USAGE;
     }
+    if (a.through_end) run.duration_s += run.fw_period_s; /* one more cycle: t = duration */
     if (fwb_open(a.scenario_path, err, sizeof err) != 0) {
         fprintf(stderr, "adcs_sil1: %s\n", err);
         silp_close();
