@@ -4,8 +4,8 @@ check them against independent numerics:
 - time_optimal_bound(): minimum time of a rest-to-rest eigenaxis slew through a first-order
   wheel motor with a voltage and a rate limit (closed form + a 1-D monotone root solve);
 - paper_dipole_b_O(), mean_projection(): the paper's direct dipole in the orbital frame and the
-  orbit mean of the projection (I - b b^T) that law (7) applies to the wanted torque;
-- design_gains(): pole placement of law (7) on the orbit-averaged linear dynamics;
+  orbit mean of the projection (I - b b^T) that law (7) applies to the wanted torque
+  (the gain design itself is tools/report_gains.py);
 - dimensionless_mismatch(): full scale vs model in tau = omega0 t;
 - derive_scenario(): a shipped .scn with keys replaced/added (the variants under out/report).
 """
@@ -86,26 +86,6 @@ def mean_projection(inc: float = math.pi / 2, n: int = 3600) -> np.ndarray:
     return np.eye(3) - np.einsum("ki,kj->ij", b, b) / n
 
 
-def design_gains(J: float, p_min: float, zeta: float, s0: float, b_min: float, l_max: float,
-                 margin: float = 0.5) -> dict:
-    """Pole placement for law (7) on the orbit-averaged small-angle dynamics of one axis,
-        J theta'' = -p (k_w theta' + 2 k_S theta)   (S ~ 2 theta, torque = -P (k_S S + k_w w))
-    i.e. omega_n^2 = 2 p k_S / J, 2 zeta omega_n = p k_w / J, p = the weakest axis' mean
-    projection.  k_S is set so that the attitude term alone needs margin * l_max at the
-    initial |S| = s0 in the weakest field b_min (the law stays linear, not bang-bang)."""
-    k_s = margin * l_max * b_min / s0
-    wn = math.sqrt(2.0 * p_min * k_s / J)
-    k_w = 2.0 * zeta * wn * J / p_min
-    return {"k_s": k_s, "k_w": k_w, "omega_n": wn, "zeta": zeta, "p_min": p_min,
-            "settle_s": 4.0 / (zeta * wn)}
-
-
-def damping_ratio(J: float, p: float, k_s: float, k_w: float) -> tuple[float, float]:
-    """(omega_n, zeta) of the averaged axis for given gains (inverse of design_gains)."""
-    wn = math.sqrt(2.0 * p * k_s / J)
-    return wn, p * k_w / (2.0 * J * wn)
-
-
 # ---- similarity run: dimensionless comparison -------------------------------------------
 
 def wrap_pi(x):
@@ -174,44 +154,3 @@ def derive_scenario(src_text: str, overrides: dict, drop=(), header: str = "") -
 def orbit_radius_for_rate(w0: float) -> float:
     """[m] circular orbit radius with mean motion w0 (inverse of sqrt(mu / a^3))."""
     return (EARTH_MU / (w0 * w0)) ** (1.0 / 3.0)
-
-
-def linear_periodic_matrix(J: float, w0: float, k_s: float, k_w: float, u: float,
-                           inc: float = math.pi / 2) -> np.ndarray:
-    """A(u) of the small-angle law (7) dynamics about the orbital frame, isotropic J, x = [theta, w]:
-        theta' = w ;  J w' = -P(u) (2 k_S theta + k_w w) + J w x w0_O
-    (S ~ 2 theta; the last term is the orbital-frame coupling that law (6) cancels with
-    J W A omega0 and law (7) omits; P(u) = I - b b^T of the direct dipole; no gravity
-    gradient for isotropic J)."""
-    b = paper_dipole_b_O(1.0, EARTH_R, u, inc)
-    b = b / np.linalg.norm(b)
-    P = np.eye(3) - np.outer(b, b)
-    w0v = np.array([0.0, 0.0, -w0])
-    # w x w0 = -skew(w0) w
-    sk = np.array([[0.0, -w0v[2], w0v[1]], [w0v[2], 0.0, -w0v[0]], [-w0v[1], w0v[0], 0.0]])
-    A = np.zeros((6, 6))
-    A[:3, 3:] = np.eye(3)
-    A[3:, :3] = -2.0 * k_s * P / J
-    A[3:, 3:] = -k_w * P / J - sk
-    return A
-
-
-def floquet_multiplier(J: float, w0: float, k_s: float, k_w: float, n: int = 2000,
-                       inc: float = math.pi / 2) -> float:
-    """Spectral radius of the one-orbit monodromy matrix of linear_periodic_matrix (RK4 with
-    n steps per orbit): < 1 = the linearized closed loop converges, and by that factor per
-    orbit."""
-    T = 2.0 * math.pi / w0
-    h = T / n
-    Phi = np.eye(6)
-    for k in range(n):
-        t = k * h
-        A1 = linear_periodic_matrix(J, w0, k_s, k_w, w0 * t, inc)
-        A2 = linear_periodic_matrix(J, w0, k_s, k_w, w0 * (t + h / 2), inc)
-        A4 = linear_periodic_matrix(J, w0, k_s, k_w, w0 * (t + h), inc)
-        k1 = A1 @ Phi
-        k2 = A2 @ (Phi + h / 2 * k1)
-        k3 = A2 @ (Phi + h / 2 * k2)
-        k4 = A4 @ (Phi + h * k3)
-        Phi = Phi + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return float(np.max(np.abs(np.linalg.eigvals(Phi))))

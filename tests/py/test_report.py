@@ -1,13 +1,13 @@
 """tools/report_calc.py (the report's own computations) against independent numerics, and one
 cheap end-to-end run of tools/report.py (paper 001 section, ~3 s) for results.json's shape.
+The gain design is tests/py/test_report_gains.py; the SIL runner options the report's runs
+use, tests/py/test_sil_ground.py.
 
 Truth used here:
 - the time-optimal bound against a numerical optimum: bisection on T of an LP feasibility
   problem over piecewise-constant controls with the exact discretization of the motor
   (scipy.optimize.linprog), which the closed form must not beat and must match as N grows;
 - the orbit-mean projection against the closed-form integrals of the direct dipole;
-- the Floquet multiplier against scipy's solve_ivp on the same periodic system, and the
-  undamped case (marginal: |rho| = 1);
 - the dimensionless comparison against synthetic runs with known offsets.
 """
 import json
@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 from scipy.optimize import linprog
 
 import report_calc as rc
@@ -95,7 +94,7 @@ def test_time_optimal_bound_rejects_bad_input(bad):
         rc.time_optimal_bound(1.0, 1.0, bad, 1.0)
 
 
-# ---- projection, gains, Floquet --------------------------------------------------------
+# ---- projection ------------------------------------------------------------------------
 
 def test_mean_projection_closed_form():
     # polar direct dipole: b ~ (cos u, -2 sin u, 0); <cos^2/(1+3 sin^2)> = 1/3,
@@ -105,35 +104,6 @@ def test_mean_projection_closed_form():
     # equatorial orbit: the field is along the normal, constant
     P0 = rc.mean_projection(0.0)
     assert np.allclose(P0, np.diag([1.0, 1.0, 0.0]), atol=1e-12)
-
-
-def test_design_gains_roundtrip():
-    d = rc.design_gains(20.0, 1 / 3, 0.7, 0.35, 2.4e-5, 7.0)
-    wn, z = rc.damping_ratio(20.0, 1 / 3, d["k_s"], d["k_w"])
-    assert wn == pytest.approx(d["omega_n"]) and z == pytest.approx(0.7)
-    assert d["k_s"] * 0.35 / 2.4e-5 == pytest.approx(0.5 * 7.0)
-
-
-W0 = math.sqrt(rc.EARTH_MU / (rc.EARTH_R + 550e3) ** 3)
-
-
-def test_floquet_against_solve_ivp():
-    J, ks, kw = 20.0, 1.6e-5, 0.113
-    rho = rc.floquet_multiplier(J, W0, ks, kw, n=1500)
-    T = 2 * math.pi / W0
-
-    def f(t, y):
-        return (rc.linear_periodic_matrix(J, W0, ks, kw, W0 * t) @ y.reshape(6, 6)).ravel()
-
-    sol = solve_ivp(f, (0, T), np.eye(6).ravel(), rtol=1e-10, atol=1e-12, method="DOP853")
-    rho_ref = np.max(np.abs(np.linalg.eigvals(sol.y[:, -1].reshape(6, 6))))
-    assert rho == pytest.approx(rho_ref, rel=1e-4)
-    assert rho < 1.0
-
-
-def test_floquet_undamped_is_marginal_and_paper_gains_unstable():
-    assert rc.floquet_multiplier(20.0, W0, 0.0, 0.0, n=800) == pytest.approx(1.0, abs=1e-6)
-    assert rc.floquet_multiplier(20.0, W0, 0.004, 0.01, n=800) > 10.0
 
 
 def test_orbit_radius_for_rate_inverts_mean_motion():
@@ -178,10 +148,9 @@ def test_derive_scenario_replaces_and_appends():
 # ---- end to end: one cheap section ------------------------------------------------------
 
 def test_report_paper001_section_results_json(tmp_path):
-    exe = BUILD / "host" / "tools" / "report_loop"
     sil = BUILD / "host" / "sil" / "adcs_sil1"
-    if not exe.exists() or not sil.exists():
-        pytest.skip(f"not built: {exe} / {sil}")
+    if not sil.exists():
+        pytest.skip(f"not built: {sil}")
     r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build", str(BUILD),
                         "--out", str(tmp_path), "--only", "paper001"],
                        capture_output=True, text=True, timeout=120)
@@ -223,37 +192,39 @@ def test_quat_angle_between_small_and_large_angles_vs_scipy():
         assert rc.quat_angle_between(qa, qb)[0] == pytest.approx(ang, rel=1e-6)
 
 
-def _loop():
-    exe = BUILD / "host" / "tools" / "report_loop"
-    if not exe.exists():
-        pytest.skip(f"not built: {exe}")
-    return exe
+# ---- report_analysis on synthetic runs with known answers -------------------------------
+
+def test_orbit_stats_capture_time_and_criterion():
+    import report_analysis as ra
+    t = np.arange(0.0, 1000.0, 1.0)
+    err = np.where(t < 300, 30.0, 1.0)
+    err[500] = 6.0                       # one excursion above 5 deg: captured after it
+    st = ra.orbit_stats({"t_s": t, "att_err_deg": err}, period=400.0)
+    assert st["captured"] and st["capture_time_s"] == 501.0 and st["final_error_deg"] == 1.0
+    assert st["max_error_deg"] == 30.0
+    err[950] = 5.0                       # within the last quarter orbit (t >= 899): not captured
+    st = ra.orbit_stats({"t_s": t, "att_err_deg": err}, period=400.0)
+    assert not st["captured"] and st["max_error_last_quarter_deg"] == 5.0
 
 
-@pytest.mark.parametrize("args,msg", [
-    (["--mode", "9"], "--mode"), (["--every", "3x"], "--every"), (["--duration-s", "nan"], "--duration-s"),
-    (["--scenario", "/nonexistent.scn"], "cannot open"), (["--bogus"], "unknown option"),
-])
-def test_report_loop_rejects_bad_input(tmp_path, args, msg):
-    base = ["--scenario", str(ROOT / "sim" / "scenarios" / "paper000_fig2.scn"),
-            "--csv", str(tmp_path / "x.csv")]
-    r = subprocess.run([str(_loop()), *base, *args], capture_output=True, text=True)
-    assert r.returncode == 2 and msg in r.stderr
-
-
-def test_report_loop_equilibrium_holds(tmp_path):
-    # body on the orbital frame at rest relative to it: law (7) must command nothing and the
-    # truth must stay put (isotropic J: no gravity-gradient torque)
-    src = (ROOT / "sim" / "scenarios" / "paper000_fig2.scn").read_text()
-    scn = tmp_path / "eq.scn"
-    scn.write_text(rc.derive_scenario(src, {"init.euler_yzx": "0 0 0 rad", "init.omega_BO": "0 0 0 1/s",
-                                            "fw.mode.auto": "0 -", "fw.orbit.j2": "0 -"}))
-    csv = tmp_path / "eq.csv"
-    r = subprocess.run([str(_loop()), "--scenario", str(scn), "--csv", str(csv), "--att-ext",
-                        "--mode", "2", "--duration-s", "300"], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    info = json.loads(r.stdout.strip().splitlines()[-1])
-    assert info["stabilize_cycles"] > 2900 and info["att_ext_used"] == 3001
-    d = np.genfromtxt(csv, delimiter=",", names=True)
-    assert np.max(d["att_err_deg"]) < 1e-6
-    assert np.max(np.abs([d["m_law_x"], d["m_law_y"], d["m_law_z"]])) < 1e-6
+def test_slew_metrics_on_a_synthetic_slew():
+    import report_analysis as ra
+    t = np.arange(0.0, 30.0, 0.5)
+    mode = np.where(t < 2, 2, np.where(t < 20, 3, 4))
+    e = np.array([0.0, 0.0, 1.0])
+    ang = np.clip((t - 2) / 18, 0, 1) * math.radians(90)   # 90 deg about z, done at 20 s
+    q = np.stack([np.cos(ang / 2), 0 * t, 0 * t, np.sin(ang / 2)], 1)
+    w = np.zeros((len(t), 3))
+    w[(t >= 2) & (t < 20), 2] = math.radians(90) / 18
+    U = np.zeros((len(t), 3))
+    U[t == 3.0, 1] = -7.5
+    H = np.full((len(t), 3), 0.15)
+    qt = np.array([math.cos(math.radians(45)), 0, 0, math.sin(math.radians(45))])
+    m = ra.slew_metrics(t, mode, q, w, H, U, e, qt)
+    assert m["t_slew_start_s"] == 2.0 and m["slew_time_s"] == 18.0
+    assert m["final_error_deg"] == pytest.approx(0.0, abs=1e-6)
+    assert m["error_at_end_of_run_deg"] == pytest.approx(0.0, abs=1e-6)
+    assert m["peak_voltage_V"] == 7.5 and m["wheel_speed_peak_rad_s"] == pytest.approx(1.0)
+    assert m["peak_phidot_rad_s"] == pytest.approx(math.radians(90) / 18)
+    with pytest.raises(ValueError):
+        ra.slew_metrics(t, np.full(len(t), 2), q, w, H, U, e, qt)
