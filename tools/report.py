@@ -106,6 +106,9 @@ def main(argv=None) -> int:
     except (ReportError, OSError, ValueError, KeyError) as e:
         log(f"error: {e}")
         return 1
+    except Exception as e:  # a bug here: still one line, with what it was
+        log(f"internal error: {type(e).__name__}: {e}")
+        return 1
     print(f"report: {out / 'REPORT.md'}, {out / 'results.json'} ({res['wall_s']:.0f} s)")
     return 0
 

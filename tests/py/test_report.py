@@ -228,3 +228,16 @@ def test_slew_metrics_on_a_synthetic_slew():
     assert m["peak_phidot_rad_s"] == pytest.approx(math.radians(90) / 18)
     with pytest.raises(ValueError):
         ra.slew_metrics(t, np.full(len(t), 2), q, w, H, U, e, qt)
+
+
+def test_report_cli_bad_option_is_one_usage_error(tmp_path):
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--only", "paper9"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "invalid choice" in r.stderr and "Traceback" not in r.stderr
+    # an output directory that cannot be made: one line, exit 1
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--out",
+                        str(blocker / "out"), "--only", "paper001"], capture_output=True, text=True)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "error" in r.stderr
