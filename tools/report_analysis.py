@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 import report_calc as rc
+from report_gains import damping_ratio, floquet_multiplier
 
 CAPTURE_DEG = 5.0          # captured: attitude error below this over the last quarter orbit
 SIM_TOL = 0.02             # similarity tolerance, rad and omega/omega0 (see REPORT.md)
@@ -57,7 +58,6 @@ def saturated_fraction(info: dict) -> float:
 def paper_gains_why(d, J, L, w0, a, b0, k_s=0.004, k_w=0.01) -> dict:
     """The numbers at t = 0 of the paper-gains run that say why it cannot capture, and the
     models' figures for those gains (saturation, damping, Floquet, physics floor)."""
-    from report_gains import damping_ratio, floquet_multiplier
     q0 = quat(d)[0]
     S0 = s_vector(dcm_from_q(q0))
     b_B0 = vec(d, "b_{}_T")[0]

@@ -7,6 +7,7 @@ build/<v>/host/sil/adcs_sil1) with what the report's cases need: the truth attit
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 import time
@@ -14,7 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
+import report_analysis as ra
 import report_calc as rc
+import report_gains as rg
+import similarity
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -124,11 +128,6 @@ class Runner:
 
 
 # ---- the experiments: what each section flies; figures from report_analysis ------------
-import math  # noqa: E402
-
-import report_analysis as ra  # noqa: E402
-import report_gains as rg  # noqa: E402
-import similarity  # noqa: E402
 
 N_CANDIDATES = 8           # Floquet candidates flown with the plant (paper 000 gain design)
 
