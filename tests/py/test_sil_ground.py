@@ -54,11 +54,20 @@ def csv(out):
     (["--command-mode"], "missing value"),
     (["--plan"], "missing value"),
     (["--command-mode", "1:2"] * 9, "at most 8"),
+    # the options report_loop had, as the SIL runner spells them
+    (["--duration-s", "nan"], "--duration-s wants a number"),
+    (["--csv-every", "3x"], "--csv-every wants a number"),
+    (["--bogus"], "unknown option"),
 ])
 def test_sil1_ground_options_reject_bad_input(args, msg):
     r = sil1("--scenario", SCN / "paper000_fig2.scn", "--check", *args)
     # one message line first (the usage may follow), exit 2, nothing run
     assert r.returncode == 2 and msg in r.stderr.splitlines()[0], r.stderr
+
+
+def test_sil1_missing_scenario_is_named():
+    r = sil1("--scenario", "/nonexistent.scn", "--check", "--command-mode", "1:2")
+    assert r.returncode == 2 and "/nonexistent.scn: cannot open" in r.stderr
 
 
 def test_sil1_ground_options_need_the_firmware_app():
