@@ -6,7 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const k_modes[5] = {"SAFE", "DETUMBLE", "STABILIZE", "SLEW", "POINT"};
+/* AdcsMode values 0..4 (ADCS_MODE_SAFE .. ADCS_MODE_POINT); names: the firmware's own */
+#define N_MODES 5
 
 void fw_ground_init(FwGround *g) { memset(g, 0, sizeof *g); }
 
@@ -35,8 +36,9 @@ int fw_ground_add_command(FwGround *g, const char *spec, char *err, size_t errle
     }
     const char *m = colon + 1;
     int mode = -1;
-    for (int i = 0; i < 5; i++)
-        if (strcmp(m, k_modes[i]) == 0 || (m[0] == (char)('0' + i) && m[1] == '\0')) mode = i;
+    for (int i = 0; i < N_MODES; i++)
+        if (strcmp(m, adcs_mode_name((uint8_t)i)) == 0 || (m[0] == (char)('0' + i) && m[1] == '\0'))
+            mode = i;
     if (mode < 0) {
         snprintf(err, errlen,
                  "--command-mode '%s': the mode wants 0..4 or SAFE, DETUMBLE, STABILIZE, SLEW, "
@@ -107,7 +109,7 @@ void fw_ground_after(FwGround *g, const AdcsApp *app, const AdcsSensorInput *in,
                      uint8_t mode_before, const AdcsCycleOutput *out)
 {
     g->cycles++;
-    if (out->mode < 5) g->mode_cycles[out->mode]++;
+    if (out->mode < N_MODES) g->mode_cycles[out->mode]++;
     if (out->mode == ADCS_MODE_STABILIZE) {
         const float m_max = app->active.coil_m_max;
         int sat = 0;
@@ -147,8 +149,8 @@ int fw_ground_write_stats(const FwGround *g, const AdcsApp *app, const char *pat
         return -1;
     }
     fprintf(f, "{\n  \"cycles\": %llu,\n  \"mode_cycles\": {", (unsigned long long)g->cycles);
-    for (int i = 0; i < 5; i++)
-        fprintf(f, "%s\"%s\": %llu", i ? ", " : "", k_modes[i],
+    for (int i = 0; i < N_MODES; i++)
+        fprintf(f, "%s\"%s\": %llu", i ? ", " : "", adcs_mode_name((uint8_t)i),
                 (unsigned long long)g->mode_cycles[i]);
     fprintf(f,
             "},\n  \"stabilize_cycles\": %llu,\n  \"saturated_cycles\": %llu,\n"
