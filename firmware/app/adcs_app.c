@@ -194,6 +194,13 @@ void adcs_app_clear_faults(AdcsApp *app)
     app->mismatch_active = false;
 }
 
+/* Every control-law module's refusal lands here: one counter, one fault bit. */
+static void count_law_error(AdcsApp *a)
+{
+    a->cnt.law_errors++;
+    a->faults |= ADCS_FAULT_LAW;
+}
+
 static void swap_params(AdcsApp *a, uint64_t t_us)
 {
     EstParams old = a->d.estP;
@@ -443,7 +450,11 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
     case ADCS_MODE_SLEW:
         if (a->slew.started) {
             SlewInput si = {t, q_BO, w_BO, in->wheel_speed, att_valid, wheels_ok};
-            (void)slew_update(&a->slew, &a->d.slewP, &si, &a->slewOut);
+            /* A degraded cycle still commands the slew's own fallback (feedforward, or the
+             * last voltages); it is counted like any refusing law. */
+            if (slew_update(&a->slew, &a->d.slewP, &si, &a->slewOut) != ADCS_OK) {
+                count_law_error(a);
+            }
             wheels_by_slew = true;
             wheels_on = true;
             m = v3_zero(); /* no magnetic torque inside the planned slew */
@@ -459,7 +470,10 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         lst = ideal_law_torque(&a->d.ilP, dcm_BT, w_BO, w0_T, v3_zero(), &M, &sat);
         a->torque_wheel_B = M;
         if (fresh) {
-            (void)unload_update(&a->ul, &a->d.ulP, h_B, a->mag.b_B, &m, &sat);
+            /* refused: no unloading dipole this period (the module zeroed it), law (6) goes on */
+            if (unload_update(&a->ul, &a->d.ulP, h_B, a->mag.b_B, &m, &sat) != ADCS_OK) {
+                count_law_error(a);
+            }
         }
         /* Wheels make M and absorb the unloading torque while the coils are on:
          * dH/dt = -M - w x H + m x B. */
@@ -489,8 +503,7 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         break;
     }
     if (lst != ADCS_OK) {
-        a->cnt.law_errors++;
-        a->faults |= ADCS_FAULT_LAW;
+        count_law_error(a);
         m = v3_zero();
         hdot = v3_zero();
     }

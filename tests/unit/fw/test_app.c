@@ -265,10 +265,18 @@ START_TEST(test_slew_and_point_commands)
     }
     /* major axis x (e = x): the first cycle accelerates hard */
     ck_assert(fabsf(out.wheel_voltage[0]) > 1.0f);
-    /* Wheels lost: SLEW falls back to STABILIZE (attitude still valid), wheels unpowered. */
+    ck_assert_uint_eq(app.cnt.law_errors, 0);
+    ck_assert_uint_eq(out.faults & ADCS_FAULT_LAW, 0);
+    /* One tachometer sample flagged valid but not finite: the wheels are not lost yet, the
+     * slew rejects the sample and runs on feedforward -- a refusal, counted as such. */
     in = wheel_sample(2);
-    in.valid &= ~ADCS_IN_WHEELS;
-    for (uint32_t k = 2; k < 2 + 60; k++) { /* > sens.loss_s */
+    in.wheel_speed.v[1] = NAN;
+    adcs_app_cycle(&app, &in, &out);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SLEW);
+    ck_assert_uint_eq(app.cnt.law_errors, 1);
+    ck_assert_uint_ne(out.faults & ADCS_FAULT_LAW, 0);
+    /* Wheels lost: SLEW falls back to STABILIZE (attitude still valid), wheels unpowered. */
+    for (uint32_t k = 3; k < 3 + 60; k++) { /* > sens.loss_s */
         in = wheel_sample(k);
         in.valid &= ~ADCS_IN_WHEELS;
         adcs_app_cycle(&app, &in, &out);
