@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "adcs_can_frame_t.h"
+#include "app/adcs_io.h"
 #include "sil/sil_proto.h"
 #include "sil/sil_record.h"
 
@@ -184,7 +185,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
             adcs_truth_t tr;
             silp_truth(&tr);
             for (int j = 0; j < 4; j++) s.att_q_BO[j] = (float)tr.q_BO[j];
-            s.valid |= 1 << 5; /* ADCS_IN_ATT_EXT */
+            s.valid |= (int32_t)ADCS_IN_ATT_EXT;
         }
 
         const int timed = k % SIL_TIMING_EVERY == 1;
