@@ -8,10 +8,10 @@ REPORT_LOOP := $(BUILD)/host/tools/report_loop
 REPORT_OUT  ?= out/report
 
 $(REPORT_LOOP): tools/report_loop.c firmware/bsp/host/fw_scenario_params.c \
-        $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libplant.a
+        $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libscenario.a $(BUILD)/host/lib/libplant.a
 	@mkdir -p $(@D)
 	$(CC) $(CSTD) -D_POSIX_C_SOURCE=200809L -O2 -Ifirmware -Isim -o $@ $< firmware/bsp/host/fw_scenario_params.c \
-	    $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libplant.a -lm
+	    $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libscenario.a $(BUILD)/host/lib/libplant.a -lm
 
 .PHONY: report-loop
 report-loop: $(REPORT_LOOP)

@@ -34,7 +34,7 @@ $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 SIL_SIM_COMMON := sil_lockstep sil_record sil_fmt sil_helper sil_plant_run sil_args
 SIL_FW_COMMON  := host_link host_can
 # The real backends exist once the plant (sim/plant) and firmware app (firmware/app) APIs do.
-SIL_REAL_PLANT := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard sim/plant/scenario.c))
+SIL_REAL_PLANT := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard sim/scenario/scenario.c))
 SIL_REAL_FW    := $(and $(wildcard firmware/bsp/host/fw_backend_app.c),$(wildcard firmware/app/adcs_app.c))
 SIL_REAL       := $(and $(SIL_REAL_PLANT),$(SIL_REAL_FW))
 
@@ -85,19 +85,19 @@ $(BUILD)/$(1)/sil-standin/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o
 $(BUILD)/$(1)/sil/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
         $$(SIL_SIM_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
         $(BUILD)/$(1)/obj/sim/sil/sil_field_ahead.o \
-        $$(SIL_TCU_$(1)) $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $$(SIL_TCU_$(1)) $(BUILD)/$(1)/lib/libscenario.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
         $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $(BUILD)/$(1)/obj/firmware/bsp/host/fw_scenario_params.o \
-        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libscenario.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
         $$(SIL_SIM_OBJS_$(1)) $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
         $(BUILD)/$(1)/obj/sim/sil/sil_field_ahead.o \
         $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $(BUILD)/$(1)/obj/firmware/bsp/host/fw_scenario_params.o $$(SIL_TCU_$(1)) \
-        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libscenario.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 endef
@@ -133,7 +133,7 @@ _sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR)
 	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SIL_ARGS) $(SCENARIO)
 else
 _sil: $(SIL_STANDIN_BINS)
-	@echo "make sil: the SIL harness is built, but the real plant (sim/plant/scenario.c," >&2
+	@echo "make sil: the SIL harness is built, but the real plant side (sim/scenario/scenario.c," >&2
 	@echo "          sim/sil/sil_plant_backend.c) or firmware application" >&2
 	@echo "          (firmware/app/adcs_app.c, firmware/bsp/host/fw_backend_app.c) is not" >&2
 	@echo "          there yet; ran nothing." >&2

@@ -1,9 +1,17 @@
-# Plant model library (C99, double precision, no firmware dependency).
-SIM_PLANT_SRC := $(sort $(shell find sim/plant -name '*.c'))
+# Plant model library (C99, double precision, no firmware dependency) and the scenario
+# language (sim/scenario: the harness's configuration files).  libscenario.a's
+# scenario_plant.o binds the parser to the plant: a program calling scenario_load links
+# libscenario.a before libplant.a; one parsing only the firmware's lines
+# (scenario_load_with(NULL, ...)) links libscenario.a alone.
+SIM_PLANT_SRC    := $(sort $(shell find sim/plant -name '*.c'))
+SIM_SCENARIO_SRC := $(sort $(wildcard sim/scenario/*.c))
 SIM_EXTRA_CFLAGS :=
 
 define SIM_LIB_RULE
 $(BUILD)/$(1)/lib/libplant.a: $(patsubst %.c,$(BUILD)/$(1)/obj/%.o,$(SIM_PLANT_SRC))
+	@mkdir -p $$(@D)
+	rm -f $$@ && ar rcs $$@ $$^
+$(BUILD)/$(1)/lib/libscenario.a: $(patsubst %.c,$(BUILD)/$(1)/obj/%.o,$(SIM_SCENARIO_SRC))
 	@mkdir -p $$(@D)
 	rm -f $$@ && ar rcs $$@ $$^
 endef

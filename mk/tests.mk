@@ -10,7 +10,7 @@ $(BUILD)/gen/golden_%.h: tools/golden/gen_%.py
 
 define UNIT_RULE
 $(BUILD)/$(1)/tests/$(2): $(BUILD)/$(1)/obj/tests/unit/$(2).o $(BUILD)/$(1)/obj/tests/unit/check_main.o \
-        $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a
+        $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libscenario.a $(BUILD)/$(1)/lib/libplant.a
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(CHECK_LIBS) -lm
 endef

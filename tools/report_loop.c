@@ -25,7 +25,7 @@
 #include "bsp/host/fw_scenario_params.h"
 #include "plant/plant.h"
 #include "plant/plant_config.h"
-#include "plant/scenario.h"
+#include "scenario/scenario.h"
 
 static Plant g_plant;
 static PlantConfig g_pc;

@@ -1,5 +1,6 @@
-/* Scenario file parser: table-driven, units on every number, all-or-nothing.  See scenario.h. */
-#include "plant/scenario.h"
+/* Scenario file parser: table-driven, units on every number, all-or-nothing.  See scenario.h.
+ * It knows the plant only through ScnPlantOps (scenario_plant.c binds the real one). */
+#include "scenario/scenario.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -250,6 +251,7 @@ typedef struct {
     char fault_first_file[N_FAULT_SENSORS][SENSOR_MAX_FAULTS][PLANT_PATH_MAX];
     int n_seen;
     Seen seen[SCN_SEEN_MAX];
+    const ScnPlantOps *plant; /* NULL: the firmware's view, no plant defaults or check */
     char *err;
     int err_len;
 } Ctx;
@@ -913,11 +915,15 @@ static int finish(Ctx *c, const char *fname, PlantConfig *pc, RunConfig *rc)
             }
         }
     }
-    double period = 2.0 * SCN_PI / orbit_mean_motion(c->pc.orbit.a_m);
-    if (c->duration_in_orbits) {
-        c->rc.duration_s = c->duration_orbits * period;
-    } else if (c->rc.duration_s == 0.0) {
-        c->rc.duration_s = period;
+    if (c->plant != NULL) {
+        double period = 2.0 * SCN_PI / c->plant->mean_motion(c->pc.orbit.a_m);
+        if (c->duration_in_orbits) {
+            c->rc.duration_s = c->duration_orbits * period;
+        } else if (c->rc.duration_s == 0.0) {
+            c->rc.duration_s = period;
+        }
+    } else if (c->duration_in_orbits) {
+        c->rc.duration_s = 0.0; /* no orbit period without the plant: unknown */
     }
     double ratio = c->rc.fw_cycle_s / c->rc.plant_dt_s;
     if (ratio < 1.0 - 1e-9 || fabs(ratio - floor(ratio + 0.5)) > 1e-9 * ratio) {
@@ -938,33 +944,39 @@ static int finish(Ctx *c, const char *fname, PlantConfig *pc, RunConfig *rc)
         }
     }
     char e2[SCN_ERR_MAX];
-    if (plant_config_check(&c->pc, e2, (int)sizeof e2) != 0) {
+    if (c->plant != NULL && c->plant->check(&c->pc, e2, (int)sizeof e2) != 0) {
         snprintf(c->err, (size_t)c->err_len, "%s: inconsistent configuration: %s", fname, e2);
         return -1;
     }
     name_from_path(fname, c->rc.name, sizeof c->rc.name);
-    memcpy(pc, &c->pc, sizeof *pc);
+    if (pc != NULL) {
+        memcpy(pc, &c->pc, sizeof *pc);
+    }
     memcpy(rc, &c->rc, sizeof *rc);
     return 0;
 }
 
-static Ctx *ctx_new(char *err, int err_len)
+static Ctx *ctx_new(const ScnPlantOps *plant, char *err, int err_len)
 {
     Ctx *c = calloc(1, sizeof *c);
     if (c == NULL) {
         snprintf(err, (size_t)err_len, "scenario: out of memory");
         return NULL;
     }
-    plant_config_defaults(&c->pc);
+    c->plant = plant;
+    if (plant != NULL) {
+        plant->defaults(&c->pc);
+    }
     run_config_defaults(&c->rc);
     c->err = err;
     c->err_len = err_len;
     return c;
 }
 
-int scenario_load(const char *path, PlantConfig *pc, RunConfig *rc, char *err, int err_len)
+int scenario_load_with(const ScnPlantOps *plant, const char *path, PlantConfig *pc, RunConfig *rc,
+                       char *err, int err_len)
 {
-    Ctx *c = ctx_new(err, err_len);
+    Ctx *c = ctx_new(plant, err, err_len);
     if (c == NULL) {
         return -1;
     }
@@ -976,10 +988,10 @@ int scenario_load(const char *path, PlantConfig *pc, RunConfig *rc, char *err, i
     return r;
 }
 
-int scenario_parse_text(const char *text, const char *fname, PlantConfig *pc, RunConfig *rc,
-                        char *err, int err_len)
+int scenario_parse_text_with(const ScnPlantOps *plant, const char *text, const char *fname,
+                             PlantConfig *pc, RunConfig *rc, char *err, int err_len)
 {
-    Ctx *c = ctx_new(err, err_len);
+    Ctx *c = ctx_new(plant, err, err_len);
     if (c == NULL) {
         return -1;
     }

@@ -20,6 +20,10 @@
  *    the SIL harness to hand to the firmware's parameter table, which validates them.
  *  Parsing fills temporaries and copies to the caller only when everything (including
  *  plant_config_check) succeeded: on error the outputs are untouched.
+ *
+ *  The parser knows the plant only through ScnPlantOps: scenario_load/scenario_parse_text
+ *  (scenario_plant.c) bind the real plant; the firmware process, which needs the fw.* and
+ *  run.* lines only, calls scenario_load_with(NULL, ...) and links no plant code.
  */
 #ifndef SIM_SCENARIO_H
 #define SIM_SCENARIO_H
@@ -55,6 +59,22 @@ typedef struct {
 } RunConfig;
 
 void run_config_defaults(RunConfig *rc);
+
+/** What the parser needs from the plant. */
+typedef struct {
+    void (*defaults)(PlantConfig *pc);                          /**< values before the file */
+    int (*check)(const PlantConfig *pc, char *err, int err_len); /**< cross-key check, 0 = ok */
+    double (*mean_motion)(double a_m); /**< [rad/s] of semi-major axis a_m [m]: `orbit` durations */
+} ScnPlantOps;
+
+/** The parser over `plant`.  plant = NULL: every line is still checked against the key
+ *  table (unknown key, unit, range, count, repeats), but the plant keys start from zeros and
+ *  are not cross-checked (the plant process does that), and a duration in orbits or left to
+ *  its default stays 0 (no orbit period without the plant).  pc may be NULL (not wanted). */
+int scenario_load_with(const ScnPlantOps *plant, const char *path, PlantConfig *pc, RunConfig *rc,
+                       char *err, int err_len);
+int scenario_parse_text_with(const ScnPlantOps *plant, const char *text, const char *fname,
+                             PlantConfig *pc, RunConfig *rc, char *err, int err_len);
 
 /** Loads a scenario file over plant_config_defaults()/run_config_defaults(). Returns 0, or -1
  *  with "file:line: key: reason" in err (pc and rc untouched on error). */

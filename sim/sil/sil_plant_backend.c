@@ -7,7 +7,7 @@
 #include "app/adcs_io.h"
 #include "plant/plant.h"
 #include "plant/plant_config.h"
-#include "plant/scenario.h"
+#include "scenario/scenario.h"
 #include "sil/sil_field_ahead.h"
 #include "sil/sil_proto.h"
 #include "tcu/tcu_lcm.h"

@@ -1,7 +1,7 @@
 """SIL end to end with the real plant (sim/plant) and the real firmware (firmware/app):
 every scenario of sim/scenarios, two processes in lockstep over LCM inside a private network
 namespace (sil_run.py's default); the long `default` acceptance run in single-process mode.
-Truth comes from the scenario text (parsed here, independently of sim/plant/scenario.c) and
+Truth comes from the scenario text (parsed here, independently of sim/scenario/scenario.c) and
 from physics (B-dot removes rotational energy)."""
 import math
 import re

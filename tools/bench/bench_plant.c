@@ -7,7 +7,6 @@
 #include <time.h>
 
 #include "plant/plant_config.h"
-#include "plant/scenario.h"
 
 #define ORBIT_S 5730.0
 #define TARGET_ORBIT_WALL_S 0.5

@@ -11,8 +11,7 @@
 
 #include "app/adcs_app.h"
 #include "hal/adcs_hal.h"
-#include "plant/plant_config.h"
-#include "plant/scenario.h"
+#include "scenario/scenario.h"
 #include "bsp/host/fw_scenario_params.h"
 
 static AdcsApp g_app;
@@ -60,15 +59,14 @@ static const AdcsHal k_host_hal = {
     NULL, NULL, NULL, host_write_output,
 };
 
-static PlantConfig g_pc; /* only to run the scenario parser; the plant is not used here */
 static RunConfig g_rc;
 
 static int apply_fw_params(AdcsParams *p, const char *path, char *err, size_t errlen)
 {
     int n = errlen > 0x7fffffff ? 0x7fffffff : (int)errlen;
-    plant_config_defaults(&g_pc);
     run_config_defaults(&g_rc);
-    if (scenario_load(path, &g_pc, &g_rc, err, n) != 0) return -1;
+    /* no plant: the firmware reads its fw.* lines, the plant process checks the rest */
+    if (scenario_load_with(NULL, path, NULL, &g_rc, err, n) != 0) return -1;
     return fw_scenario_apply_params(p, &g_rc, err, errlen);
 }
 

@@ -7,7 +7,7 @@
 #include <stddef.h>
 
 #include "app/adcs_params.h"
-#include "plant/scenario.h"
+#include "scenario/scenario.h"
 
 /** Applies rc's fw.* entries to p one by one (name known, value numeric, unit exactly the
  *  table's, value accepted by the table).  Returns 0, or -1 with a message naming file, line

@@ -1,4 +1,4 @@
-/* Check suite for sim/plant/scenario: every error path names file, line and key and leaves
+/* Check suite for sim/scenario/scenario: every error path names file, line and key and leaves
  * the outputs untouched; unit conversions; fw.* pass-through; includes and overrides; the
  * four shipped scenarios load, carry the papers' numbers and round-trip through
  * scenario_write. */
@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "plant/scenario.h"
+#include "scenario/scenario.h"
 #include "test_util.h"
 
 #define PI 3.14159265358979323846
@@ -43,6 +43,30 @@ static void expect_ok(const char *text)
     int r = scenario_parse_text(text, "t.scn", &pc, &rc, err, sizeof err);
     ck_assert_msg(r == 0, "rejected: %s -> %s", text, err);
 }
+
+/* The firmware's view (no plant): the same table checks on every line, no plant
+ * cross-check, and the fw.* lines as the plant-bound parser keeps them. */
+START_TEST(test_without_plant)
+{
+    const char *bad_key = "orbit.altitude = 550 km\nfoo.bar = 1 m\n";
+    ck_assert_int_eq(scenario_parse_text_with(NULL, bad_key, "t.scn", NULL, &rc, err, sizeof err), -1);
+    ck_assert_msg(strstr(err, "t.scn:2: foo.bar: unknown key") != NULL, "%s", err);
+    ck_assert_int_eq(scenario_parse_text_with(NULL, "orbit.altitude = 5 km\n", "t.scn", NULL, &rc, err,
+                                              sizeof err), -1);
+    ck_assert_msg(strstr(err, "orbit.altitude: 5 km (= 5000 m) out of range") != NULL, "%s", err);
+    /* consistent key by key, inconsistent as a whole: only the plant refuses it */
+    const char *text = "body.inertia = 1 1 5 kg*m^2\nrun.duration = 2 orbit\n"
+                       "fw.magctrl.k_s = 0.004 N*m\nfw.slew_axis = -0.8 0.33 0.47 -\n";
+    ck_assert_int_eq(scenario_parse_text(text, "t.scn", &pc, &rc, err, sizeof err), -1);
+    ck_assert_int_eq(scenario_parse_text_with(NULL, text, "t.scn", NULL, &rc, err, sizeof err), 0);
+    ck_assert_int_eq(rc.n_fw, 2);
+    ck_assert_str_eq(rc.fw[0].name, "magctrl.k_s");
+    ck_assert_str_eq(rc.fw[0].value, "0.004 N*m");
+    ck_assert_int_eq(rc.fw[1].line, 4);
+    ck_assert_str_eq(rc.fw[1].value, "-0.8 0.33 0.47 -");
+    ck_assert(rc.duration_s == 0.0); /* orbits without an orbit period: not converted */
+}
+END_TEST
 
 START_TEST(test_error_paths)
 {
@@ -345,6 +369,7 @@ Suite *adcs_test_suite(void)
     Suite *s = suite_create("sim_scenario");
     TCase *tc = tcase_create("scenario");
     tcase_add_test(tc, test_error_paths);
+    tcase_add_test(tc, test_without_plant);
     tcase_add_test(tc, test_missing_file);
     tcase_add_test(tc, test_list_keys);
     tcase_add_test(tc, test_units_and_values);
