@@ -31,7 +31,7 @@ $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 	    -p --ppath $(SIL_GEN).tmp/py $(SIL_LCM_SRC)
 	@rm -rf $(SIL_GEN) && mv $(SIL_GEN).tmp $(SIL_GEN) && touch $@
 
-SIL_SIM_COMMON := sil_lockstep sil_record sil_fmt sil_helper sil_plant_run sil_args
+SIL_SIM_COMMON := sil_lockstep sil_record sil_fmt sil_helper sil_cycle sil_plant_run sil_args
 SIL_FW_COMMON  := host_link host_can
 # The real backends exist once the plant (sim/plant) and firmware app (firmware/app) APIs do.
 SIL_REAL_PLANT := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard sim/scenario/scenario.c))
@@ -144,5 +144,7 @@ bench-sil: $(SIL_BINS) $(SIL_GEN_STAMP)
 	@$(VENV_PY) tools/bench_sil.py --build $(BUILD) $(if $(SIL_REAL),,--standin)
 _bench: bench-sil
 
-# The CSV number formatter's unit test links the one sim/sil object it tests.
+# The CSV number formatter's and the cycle arithmetic's unit tests link the one sim/sil
+# object each tests.
 $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/sim/test_sil_fmt: $(BUILD)/$(v)/obj/sim/sil/sil_fmt.o))
+$(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/sim/test_sil_cycle: $(BUILD)/$(v)/obj/sim/sil/sil_cycle.o))

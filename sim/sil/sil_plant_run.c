@@ -8,6 +8,7 @@
 
 #include "adcs_can_frame_t.h"
 #include "app/adcs_io.h"
+#include "sil/sil_cycle.h"
 #include "sil/sil_proto.h"
 #include "sil/sil_record.h"
 
@@ -78,17 +79,131 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
     return fclose(f) == 0 ? 0 : -1;
 }
 
+/* sil.csv and (with opt->sim_log) sil_sim.lcmlog in opt->out_dir; none without it. */
+static int open_outputs(const SilRunOptions *opt, SilCsv *csv, SilLog *log, char *err, size_t errlen)
+{
+    char path[4096];
+    if (!opt->out_dir) return SIL_EXIT_OK;
+    snprintf(path, sizeof path, "%s/sil.csv", opt->out_dir);
+    if (sil_csv_open(csv, path) != 0) {
+        snprintf(err, errlen, "cannot write %s", path);
+        return SIL_EXIT_IO;
+    }
+    if (opt->sim_log) {
+        snprintf(path, sizeof path, "%s/sil_sim.lcmlog", opt->out_dir);
+        if (sil_log_open(log, path) != 0) {
+            sil_csv_close(csv);
+            snprintf(err, errlen, "cannot write %s", path);
+            return SIL_EXIT_IO;
+        }
+    }
+    return SIL_EXIT_OK;
+}
+
+/* Cycle k's sensor sample, stamped with its exact time. */
+static void make_sample(const SilRunOptions *opt, long k, int64_t period_us, const SilCoilMean *coil,
+                        adcs_sensor_sample_t *s)
+{
+    silp_sample(s);
+    /* TCU telemetry as the firmware expects it: the mean coil current over the previous
+     * cycle's on-time (0 when the coils stayed off).  Stands in for the TCU model of the
+     * CAN path until that one reports it in frames. */
+    for (int j = 0; j < 3; j++) s->coil_current[j] = (float)sil_coil_mean_A(coil, j);
+    s->seq = (int32_t)k;
+    s->flags = 0;
+    s->t_us = k * period_us; /* exact: the firmware's clock has no float drift */
+    /* The TCU's telemetry starts with cycle 1: frames are never re-sent, and at cycle 0
+     * a firmware process started alongside the plant may not be listening yet (its
+     * sample is re-published until answered; the frames would be lost or not, by the
+     * race, and the two-process run would no longer match the single-process one). */
+    if (opt->can) silp_can_cycle(1e-6 * (double)s->t_us, k > 0);
+    if (opt->truth_att) { /* controller-only run: the estimator is bypassed */
+        adcs_truth_t tr;
+        silp_truth(&tr);
+        for (int j = 0; j < 4; j++) s->att_q_BO[j] = (float)tr.q_BO[j];
+        s->valid |= (int32_t)ADCS_IN_ATT_EXT;
+    }
+}
+
+/* The run's largest commands and its mode transitions, over every cycle. */
+static void note_output(SilRunStats *st, long k, int64_t t_us, const adcs_cycle_output_t *out,
+                        int *last_mode)
+{
+    for (int i = 0; i < 3; i++) {
+        double pwm = fabs((double)out->pwm_duty[i]), u = fabs((double)out->wheel_voltage[i]);
+        if (pwm > st->max_abs_pwm || pwm != pwm) st->max_abs_pwm = pwm;
+        if (u > st->max_abs_voltage_V || u != u) st->max_abs_voltage_V = u;
+    }
+    if (k > 0 && out->mode != *last_mode) {
+        if (st->n_mode_transitions < SIL_MAX_TRANSITIONS) {
+            st->mode_tr[st->n_mode_transitions].t_s = 1e-6 * (double)t_us;
+            st->mode_tr[st->n_mode_transitions].from = *last_mode;
+            st->mode_tr[st->n_mode_transitions].to = out->mode;
+        }
+        st->n_mode_transitions++;
+    }
+    *last_mode = out->mode;
+}
+
+/* The plant's truth at the sample instant: into the sim log (and, off memq, onto the bus
+ * for a live view). */
+static void record_truth(lcm_t *lcm, const SilRunOptions *opt, SilLog *log, long k, int64_t t_us,
+                         adcs_truth_t *truth)
+{
+    static uint8_t truth_raw[SIL_MSG_MAX];
+    silp_truth(truth);
+    truth->seq = (int32_t)k;
+    truth->t_us = t_us;
+    int n = adcs_truth_t_encode(truth_raw, 0, (int)sizeof truth_raw, truth);
+    if (n > 0) {
+        if (opt->transport && strcmp(opt->transport, "memq") != 0)
+            lcm_publish(lcm, SIL_CH_TRUTH, truth_raw, (unsigned)n); /* live view */
+        sil_log_write(log, t_us, SIL_CH_TRUTH, truth_raw, n);
+    }
+}
+
+/* One firmware cycle of plant steps: coils on for the commanded on-time, then off (TCU
+ * automatic stop), their mean current over the on-time into coil.  Returns the steps done
+ * (fewer than n_sub: a step failed, err says why). */
+static long integrate_cycle(long n_sub, double plant_dt_s, double on_s, SilCoilMean *coil, char *err,
+                            size_t errlen)
+{
+    double i_A[3];
+    silp_coil_current(i_A);
+    sil_coil_mean_start(coil, i_A);
+    long i;
+    for (i = 0; i < n_sub; i++) {
+        const int on = sil_coil_step_on(i, plant_dt_s, on_s);
+        if (!on) silp_coils_off();
+        if (silp_step(err, errlen) != 0) break;
+        if (on) {
+            silp_coil_current(i_A);
+            sil_coil_mean_add(coil, i_A);
+        }
+    }
+    return i;
+}
+
+static void progress_line(const SilRunParams *run, int64_t t_end_us, double t0, double *t_next)
+{
+    double now = sil_wall_s();
+    if (now >= *t_next) {
+        double sim = 1e-6 * (double)t_end_us;
+        fprintf(stderr, "[sil] t = %9.1f / %.1f s  (%5.1f %%)  %8.0fx real time\n", sim,
+                run->duration_s, 100.0 * sim / run->duration_s, sim / (now - t0));
+        *t_next = now + 1.0;
+    }
+}
+
 int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *lp,
                   const SilRunOptions *opt, volatile int *stop, SilRunStats *st, char *err,
                   size_t errlen)
 {
     static SilLockstep ls;
-    static uint8_t truth_raw[SIL_MSG_MAX];
     SilLog log;
     SilCsv csv;
     int64_t t_now_us = 0;
     RecordCtx rctx = {&log, &t_now_us};
-    char path[4096];
     int status = SIL_EXIT_OK;
 
     memset(st, 0, sizeof *st);
@@ -96,35 +211,21 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     memset(&csv, 0, sizeof csv);
     err[0] = '\0';
 
-    const double n_sub_d = run->fw_period_s / run->plant_dt_s;
-    const long n_sub = lround(n_sub_d);
-    const long n_cycles = lround(run->duration_s / run->fw_period_s);
-    const int64_t period_us = llround(run->fw_period_s * 1e6);
-    if (n_sub < 1 || fabs(n_sub_d - (double)n_sub) > 1e-9 || n_cycles < 1 || period_us < 1) {
+    SilCyclePlan plan;
+    if (sil_cycle_plan(run->fw_period_s, run->plant_dt_s, run->duration_s, &plan) != 0) {
         snprintf(err, errlen,
                  "run: fw_period_s (%g) must be a whole number (>= 1) of plant_dt_s (%g), and "
                  "duration_s (%g) at least one firmware period",
                  run->fw_period_s, run->plant_dt_s, run->duration_s);
         return SIL_EXIT_USAGE;
     }
+    const long n_sub = plan.n_sub;
+    const int64_t period_us = plan.period_us;
     const int csv_every = opt->csv_every > 0 ? opt->csv_every : 10;
-    long n_cycles_run = n_cycles;
+    long n_cycles_run = plan.n_cycles;
 
-    if (opt->out_dir) {
-        snprintf(path, sizeof path, "%s/sil.csv", opt->out_dir);
-        if (sil_csv_open(&csv, path) != 0) {
-            snprintf(err, errlen, "cannot write %s", path);
-            return SIL_EXIT_IO;
-        }
-        if (opt->sim_log) {
-            snprintf(path, sizeof path, "%s/sil_sim.lcmlog", opt->out_dir);
-            if (sil_log_open(&log, path) != 0) {
-                sil_csv_close(&csv);
-                snprintf(err, errlen, "cannot write %s", path);
-                return SIL_EXIT_IO;
-            }
-        }
-    }
+    status = open_outputs(opt, &csv, &log, err, errlen);
+    if (status != SIL_EXIT_OK) return status;
     if (sil_lockstep_init(&ls, lcm, lp, err, errlen) != 0) {
         sil_csv_close(&csv);
         sil_log_close(&log);
@@ -154,39 +255,16 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     adcs_truth_t truth;
     long k;
     int last_mode = -1;
-    long n_on = 0;
-    int csv_row_due = 0;
-    /* means over the cycles since the previous CSV row, the row's own cycle included */
-    double acc_m[3] = {0}, acc_pwm[3] = {0}, acc_u[3] = {0}, acc_i[3] = {0};
-    int acc_n = 0;
-    double i_on_sum[3] = {0.0, 0.0, 0.0};
+    SilCoilMean coil = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0};
+    SilRowMeans row_means = {{0}, {0}, {0}, {0}, 0};
     for (k = 0; k < n_cycles_run; k++) {
         if (stop && *stop) {
             snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)t_now_us);
             status = SIL_EXIT_SIGNAL;
             break;
         }
-        silp_sample(&s);
-        /* TCU telemetry as the firmware expects it: the mean coil current over the previous
-         * cycle's on-time (0 when the coils stayed off).  Stands in for the TCU model of the
-         * CAN path until that one reports it in frames. */
-        for (int j = 0; j < 3; j++)
-            s.coil_current[j] = n_on > 0 ? (float)(i_on_sum[j] / (double)n_on) : 0.0f;
-        s.seq = (int32_t)k;
-        s.flags = 0;
-        s.t_us = k * period_us; /* exact: the firmware's clock has no float drift */
+        make_sample(opt, k, period_us, &coil, &s);
         t_now_us = s.t_us;
-        /* The TCU's telemetry starts with cycle 1: frames are never re-sent, and at cycle 0
-         * a firmware process started alongside the plant may not be listening yet (its
-         * sample is re-published until answered; the frames would be lost or not, by the
-         * race, and the two-process run would no longer match the single-process one). */
-        if (opt->can) silp_can_cycle(1e-6 * (double)s.t_us, k > 0);
-        if (opt->truth_att) { /* controller-only run: the estimator is bypassed */
-            adcs_truth_t tr;
-            silp_truth(&tr);
-            for (int j = 0; j < 4; j++) s.att_q_BO[j] = (float)tr.q_BO[j];
-            s.valid |= (int32_t)ADCS_IN_ATT_EXT;
-        }
 
         const int timed = k % SIL_TIMING_EVERY == 1;
         const double w0 = timed ? sil_wall_s() : 0.0;
@@ -199,93 +277,29 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         if (status != SIL_EXIT_OK) break;
         sil_log_write(&log, s.t_us, SIL_CH_CYCLE, ls.answer_raw, ls.answer_len);
         silp_apply(&out);
-        for (int i = 0; i < 3; i++) {
-            double pwm = fabs((double)out.pwm_duty[i]), u = fabs((double)out.wheel_voltage[i]);
-            if (pwm > st->max_abs_pwm || pwm != pwm) st->max_abs_pwm = pwm;
-            if (u > st->max_abs_voltage_V || u != u) st->max_abs_voltage_V = u;
-        }
-        if (k > 0 && out.mode != last_mode) {
-            if (st->n_mode_transitions < SIL_MAX_TRANSITIONS) {
-                st->mode_tr[st->n_mode_transitions].t_s = 1e-6 * (double)s.t_us;
-                st->mode_tr[st->n_mode_transitions].from = last_mode;
-                st->mode_tr[st->n_mode_transitions].to = out.mode;
-            }
-            st->n_mode_transitions++;
-        }
-        last_mode = out.mode;
-        if (k % csv_every == 0) {
-            silp_truth(&truth);
-            truth.seq = (int32_t)k;
-            truth.t_us = s.t_us;
-            int n = adcs_truth_t_encode(truth_raw, 0, (int)sizeof truth_raw, &truth);
-            if (n > 0) {
-                if (opt->transport && strcmp(opt->transport, "memq") != 0)
-                    lcm_publish(lcm, SIL_CH_TRUTH, truth_raw, (unsigned)n); /* live view */
-                sil_log_write(&log, s.t_us, SIL_CH_TRUTH, truth_raw, n);
-            }
-            csv_row_due = 1;
-        }
+        note_output(st, k, s.t_us, &out, &last_mode);
+        const int csv_row_due = k % csv_every == 0;
+        if (csv_row_due) record_truth(lcm, opt, &log, k, s.t_us, &truth);
+
         const double w2 = timed ? sil_wall_s() : 0.0;
-        /* Coils on for the commanded on-time, then off (TCU automatic stop). */
-        const double on_s = (double)out.coil_on_time_s;
-        /* Mean coil current over the on-time, trapezoid over the plant steps. */
-        long i;
-        double i_prev[3];
-        silp_coil_current(i_prev);
-        n_on = 0;
-        i_on_sum[0] = i_on_sum[1] = i_on_sum[2] = 0.0;
-        for (i = 0; i < n_sub; i++) {
-            const int on = (double)i * run->plant_dt_s < on_s - 1e-9;
-            if (!on) silp_coils_off();
-            if (silp_step(err, errlen) != 0) break;
-            if (on) {
-                double i_A[3];
-                silp_coil_current(i_A);
-                for (int j = 0; j < 3; j++) {
-                    i_on_sum[j] += 0.5 * (i_prev[j] + i_A[j]);
-                    i_prev[j] = i_A[j];
-                }
-                n_on++;
-            }
-        }
+        long steps = integrate_cycle(n_sub, run->plant_dt_s, (double)out.coil_on_time_s, &coil, err, errlen);
         if (timed) st->wall_plant_s += SIL_TIMING_EVERY * (sil_wall_s() - w2);
-        for (int j = 0; j < 3; j++) {
-            acc_m[j] += (double)out.dipole_B[j];
-            acc_pwm[j] += (double)out.pwm_duty[j];
-            acc_u[j] += (double)out.wheel_voltage[j];
-            acc_i[j] += n_on > 0 ? i_on_sum[j] / (double)n_on : 0.0;
-        }
-        acc_n++;
+        double i_mean[3];
+        for (int j = 0; j < 3; j++) i_mean[j] = sil_coil_mean_A(&coil, j);
+        sil_row_add(&row_means, out.dipole_B, out.pwm_duty, out.wheel_voltage, i_mean);
         if (csv_row_due) {
             adcs_cycle_output_t row = out;
-            double i_mean[3];
-            for (int j = 0; j < 3; j++) {
-                row.dipole_B[j] = (float)(acc_m[j] / acc_n);
-                row.pwm_duty[j] = (float)(acc_pwm[j] / acc_n);
-                row.wheel_voltage[j] = (float)(acc_u[j] / acc_n);
-                i_mean[j] = acc_i[j] / acc_n;
-                acc_m[j] = acc_pwm[j] = acc_u[j] = acc_i[j] = 0.0;
-            }
-            acc_n = 0;
+            sil_row_take(&row_means, row.dipole_B, row.pwm_duty, row.wheel_voltage, i_mean);
             sil_csv_row(&csv, &truth, &row, i_mean);
         }
-        csv_row_due = 0;
-        if (i < n_sub) {
+        if (steps < n_sub) {
             status = SIL_EXIT_FAIL;
             k++;
             break;
         }
         st->plant_steps += (uint64_t)n_sub;
 
-        if (opt->progress && (k & 1023) == 0) {
-            double now = sil_wall_s();
-            if (now >= t_next_progress) {
-                double sim = 1e-6 * (double)(s.t_us + period_us);
-                fprintf(stderr, "[sil] t = %9.1f / %.1f s  (%5.1f %%)  %8.0fx real time\n", sim,
-                        run->duration_s, 100.0 * sim / run->duration_s, sim / (now - t0));
-                t_next_progress = now + 1.0;
-            }
-        }
+        if (opt->progress && (k & 1023) == 0) progress_line(run, s.t_us + period_us, t0, &t_next_progress);
     }
     /* The writer catching up counts in the run's wall time, as writing directly would. */
     int io = sil_record_offload_finish() != 0;
