@@ -24,6 +24,19 @@
  * input time, so the output stays a deterministic function of the input sequence. */
 #define EST_FIELD_KNOT_US 1000000ULL /* [us] */
 #define EST_GYRO_MAX 1.0f     /* [rad/s] above this the gyro sample is not trusted (57 deg/s) */
+/* [T] a magnetometer reading above this is no geomagnetic field (Earth's surface: < 70 uT) */
+#define EST_MAG_MAX_T 1.0e-3f
+/* [-] a sun-sensor vector shorter than this carries no direction (the sensor reports a unit
+ * vector when it sees the sun) */
+#define EST_SUN_NORM_MIN 1.0e-3f
+/* [rad] below this rotation per step the quaternion increment is taken to first order
+ * (sinf(x)/x loses nothing there, and a near-zero |w| is not divided by) */
+#define EST_DQ_SMALL_RAD 1.0e-6f
+/* [-] rate-noise variance factor while no gyro sample came: the held rate is not measured */
+#define EST_GYRO_HOLD_VAR_FACTOR 100.0f
+/* [s] the update interval assumed for the field-model error when a cycle has none (dt = 0:
+ * first cycle, or after a gap): the nominal 10 Hz cycle */
+#define EST_DT_NOMINAL_S 0.1f
 
 void est_params_default(EstParams *p)
 {
@@ -329,6 +342,248 @@ static AdcsStatus field_model_E(EstState *s, const EstParams *p, uint64_t t_us,
     return ADCS_OK;
 }
 
+/* Models: orbit -> field and sun in N.  Returns whether the orbit and the field model could
+ * be evaluated. */
+static bool models_step(EstState *s, const EstParams *p, uint64_t t_us, EstOrbitOutput *orb, Vec3f *b_N,
+                        Vec3f *s_N, bool *eclipse)
+{
+    bool orbit_ok = est_orbit_update(&s->orbit, &p->orbit, t_us, orb) == ADCS_OK;
+    *b_N = v3_zero();
+    *s_N = v3_zero();
+    *eclipse = false;
+    if (orbit_ok) {
+        Vec3f b_E;
+        orbit_ok = field_model_E(s, p, t_us, orb, &b_E) == ADCS_OK;
+        *b_N = m3_tmulv(orb->dcm_EN, b_E);
+        /* The sun moves ~1 deg/day: re-evaluated once a minute (0.0007 deg), not each cycle. */
+        int64_t since = orb->t_j2000_us - s->sun_t_j2000_us;
+        if (!s->sun_ready || since > EST_SUN_REFRESH_US || since < -EST_SUN_REFRESH_US) {
+            s->sun_N = est_sun_dir_N(orb->t_j2000_us);
+            s->sun_t_j2000_us = orb->t_j2000_us;
+            s->sun_ready = true;
+        }
+        *s_N = s->sun_N;
+        *eclipse = est_sun_eclipse(orb->r_N, *s_N);
+    }
+    return orbit_ok;
+}
+
+/* The cycle's usable measurements: unit vectors in B and which inputs passed. */
+typedef struct {
+    Vec3f m_B, su_B;
+    bool mag_ok, sun_ok, gyro_ok;
+} EstMeas;
+
+/* Inputs: validity bit, finiteness, usable norm.  A good gyro sample is kept for the next
+ * cycles (the rate is held when one is missing). */
+static void inputs_step(EstState *s, const EstParams *p, const EstInput *in, bool eclipse, EstMeas *z)
+{
+    z->mag_ok = z->sun_ok = z->gyro_ok = false;
+    z->m_B = z->su_B = v3_zero();
+    if (in->valid & EST_IN_MAG) {
+        float n = v3_norm(in->mag_B);
+        if (v3_is_finite(in->mag_B) && n >= p->mag_min_T && n < EST_MAG_MAX_T) {
+            z->mag_ok = v3_normalize(in->mag_B, &z->m_B) == ADCS_OK;
+        } else {
+            s->cnt.input_bad++;
+        }
+    }
+    if (in->valid & EST_IN_SUN) {
+        if (v3_is_finite(in->sun_B) && v3_norm(in->sun_B) > EST_SUN_NORM_MIN) {
+            z->sun_ok = !eclipse && v3_normalize(in->sun_B, &z->su_B) == ADCS_OK;
+        } else {
+            s->cnt.input_bad++;
+        }
+    }
+    if (in->valid & EST_IN_GYRO) {
+        if (v3_is_finite(in->gyro_B) && v3_norm(in->gyro_B) < EST_GYRO_MAX) {
+            z->gyro_ok = true;
+            s->gyro_last_B = in->gyro_B;
+            s->have_gyro = true;
+        } else {
+            s->cnt.input_bad++;
+        }
+    }
+}
+
+/* Time: only from the input.  The step dt [s] since the previous cycle (0 on the first one,
+ * a repeated or earlier time, or a gap too long to propagate over, which also drops the
+ * filter back to TRIAD).  ADCS_E_STALE when time did not advance. */
+static AdcsStatus time_step(EstState *s, const EstParams *p, uint64_t t_us, float *dt)
+{
+    *dt = 0.0f;
+    if (!s->primed) {
+        s->primed = true;
+        s->t_prev_us = t_us;
+    } else if (t_us <= s->t_prev_us) {
+        s->cnt.time_bad++;
+        return ADCS_E_STALE;
+    } else {
+        uint64_t dt_us = t_us - s->t_prev_us;
+        s->t_prev_us = t_us;
+        *dt = est_u64_to_f(dt_us) * 1.0e-6f;
+        if (*dt > p->dt_max_s) {
+            /* Too long to trust the propagation: start again from TRIAD. */
+            s->cnt.time_bad++;
+            s->faults |= EST_FAULT_TIME_GAP;
+            s->initialized = false;
+            *dt = 0.0f;
+        }
+    }
+    return ADCS_OK;
+}
+
+/* Initialization from TRIAD (sun and field both seen, the orbit known); q_BN kept when it
+ * fails. */
+static void triad_init(EstState *s, const EstParams *p, const EstMeas *z, Vec3f s_N, Vec3f b_N)
+{
+    Quatf q_save = s->q_BN;
+    /* Sun first: it is the more accurate direction (0.5 deg vs field model). */
+    Mat3f dcm_BN;
+    Vec3f bN_u;
+    (void)v3_normalize(b_N, &bN_u);
+    if (est_triad(z->su_B, z->m_B, s_N, bN_u, p->triad_min_sin, &dcm_BN) == ADCS_OK &&
+        q_from_dcm(dcm_BN, &s->q_BN) == ADCS_OK) {
+        set_cov(s, p->sigma_att0_rad, p->sigma_bias0_rad_s);
+        s->initialized = true;
+        s->t_since_init_s = 0.0f;
+        s->cnt.inits++;
+        s->cnt.consec_rejects = 0u;
+    } else {
+        s->q_BN = q_save;
+        s->cnt.triad_fail++;
+    }
+}
+
+/* The attitude increment of a constant body rate w [rad/s] over dt [s]: a rotation by
+ * |w| dt about w (first order below EST_DQ_SMALL_RAD). */
+static Quatf rate_increment(Vec3f w, float dt)
+{
+    float wn = v3_norm(w);
+    float half = 0.5f * wn * dt;
+    if (wn * dt > EST_DQ_SMALL_RAD) {
+        float k = sinf(half) / wn;
+        return (Quatf){{cosf(half), k * w.v[0], k * w.v[1], k * w.v[2]}};
+    }
+    return (Quatf){{1.0f, 0.5f * dt * w.v[0], 0.5f * dt * w.v[1], 0.5f * dt * w.v[2]}};
+}
+
+/* MEKF propagation over dt with the (held) gyro rate less the bias. */
+static void propagate(EstState *s, const EstParams *p, float dt, bool gyro_ok)
+{
+    Vec3f w = s->have_gyro ? v3_sub(s->gyro_last_B, s->bias_B) : v3_zero();
+    Quatf dq = rate_increment(w, dt);
+    (void)q_normalize(q_mul(s->q_BN, dq), &s->q_BN);
+    Mat3f F = q_to_dcm(dq); /* exact error-state rotation over the step */
+    float v2 = p->sigma_gyro_arw * p->sigma_gyro_arw;
+    float u2 = p->sigma_gyro_rrw * p->sigma_gyro_rrw;
+    /* Without a gyro sample the rate is held: treat the hold as extra rate noise. */
+    if (!gyro_ok) {
+        v2 *= EST_GYRO_HOLD_VAR_FACTOR;
+    }
+    propagate_cov(s->P, F, dt, v2 * dt + u2 * dt * dt * dt / 3.0f, -0.5f * u2 * dt * dt, u2 * dt);
+}
+
+/* [rad] The magnetometer's direction sigma for a model field of norm bn [T] at update
+ * interval dt [s] (0: the nominal cycle). */
+static float mag_sigma_rad(const EstParams *p, float bn, float dt)
+{
+    /* The field-model error is not white: it is correlated over tau along the orbit,
+     * so at 10 Hz it must not average down like sensor noise.  Its equivalent white
+     * variance at the update interval dt is sigma_c^2 * 2 tau / dt (first-order
+     * Gauss-Markov), which keeps the covariance consistent (see test_mekf NEES). */
+    float dtu = (dt > 0.0f) ? dt : EST_DT_NOMINAL_S;
+    float kc = 2.0f * p->tau_mag_model_s / dtu;
+    kc = (kc < 1.0f) ? 1.0f : kc;
+    return adcs_sqrtf(p->sigma_mag_T * p->sigma_mag_T + kc * p->sigma_mag_model_T * p->sigma_mag_model_T) / bn;
+}
+
+/* One gated vector update; the counters say whether it was used. */
+static void use_or_gate(EstState *s, const VecMeas *z, bool gated, uint32_t *n_used, uint32_t *n_gated)
+{
+    if (gated) {
+        (*n_gated)++;
+        s->cnt.consec_rejects++;
+    } else {
+        vector_update(s, z);
+        (*n_used)++;
+        s->cnt.consec_rejects = 0u;
+    }
+}
+
+/* The field and sun updates, both gated against this cycle's prior. */
+static void measurement_updates(EstState *s, const EstParams *p, float dt, const EstMeas *z, bool orbit_ok,
+                                Vec3f s_N, Vec3f b_N)
+{
+    VecMeas zm = {z->m_B, v3_zero(), 0.0f}, zs = {z->su_B, s_N, p->sigma_sun_rad};
+    bool use_m = z->mag_ok && orbit_ok, use_s = z->sun_ok && orbit_ok;
+    if (use_m) {
+        float bn = v3_norm(b_N);
+        (void)v3_normalize(b_N, &zm.ref_N);
+        zm.sigma = mag_sigma_rad(p, bn, dt);
+    }
+    /* After an initialization the linearization error of a large initial error would
+     * make the gate reject good data: the gate is enforced only after a warm-up. */
+    bool enforce = s->t_since_init_s >= p->gate_warmup_s;
+    bool gated_m = use_m && enforce && gate_d2(s, &zm) > p->gate_chi2;
+    bool gated_s = use_s && enforce && gate_d2(s, &zs) > p->gate_chi2;
+    if (use_m) {
+        use_or_gate(s, &zm, gated_m, &s->cnt.mag_used, &s->cnt.mag_gated);
+    }
+    if (use_s) {
+        use_or_gate(s, &zs, gated_s, &s->cnt.sun_used, &s->cnt.sun_gated);
+    }
+}
+
+/* One cycle of the initialized filter: propagate, update, floor the variances. */
+static void filter_step(EstState *s, const EstParams *p, float dt, const EstMeas *z, bool orbit_ok,
+                        Vec3f s_N, Vec3f b_N)
+{
+    if (!z->gyro_ok) {
+        s->cnt.gyro_missing++;
+    }
+    if (dt > 0.0f) {
+        propagate(s, p, dt, z->gyro_ok);
+    }
+    measurement_updates(s, p, dt, z, orbit_ok, s_N, b_N);
+    s->t_since_init_s += dt;
+    for (int k = 0; k < EST_NX; k++) {
+        if (s->P[k][k] < EST_P_FLOOR) {
+            s->P[k][k] = EST_P_FLOOR;
+        }
+    }
+}
+
+static void fill_outputs(const EstState *s, const EstParams *p, const EstOrbitOutput *orb, bool orbit_ok,
+                         Vec3f b_N, Vec3f s_N, bool eclipse, EstOutput *out)
+{
+    Mat3f dcm_BN = q_to_dcm(s->q_BN);
+    Mat3f dcm_BO = m3_mul(dcm_BN, m3_transpose(orb->dcm_ON));
+    out->q_BN = s->q_BN;
+    out->dcm_BO = dcm_BO;
+    if (q_from_dcm(dcm_BO, &out->q_BO) != ADCS_OK) {
+        out->q_BO = q_identity();
+    }
+    Vec3f w_BN = s->have_gyro ? v3_sub(s->gyro_last_B, s->bias_B) : v3_zero();
+    out->omega_BN_B = w_BN;
+    out->omega_BO_B = v3_sub(w_BN, m3_mulv(dcm_BO, orb->omega_ON_O));
+    out->bias_B = s->bias_B;
+    for (int k = 0; k < EST_NX; k++) {
+        out->sigma[k] = adcs_sqrtf(s->P[k][k]);
+    }
+    out->b_N_T = b_N;
+    out->b_O_T = m3_mulv(orb->dcm_ON, b_N);
+    out->sun_O = m3_mulv(orb->dcm_ON, s_N);
+    out->omega_ON_O = orb->omega_ON_O;
+    out->u_rad = orb->u_rad;
+    out->eclipse = eclipse;
+    out->faults = s->faults;
+    out->cnt = s->cnt;
+    out->valid = s->initialized && orbit_ok && s->have_gyro &&
+                 (s->faults & (EST_FAULT_DIVERGED | EST_FAULT_ORBIT | EST_FAULT_NUMERIC)) == 0u &&
+                 max_att_var(s) < p->valid_sigma_att_rad * p->valid_sigma_att_rad;
+}
+
 AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in, EstOutput *out)
 {
     if (out == NULL) {
@@ -343,25 +598,10 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
     s->cnt.cycles++;
     AdcsStatus result = ADCS_OK;
 
-    /* Models: orbit -> field and sun in N and O. */
     EstOrbitOutput orb;
-    bool orbit_ok = est_orbit_update(&s->orbit, &p->orbit, in->t_us, &orb) == ADCS_OK;
-    Vec3f b_N = v3_zero(), s_N = v3_zero();
-    bool eclipse = false;
-    if (orbit_ok) {
-        Vec3f b_E;
-        orbit_ok = field_model_E(s, p, in->t_us, &orb, &b_E) == ADCS_OK;
-        b_N = m3_tmulv(orb.dcm_EN, b_E);
-        /* The sun moves ~1 deg/day: re-evaluated once a minute (0.0007 deg), not each cycle. */
-        int64_t since = orb.t_j2000_us - s->sun_t_j2000_us;
-        if (!s->sun_ready || since > EST_SUN_REFRESH_US || since < -EST_SUN_REFRESH_US) {
-            s->sun_N = est_sun_dir_N(orb.t_j2000_us);
-            s->sun_t_j2000_us = orb.t_j2000_us;
-            s->sun_ready = true;
-        }
-        s_N = s->sun_N;
-        eclipse = est_sun_eclipse(orb.r_N, s_N);
-    }
+    Vec3f b_N, s_N;
+    bool eclipse;
+    bool orbit_ok = models_step(s, p, in->t_us, &orb, &b_N, &s_N, &eclipse);
     if (!orbit_ok) {
         s->faults |= EST_FAULT_ORBIT;
         result = ADCS_E_STATE;
@@ -369,54 +609,11 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
     if (eclipse) {
         s->cnt.eclipse_cycles++;
     }
-
-    /* Inputs: validity bit, finiteness, usable norm. */
-    bool mag_ok = false, sun_ok = false, gyro_ok = false;
-    Vec3f m_B = v3_zero(), su_B = v3_zero();
-    if (in->valid & EST_IN_MAG) {
-        float n = v3_norm(in->mag_B);
-        if (v3_is_finite(in->mag_B) && n >= p->mag_min_T && n < 1.0e-3f) {
-            mag_ok = v3_normalize(in->mag_B, &m_B) == ADCS_OK;
-        } else {
-            s->cnt.input_bad++;
-        }
-    }
-    if (in->valid & EST_IN_SUN) {
-        if (v3_is_finite(in->sun_B) && v3_norm(in->sun_B) > 1.0e-3f) {
-            sun_ok = !eclipse && v3_normalize(in->sun_B, &su_B) == ADCS_OK;
-        } else {
-            s->cnt.input_bad++;
-        }
-    }
-    if (in->valid & EST_IN_GYRO) {
-        if (v3_is_finite(in->gyro_B) && v3_norm(in->gyro_B) < EST_GYRO_MAX) {
-            gyro_ok = true;
-            s->gyro_last_B = in->gyro_B;
-            s->have_gyro = true;
-        } else {
-            s->cnt.input_bad++;
-        }
-    }
-
-    /* Time: only from the input. */
-    float dt = 0.0f;
-    if (!s->primed) {
-        s->primed = true;
-        s->t_prev_us = in->t_us;
-    } else if (in->t_us <= s->t_prev_us) {
-        s->cnt.time_bad++;
+    EstMeas z;
+    inputs_step(s, p, in, eclipse, &z);
+    float dt;
+    if (time_step(s, p, in->t_us, &dt) != ADCS_OK) {
         result = ADCS_E_STALE;
-    } else {
-        uint64_t dt_us = in->t_us - s->t_prev_us;
-        s->t_prev_us = in->t_us;
-        dt = est_u64_to_f(dt_us) * 1.0e-6f;
-        if (dt > p->dt_max_s) {
-            /* Too long to trust the propagation: start again from TRIAD. */
-            s->cnt.time_bad++;
-            s->faults |= EST_FAULT_TIME_GAP;
-            s->initialized = false;
-            dt = 0.0f;
-        }
     }
 
     /* Roll-back copy: a numerical accident must not corrupt the state. */
@@ -426,95 +623,11 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
     memcpy(P_save, s->P, sizeof P_save);
 
     if (!s->initialized) {
-        if (mag_ok && sun_ok && orbit_ok) {
-            /* Sun first: it is the more accurate direction (0.5 deg vs field model). */
-            Mat3f dcm_BN;
-            Vec3f bN_u;
-            (void)v3_normalize(b_N, &bN_u);
-            if (est_triad(su_B, m_B, s_N, bN_u, p->triad_min_sin, &dcm_BN) == ADCS_OK &&
-                q_from_dcm(dcm_BN, &s->q_BN) == ADCS_OK) {
-                set_cov(s, p->sigma_att0_rad, p->sigma_bias0_rad_s);
-                s->initialized = true;
-                s->t_since_init_s = 0.0f;
-                s->cnt.inits++;
-                s->cnt.consec_rejects = 0u;
-            } else {
-                s->q_BN = q_save;
-                s->cnt.triad_fail++;
-            }
+        if (z.mag_ok && z.sun_ok && orbit_ok) {
+            triad_init(s, p, &z, s_N, b_N);
         }
     } else {
-        if (!gyro_ok) {
-            s->cnt.gyro_missing++;
-        }
-        if (dt > 0.0f) {
-            Vec3f w = s->have_gyro ? v3_sub(s->gyro_last_B, s->bias_B) : v3_zero();
-            float wn = v3_norm(w);
-            float half = 0.5f * wn * dt;
-            Quatf dq;
-            if (wn * dt > 1.0e-6f) {
-                float k = sinf(half) / wn;
-                dq = (Quatf){{cosf(half), k * w.v[0], k * w.v[1], k * w.v[2]}};
-            } else {
-                dq = (Quatf){{1.0f, 0.5f * dt * w.v[0], 0.5f * dt * w.v[1], 0.5f * dt * w.v[2]}};
-            }
-            (void)q_normalize(q_mul(s->q_BN, dq), &s->q_BN);
-            Mat3f F = q_to_dcm(dq); /* exact error-state rotation over the step */
-            float v2 = p->sigma_gyro_arw * p->sigma_gyro_arw;
-            float u2 = p->sigma_gyro_rrw * p->sigma_gyro_rrw;
-            /* Without a gyro sample the rate is held: treat the hold as extra rate noise. */
-            if (!gyro_ok) {
-                v2 *= 100.0f;
-            }
-            propagate_cov(s->P, F, dt, v2 * dt + u2 * dt * dt * dt / 3.0f, -0.5f * u2 * dt * dt,
-                          u2 * dt);
-        }
-        VecMeas zm = {m_B, v3_zero(), 0.0f}, zs = {su_B, s_N, p->sigma_sun_rad};
-        bool use_m = mag_ok && orbit_ok, use_s = sun_ok && orbit_ok;
-        if (use_m) {
-            float bn = v3_norm(b_N);
-            (void)v3_normalize(b_N, &zm.ref_N);
-            /* The field-model error is not white: it is correlated over tau along the orbit,
-             * so at 10 Hz it must not average down like sensor noise.  Its equivalent white
-             * variance at the update interval dt is sigma_c^2 * 2 tau / dt (first-order
-             * Gauss-Markov), which keeps the covariance consistent (see test_mekf NEES). */
-            float dtu = (dt > 0.0f) ? dt : 0.1f;
-            float kc = 2.0f * p->tau_mag_model_s / dtu;
-            kc = (kc < 1.0f) ? 1.0f : kc;
-            zm.sigma = adcs_sqrtf(p->sigma_mag_T * p->sigma_mag_T +
-                             kc * p->sigma_mag_model_T * p->sigma_mag_model_T) / bn;
-        }
-        /* After an initialization the linearization error of a large initial error would
-         * make the gate reject good data: the gate is enforced only after a warm-up. */
-        bool enforce = s->t_since_init_s >= p->gate_warmup_s;
-        bool gated_m = use_m && enforce && gate_d2(s, &zm) > p->gate_chi2;
-        bool gated_s = use_s && enforce && gate_d2(s, &zs) > p->gate_chi2;
-        if (use_m) {
-            if (gated_m) {
-                s->cnt.mag_gated++;
-                s->cnt.consec_rejects++;
-            } else {
-                vector_update(s, &zm);
-                s->cnt.mag_used++;
-                s->cnt.consec_rejects = 0u;
-            }
-        }
-        if (use_s) {
-            if (gated_s) {
-                s->cnt.sun_gated++;
-                s->cnt.consec_rejects++;
-            } else {
-                vector_update(s, &zs);
-                s->cnt.sun_used++;
-                s->cnt.consec_rejects = 0u;
-            }
-        }
-        s->t_since_init_s += dt;
-        for (int k = 0; k < EST_NX; k++) {
-            if (s->P[k][k] < EST_P_FLOOR) {
-                s->P[k][k] = EST_P_FLOOR;
-            }
-        }
+        filter_step(s, p, dt, &z, orbit_ok, s_N, b_N);
     }
 
     if (!state_finite(s)) {
@@ -530,32 +643,7 @@ AdcsStatus estimator_update(EstState *s, const EstParams *p, const EstInput *in,
         s->faults |= EST_FAULT_DIVERGED;
     }
 
-    /* Outputs. */
-    Mat3f dcm_BN = q_to_dcm(s->q_BN);
-    Mat3f dcm_BO = m3_mul(dcm_BN, m3_transpose(orb.dcm_ON));
-    out->q_BN = s->q_BN;
-    out->dcm_BO = dcm_BO;
-    if (q_from_dcm(dcm_BO, &out->q_BO) != ADCS_OK) {
-        out->q_BO = q_identity();
-    }
-    Vec3f w_BN = s->have_gyro ? v3_sub(s->gyro_last_B, s->bias_B) : v3_zero();
-    out->omega_BN_B = w_BN;
-    out->omega_BO_B = v3_sub(w_BN, m3_mulv(dcm_BO, orb.omega_ON_O));
-    out->bias_B = s->bias_B;
-    for (int k = 0; k < EST_NX; k++) {
-        out->sigma[k] = adcs_sqrtf(s->P[k][k]);
-    }
-    out->b_N_T = b_N;
-    out->b_O_T = m3_mulv(orb.dcm_ON, b_N);
-    out->sun_O = m3_mulv(orb.dcm_ON, s_N);
-    out->omega_ON_O = orb.omega_ON_O;
-    out->u_rad = orb.u_rad;
-    out->eclipse = eclipse;
-    out->faults = s->faults;
-    out->cnt = s->cnt;
-    out->valid = s->initialized && orbit_ok && s->have_gyro &&
-                 (s->faults & (EST_FAULT_DIVERGED | EST_FAULT_ORBIT | EST_FAULT_NUMERIC)) == 0u &&
-                 max_att_var(s) < p->valid_sigma_att_rad * p->valid_sigma_att_rad;
+    fill_outputs(s, p, &orb, orbit_ok, b_N, s_N, eclipse, out);
     if (result == ADCS_OK && !out->valid) {
         result = s->initialized ? ADCS_E_INVALID : ADCS_E_STATE;
     }
