@@ -225,19 +225,9 @@ static bool coil_cmd_sane(const TcuCoilCmdMsg *c, const TcuLinkParams *p, TcuCoi
     return true;
 }
 
-size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
-                      const TcuCoilCmdMsg *coil, const TcuWheelCmdMsg *wheel, uint8_t mode,
-                      CanFrame *out, size_t max_out)
+/* The link's health flags at t_us (the receive-error flag is this cycle's and is consumed). */
+static uint16_t link_health(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us)
 {
-    if (s == NULL || p == NULL || out == NULL) {
-        return 0u;
-    }
-    if (!s->started) {
-        s->started = true;
-        s->t_start_us = t_us;
-    }
-    s->t_last_us = t_us;
-
     uint16_t f = 0u;
     const TcuRxTrack *st = &s->rx[TCU_RX_STATUS];
     if (!st->seen) {
@@ -261,9 +251,14 @@ size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
         f |= TCU_LINK_F_RX_ERROR;
         s->rx_error_cycle = false;
     }
-    bool healthy =
-        (f & (TCU_LINK_F_NOT_ALIVE | TCU_LINK_F_TLM_TIMEOUT | TCU_LINK_F_UNIT_FAULT)) == 0u;
+    return f;
+}
 
+/* The coil command sent this cycle: the application's, cleaned, while the unit is healthy;
+ * otherwise all off.  A bad application command sets TCU_LINK_F_BAD_CMD in *f. */
+static TcuCoilCmdMsg coil_command(TcuLinkState *s, const TcuLinkParams *p, const TcuCoilCmdMsg *coil,
+                                  bool healthy, uint16_t *f)
+{
     TcuCoilCmdMsg cmd;
     memset(&cmd, 0, sizeof(cmd));
     if (coil != NULL) {
@@ -271,7 +266,7 @@ size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
         TcuCoilCmdMsg clean;
         bool sane = coil_cmd_sane(coil, p, &clean, &sat);
         if (!sane || sat) {
-            f |= TCU_LINK_F_BAD_CMD;
+            *f = (uint16_t)(*f | TCU_LINK_F_BAD_CMD);
             s->cnt.bad_cmd++;
         }
         if (sane && healthy) {
@@ -287,7 +282,12 @@ size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
     if (safe) {
         s->cnt.safe_cycles++;
     }
+    return cmd;
+}
 
+/* This cycle's flags become the link's; rising timeouts and unit faults are counted. */
+static void set_faults(TcuLinkState *s, uint16_t f)
+{
     if ((f & TCU_LINK_F_TLM_TIMEOUT) != 0u && (s->faults & TCU_LINK_F_TLM_TIMEOUT) == 0u) {
         s->cnt.tlm_timeouts++;
     }
@@ -296,7 +296,57 @@ size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
     }
     s->faults = f;
     s->faults_latched = (uint16_t)(s->faults_latched | f);
+}
 
+static void send_coil_cmd(TcuLinkState *s, const TcuCoilCmdMsg *cmd, CanFrame *frame)
+{
+    uint8_t c = next_ctr(s, TCU_TX_COIL);
+    (void)tcu_pack_coil_cmd(cmd, c, frame);
+    /* Remember the counter so the unit's acknowledge can be matched. */
+    memmove(&s->ack_hist[1], &s->ack_hist[0], TCU_LINK_ACK_DEPTH - 1u);
+    s->ack_hist[0] = c;
+    if (s->ack_n < TCU_LINK_ACK_DEPTH) {
+        s->ack_n++;
+    }
+}
+
+/* The wheel command (zero while the unit is not healthy); one that does not pack is a bad
+ * command. */
+static void send_wheel_cmd(TcuLinkState *s, const TcuWheelCmdMsg *wheel, bool healthy, CanFrame *frame)
+{
+    TcuWheelCmdMsg w;
+    memset(&w, 0, sizeof(w));
+    if (wheel != NULL && healthy) {
+        w = *wheel;
+    }
+    AdcsStatus ws = tcu_pack_wheel_cmd(&w, next_ctr(s, TCU_TX_WHEEL), frame);
+    if (ws != ADCS_OK) {
+        s->faults |= TCU_LINK_F_BAD_CMD;
+        s->faults_latched |= TCU_LINK_F_BAD_CMD;
+        s->cnt.bad_cmd++;
+    }
+}
+
+size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
+                      const TcuCoilCmdMsg *coil, const TcuWheelCmdMsg *wheel, uint8_t mode,
+                      CanFrame *out, size_t max_out)
+{
+    if (s == NULL || p == NULL || out == NULL) {
+        return 0u;
+    }
+    if (!s->started) {
+        s->started = true;
+        s->t_start_us = t_us;
+    }
+    s->t_last_us = t_us;
+
+    uint16_t f = link_health(s, p, t_us);
+    bool healthy =
+        (f & (TCU_LINK_F_NOT_ALIVE | TCU_LINK_F_TLM_TIMEOUT | TCU_LINK_F_UNIT_FAULT)) == 0u;
+    TcuCoilCmdMsg cmd = coil_command(s, p, coil, healthy, &f);
+    set_faults(s, f);
+
+    /* Frames in a fixed order, as many as fit: sync, coils, control, wheels, heartbeat. */
     size_t n = 0u;
     if (n < max_out) {
         TcuSyncMsg sy = {s->sync_seq, p->meas_win_delay_s, p->meas_win_len_s};
@@ -304,14 +354,7 @@ size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
         s->sync_seq++;
     }
     if (n < max_out) {
-        uint8_t c = next_ctr(s, TCU_TX_COIL);
-        (void)tcu_pack_coil_cmd(&cmd, c, &out[n++]);
-        /* Remember the counter so the unit's acknowledge can be matched. */
-        memmove(&s->ack_hist[1], &s->ack_hist[0], TCU_LINK_ACK_DEPTH - 1u);
-        s->ack_hist[0] = c;
-        if (s->ack_n < TCU_LINK_ACK_DEPTH) {
-            s->ack_n++;
-        }
+        send_coil_cmd(s, &cmd, &out[n++]);
     }
     s->last_sent = cmd;
     if (s->control_pending != TCU_CTL_NOP && n < max_out) {
@@ -321,17 +364,7 @@ size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
         s->control_pending = TCU_CTL_NOP;
     }
     if (p->send_wheels && n < max_out) {
-        TcuWheelCmdMsg w;
-        memset(&w, 0, sizeof(w));
-        if (wheel != NULL && healthy) {
-            w = *wheel;
-        }
-        AdcsStatus ws = tcu_pack_wheel_cmd(&w, next_ctr(s, TCU_TX_WHEEL), &out[n++]);
-        if (ws != ADCS_OK) {
-            s->faults |= TCU_LINK_F_BAD_CMD;
-            s->faults_latched |= TCU_LINK_F_BAD_CMD;
-            s->cnt.bad_cmd++;
-        }
+        send_wheel_cmd(s, wheel, healthy, &out[n++]);
     }
     if (n < max_out) {
         TcuAdcsHeartbeatMsg ah;
