@@ -31,12 +31,8 @@ $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 	    -p --ppath $(SIL_GEN).tmp/py $(SIL_LCM_SRC)
 	@rm -rf $(SIL_GEN) && mv $(SIL_GEN).tmp $(SIL_GEN) && touch $@
 
-SIL_SIM_COMMON := sil_lockstep sil_record sil_fmt sil_helper sil_plant_run sil_args
+SIL_SIM_COMMON := sil_lockstep sil_record sil_fmt sil_helper sil_cycle sil_plant_run sil_args
 SIL_FW_COMMON  := host_link host_can fw_ground
-# The real backends exist once the plant (sim/plant) and firmware app (firmware/app) APIs do.
-SIL_REAL_PLANT := $(and $(wildcard sim/sil/sil_plant_backend.c),$(wildcard sim/plant/scenario.c))
-SIL_REAL_FW    := $(and $(wildcard firmware/bsp/host/fw_backend_app.c),$(wildcard firmware/app/adcs_app.c))
-SIL_REAL       := $(and $(SIL_REAL_PLANT),$(SIL_REAL_FW))
 
 define SIL_RULES
 # $(1) = variant
@@ -85,19 +81,19 @@ $(BUILD)/$(1)/sil-standin/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o
 $(BUILD)/$(1)/sil/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
         $$(SIL_SIM_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
         $(BUILD)/$(1)/obj/sim/sil/sil_field_ahead.o \
-        $$(SIL_TCU_$(1)) $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $$(SIL_TCU_$(1)) $(BUILD)/$(1)/lib/libscenario.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
         $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $(BUILD)/$(1)/obj/firmware/bsp/host/fw_scenario_params.o \
-        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libscenario.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
         $$(SIL_SIM_OBJS_$(1)) $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/sim/sil/sil_plant_backend.o \
         $(BUILD)/$(1)/obj/sim/sil/sil_field_ahead.o \
         $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $(BUILD)/$(1)/obj/firmware/bsp/host/fw_scenario_params.o $$(SIL_TCU_$(1)) \
-        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
+        $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libscenario.a $(BUILD)/$(1)/lib/libplant.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 endef
@@ -105,9 +101,7 @@ $(foreach v,$(VARIANTS),$(eval $(call SIL_RULES,$(v))))
 
 SIL_STANDIN_BINS := $(addprefix $(BUILD)/host/sil-standin/,adcs_plant adcs_fw adcs_sil1)
 SIL_REAL_BINS    := $(addprefix $(BUILD)/host/sil/,adcs_plant adcs_fw adcs_sil1)
-SIL_BINS         := $(SIL_STANDIN_BINS) $(if $(SIL_REAL_PLANT),$(BUILD)/host/sil/adcs_plant) \
-                    $(if $(SIL_REAL_FW),$(BUILD)/host/sil/adcs_fw) \
-                    $(if $(SIL_REAL),$(BUILD)/host/sil/adcs_sil1)
+SIL_BINS         := $(SIL_STANDIN_BINS) $(SIL_REAL_BINS)
 
 # Java classes of the same types, so lcm-spy decodes them in a --host-net run:
 #   CLASSPATH=$(BUILD)/gen/lcm-java/adcs_lcmtypes.jar .venv/bin/lcm-spy
@@ -128,21 +122,14 @@ _sil-bins: $(SIL_BINS) $(SIL_GEN_STAMP)
 ALL_TARGETS     += $(SIL_BINS)
 EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR)
 
-ifneq ($(SIL_REAL),)
 _sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR) $(IO_JSON)
 	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SIL_ARGS) $(SCENARIO)
-else
-_sil: $(SIL_STANDIN_BINS)
-	@echo "make sil: the SIL harness is built, but the real plant (sim/plant/scenario.c," >&2
-	@echo "          sim/sil/sil_plant_backend.c) or firmware application" >&2
-	@echo "          (firmware/app/adcs_app.c, firmware/bsp/host/fw_backend_app.c) is not" >&2
-	@echo "          there yet; ran nothing." >&2
-	@exit 1
-endif
 
 bench-sil: $(SIL_BINS) $(SIL_GEN_STAMP) $(IO_JSON)
-	@$(VENV_PY) tools/bench_sil.py --build $(BUILD) $(if $(SIL_REAL),,--standin)
+	@$(VENV_PY) tools/bench_sil.py --build $(BUILD)
 _bench: bench-sil
 
-# The CSV number formatter's unit test links the one sim/sil object it tests.
+# The CSV number formatter's and the cycle arithmetic's unit tests link the one sim/sil
+# object each tests.
 $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/sim/test_sil_fmt: $(BUILD)/$(v)/obj/sim/sil/sil_fmt.o))
+$(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/sim/test_sil_cycle: $(BUILD)/$(v)/obj/sim/sil/sil_cycle.o))
