@@ -28,7 +28,7 @@ help:
 # In dependency order: a fragment may use in its prerequisite lists (expanded when a rule
 # is read) what the fragments before it define -- pil.mk needs sil.mk's binaries and
 # flight.mk's images, so it comes after both.
-MK_FRAGMENTS := common firmware sim tests io sil can flight pil report plantenv plantagg slew coverage
+MK_FRAGMENTS := common firmware sim tests io sil can flight pil report bench coverage
 include $(patsubst %,mk/%.mk,$(MK_FRAGMENTS))
 ifneq ($(sort $(MK_FRAGMENTS)),$(sort $(patsubst mk/%.mk,%,$(wildcard mk/*.mk))))
 $(error mk/ holds fragments not in MK_FRAGMENTS (or the list names missing ones): $(sort $(patsubst mk/%.mk,%,$(wildcard mk/*.mk))))

@@ -1,0 +1,28 @@
+# Component benchmarks under `make bench` (tools/bench/*.c; the SIL's and PIL's are in sil.mk
+# and pil.mk): the plant (cost per simulated second per field model, one IGRF orbit against
+# the 0.5 s target, the accuracy cost of the once-per-step field), the field models alone,
+# and the reaction-wheel slew (per-cycle and planning cost).  Compiled by the host variant's
+# rules like everything else; each links only what it measures.
+BENCH_PLANT  := $(BUILD)/host/bench/bench_plant
+BENCH_GEOMAG := $(BUILD)/host/bench/bench_geomag
+BENCH_SLEW   := $(BUILD)/host/bench/bench_slew
+BENCH_GEOMAG_OBJS := $(addprefix $(BUILD)/host/obj/sim/plant/,orbit.o geomag.o sun.o)
+BENCH_SLEW_OBJS   := $(addprefix $(BUILD)/host/obj/firmware/core/,slew/slew.o math/adcs_math.o)
+
+$(BENCH_PLANT): $(BUILD)/host/obj/tools/bench/bench_plant.o $(BUILD)/host/lib/libplant.a
+$(BENCH_GEOMAG): $(BUILD)/host/obj/tools/bench/bench_geomag.o $(BENCH_GEOMAG_OBJS)
+$(BENCH_SLEW): $(BUILD)/host/obj/tools/bench/bench_slew.o $(BENCH_SLEW_OBJS)
+$(BENCH_PLANT) $(BENCH_GEOMAG) $(BENCH_SLEW):
+	@mkdir -p $(@D)
+	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
+
+.PHONY: bench-plant bench-geomag bench-slew
+bench-plant: $(BENCH_PLANT)
+	$(BENCH_PLANT)
+bench-geomag: $(BENCH_GEOMAG)
+	$(BENCH_GEOMAG) sim/data/igrf14coeffs.txt
+bench-slew: $(BENCH_SLEW)
+	$(BENCH_SLEW)
+
+_bench: bench-plant bench-geomag bench-slew
+ALL_TARGETS += $(BENCH_PLANT) $(BENCH_GEOMAG) $(BENCH_SLEW)
