@@ -58,8 +58,10 @@ read A B < "$D/ptys"
 for i in $(seq 600); do grep -q ready "$D/emu.err" && grep -q bridge "$D/bridge.err" && grep -q Started "$D/logger.out" && break; sleep 0.05; done
 # The telemetry timeout is generous: this test is about the tool seeing every frame, and a
 # loaded machine may delay the Python emulator's answers past the flight default (100 ms).
+# A loaded machine's Python emulator may not answer within 40 cycles: run until 40 cycles had
+# a healthy link (bounded by --max-cycles), not for a guessed time.
 "$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 \
-    --tlm-timeout-ms 5000 > "$D/fw.json"
+    --tlm-timeout-ms 5000 --min-healthy 40 --max-cycles 1500 > "$D/fw.json"
 "$PY" -c "$WAIT_LOGGED" "$D/bus.log" "$D/fw.json"
 kill -INT $LG; wait $LG || true
 kill $EMU $BR $PP; wait $EMU $BR $PP || true
@@ -97,5 +99,5 @@ def test_can_logger_sees_the_lcm_can_channel(tmp_path):
             n_cmd += 1
         if d.name == "TCU_CoilCmd" and d.signals["Coil_EnableX"]:
             duty_seen |= abs(d.signals["Coil_DutyX"] - 0.5) < 0.00025
-    assert n_cmd == fw["counters"]["tx_frames"] == 160
+    assert n_cmd == fw["counters"]["tx_frames"] >= 160  # 4 per cycle, 40 cycles or more
     assert duty_seen

@@ -26,7 +26,8 @@ D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"; SENDER_ADCS="$5"
 "$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 20 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
 for i in $(seq 200); do grep -q ready "$D/emu.err" && break; sleep 0.05; done
 "$PY" tests/e2e/lcm_wait.py ready "$D/can.lcmlog"
-"$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 > "$D/fw.json"
+"$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 \
+    --min-healthy 40 --max-cycles 1500 > "$D/fw.json"
 N=$("$PY" -c 'import json, sys; print(json.load(open(sys.argv[1]))["counters"]["tx_frames"])' "$D/fw.json")
 "$PY" tests/e2e/lcm_wait.py count "$D/can.lcmlog" CAN_TCU "$N" --sender "$SENDER_ADCS"
 kill $EMU; wait $EMU || true
@@ -72,7 +73,7 @@ def test_lcm_can_two_processes_logged(tmp_path):
         if ev.channel == "CAN_TCU":
             m = cls.decode(ev.data)
             by_sender[m.sender].append(m)
-    assert len(by_sender[lcm_can.SENDER_ADCS]) == fw["counters"]["tx_frames"] == 160
+    assert len(by_sender[lcm_can.SENDER_ADCS]) == fw["counters"]["tx_frames"] >= 160
     assert len(by_sender[lcm_can.SENDER_TCU]) >= fw["counters"]["rx_ok"]
     for sender, frames in by_sender.items():
         p = Protocol()  # per direction: counters are per message and sender

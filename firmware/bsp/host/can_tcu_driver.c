@@ -38,6 +38,9 @@ static void usage(FILE *o)
             "usage: can_tcu_driver --can SPEC [options]\n"
             "  --can SPEC         slcan:<dev>[@bitrate] | socketcan:<if> | lcm:<chan>[@url]\n"
             "  --cycles N         firmware cycles to run (default 50)\n"
+            "  --min-healthy H    after N cycles, go on until H cycles had a healthy link ...\n"
+            "  --max-cycles M     ... but at most M cycles in all (a peer still starting, or a\n"
+            "                     slow one, is waited for with a bound; default M = N)\n"
             "  --period-ms P      cycle period in wall-clock ms (default 20)\n"
             "  --duty X,Y,Z       commanded signed PWM duty per coil, [-1,1] (default 0,0,0)\n"
             "  --on-time S        commanded actuation time per cycle [s] (default 0.01)\n"
@@ -67,7 +70,7 @@ static int parse3(const char *s, float v[3])
 int main(int argc, char **argv)
 {
     const char *spec = NULL;
-    long cycles = 50, period_ms = 20, tlm_timeout_ms = 100;
+    long cycles = 50, period_ms = 20, tlm_timeout_ms = 100, min_healthy = 0, max_cycles = 0;
     float duty[3] = {0, 0, 0}, wv[3] = {0, 0, 0}, on_time = 0.01f;
     int req_cmd = 0;
     long req_at = -1;
@@ -88,6 +91,10 @@ int main(int argc, char **argv)
             spec = v;
         } else if (strcmp(a, "--cycles") == 0) {
             cycles = strtol(v, &end, 10);
+        } else if (strcmp(a, "--min-healthy") == 0) {
+            min_healthy = strtol(v, &end, 10);
+        } else if (strcmp(a, "--max-cycles") == 0) {
+            max_cycles = strtol(v, &end, 10);
         } else if (strcmp(a, "--period-ms") == 0) {
             period_ms = strtol(v, &end, 10);
         } else if (strcmp(a, "--tlm-timeout-ms") == 0) {
@@ -131,7 +138,8 @@ int main(int argc, char **argv)
         }
         i++;
     }
-    if (spec == NULL || cycles <= 0 || period_ms <= 0 || tlm_timeout_ms <= 0) {
+    if (spec == NULL || cycles <= 0 || period_ms <= 0 || tlm_timeout_ms <= 0 || min_healthy < 0 ||
+        max_cycles < 0) {
         fprintf(stderr, "can_tcu_driver: need --can SPEC and positive --cycles/--period-ms\n");
         usage(stderr);
         return 2;
@@ -163,7 +171,7 @@ int main(int argc, char **argv)
     int rc = 0;
     uint64_t t0 = now_us();
     long k;
-    for (k = 0; k < cycles && !g_stop; k++) {
+    for (k = 0; (k < cycles || (healthy_cycles < min_healthy && k < max_cycles)) && !g_stop; k++) {
         uint64_t deadline = t0 + (uint64_t)(k + 1) * (uint64_t)period_ms * 1000u;
         uint64_t t = now_us();
         if (k == req_at) {
