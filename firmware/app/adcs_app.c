@@ -40,6 +40,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
                                {p->coil_res_x, p->coil_res_y, p->coil_res_z},
                                p->coil_v_supply, p->coil_duty_max, p->coil_deadband};
     d->wheelP = (WheelDrvParams){p->wheel_i_m, p->wheel_t_g, p->wheel_mu, p->wheel_u_max};
+    d->htP = (HtrackParams){p->wheel_k_h, p->wheel_h_err_max, p->cycle_period_s};
     d->modeP = (AdcsModeParams){p->mode_rate_low_deg_s * DEG, p->mode_rate_high_deg_s * DEG, p->mode_dwell_s,
                                 p->mode_safe_hold_s, p->mode_est_loss_s, p->mode_auto > 0.5f};
     slew_params_default(&d->slewP);
@@ -109,6 +110,7 @@ static AdcsStatus validate_set(const AdcsParams *p, AdcsParamError *err)
     else if (unload_params_check(&d.ulP) != ADCS_OK) who = "unload.k";
     else if (coil_drv_params_check(&d.coilP) != ADCS_OK) who = "coil.v_supply";
     else if (wheel_drv_params_check(&d.wheelP) != ADCS_OK) who = "wheel.mu";
+    else if (htrack_params_check(&d.htP) != ADCS_OK) who = "wheel.h_err_max";
     else if (est_params_check(&d.estP) != ADCS_OK) who = "orbit.sma_m";
     else if (slew_params_check(&d.slewP) != ADCS_OK) who = "slew.rate_max";
     if (who != NULL) {
@@ -481,19 +483,11 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         float on_c = coil_window_cycle_on_time(&a->d.winP, a->active.cycle_period_s, a->mtq_phase);
         Vec3f tau_m = v3_scale(v3_cross(m, a->mag.b_B), on_c / a->active.cycle_period_s);
         hdot = v3_add(v3_sub(v3_scale(M, -1.0f), v3_cross(w_BN, h_B)), tau_m);
-        /* Momentum tracking: integrate the wanted momentum and steer the measured one onto
-         * it, so bearing friction and motor-model error do not become a body torque that the
-         * PD law would only balance with a standing attitude error. */
+        /* Momentum tracking (core/control/htrack.h), from the momentum at mode entry. */
         if (a->modes.entered) {
-            a->h_ref_B = h_B;
+            htrack_reset(&a->ht, h_B);
         }
-        Vec3f eh = v3_sub(a->h_ref_B, h_B);
-        float lim = a->active.wheel_h_err_max;
-        for (int i = 0; i < 3; i++) {
-            eh.v[i] = adcs_clampf(eh.v[i], -lim, lim);
-        }
-        a->h_ref_B = v3_add(v3_add(h_B, eh), v3_scale(hdot, a->active.cycle_period_s));
-        hdot = v3_add(hdot, v3_scale(eh, a->active.wheel_k_h));
+        hdot = htrack_update(&a->ht, &a->d.htP, h_B, hdot);
         coils_on = true;
         wheels_on = true;
         break;

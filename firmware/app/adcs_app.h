@@ -31,6 +31,7 @@
 #include "app/adcs_params.h"
 #include "core/control/actuators.h"
 #include "core/control/bdot.h"
+#include "core/control/htrack.h"
 #include "core/control/magctrl.h"
 #include "core/control/unload.h"
 #include "core/estimation/estimator.h"
@@ -71,6 +72,7 @@ typedef struct {
     MagCtrlParams    mcP;
     IdealLawParams   ilP;
     UnloadParams     ulP;
+    HtrackParams     htP;
     CoilDrvParams    coilP;
     WheelDrvParams   wheelP;
     AdcsModeParams   modeP;
@@ -132,7 +134,7 @@ typedef struct {
     WheelCommand wheel;
     Vec3f        m_law_B;      /**< [A*m^2] dipole from the law, before window compensation */
     Vec3f        torque_wheel_B; /**< [N*m] law (6) torque (POINT/SLEW) */
-    Vec3f        h_ref_B;        /**< [N*m*s] wheel momentum the POINT loop integrates and tracks */
+    HtrackState  ht;             /**< wheel momentum the POINT loop integrates and tracks */
     AdcsAppCounters cnt;
 } AdcsApp;
 
