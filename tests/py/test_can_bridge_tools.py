@@ -48,6 +48,10 @@ while True:
 SCRIPT = r"""
 set -e
 ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
+# Every LCM node (C and Python) gets a 4 MB receive buffer (as large as net.core.rmem_max
+# allows): on a loaded machine a starved receiver otherwise loses datagrams (seen: 249 of
+# 264 frames logged).
+export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"; WAIT_LOGGED="$5"
 "$PY" hil/ptypair.py > "$D/ptys" & PP=$!
 for i in $(seq 100); do [ -s "$D/ptys" ] && break; sleep 0.05; done
@@ -80,11 +84,11 @@ def test_can_logger_sees_the_lcm_can_channel(tmp_path):
                                  sys.executable, str(DRIVER), LOGGER, WAIT_LOGGED], cwd=ROOT, stdout=out,
                                 stderr=subprocess.STDOUT, start_new_session=True)
         try:
-            rc = proc.wait(timeout=90)
+            rc = proc.wait(timeout=240)  # the sum of the script's own bounded waits
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
-            pytest.fail("bridge/logger run did not finish in 90 s")
+            pytest.fail("bridge/logger run did not finish in 240 s: " + (tmp_path / "out.txt").read_text())
     assert rc == 0, (tmp_path / "out.txt").read_text()
     fw = json.loads((tmp_path / "fw.json").read_text())
     assert fw["healthy"], fw  # the emulator answered (alive, telemetry within the timeout)

@@ -21,6 +21,10 @@ DRIVER = BUILD / "host/can/can_tcu_driver"
 SCRIPT = r"""
 set -e
 ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
+# Every LCM node (C and Python) gets a 4 MB receive buffer (as large as net.core.rmem_max
+# allows): on a loaded machine a starved receiver otherwise loses datagrams (seen: 249 of
+# 264 frames logged).
+export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"; SENDER_ADCS="$5"
 "$LOGGER" -q -c "CAN_TCU|ADCS_TEST_PROBE" "$D/can.lcmlog" & LOG=$!
 "$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 20 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
@@ -53,11 +57,11 @@ def test_lcm_can_two_processes_logged(tmp_path):
                                 cwd=ROOT, stdout=out, stderr=subprocess.STDOUT,
                                 start_new_session=True)
         try:
-            rc = proc.wait(timeout=90)
+            rc = proc.wait(timeout=240)  # the sum of the script's own bounded waits
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)  # the whole group: nothing left behind
             proc.wait()
-            pytest.fail("LCM SIL CAN run did not finish in 90 s: " +
+            pytest.fail("LCM SIL CAN run did not finish in 240 s: " +
                         (tmp_path / "out.txt").read_text())
     assert rc == 0, (tmp_path / "out.txt").read_text()
     fw = json.loads((tmp_path / "fw.json").read_text())
