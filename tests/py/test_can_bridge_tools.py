@@ -52,13 +52,16 @@ ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
 # allows): on a loaded machine a starved receiver otherwise loses datagrams (seen: 249 of
 # 264 frames logged).
 export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+# The script waits on the Python tools' status lines ("Started", "ready"): unbuffered, or a
+# run without PYTHONUNBUFFERED in its environment (CI, a fresh root) sees them only at exit.
+export PYTHONUNBUFFERED=1
 D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"; WAIT_LOGGED="$5"
 "$PY" hil/ptypair.py > "$D/ptys" & PP=$!
 for i in $(seq 100); do [ -s "$D/ptys" ] && break; sleep 0.05; done
 read A B < "$D/ptys"
 "$PY" -c "$LOGGER" -i slcan -c "$B" -b 500000 -f "$D/bus.log" > "$D/logger.out" 2>&1 & LG=$!
 "$PY" hil/bridge.py -i slcan -c "$A" --direction lcm-to-can 2> "$D/bridge.err" & BR=$!
-"$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 30 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
+"$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 300 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
 for i in $(seq 600); do grep -q ready "$D/emu.err" && grep -q bridge "$D/bridge.err" && grep -q Started "$D/logger.out" && break; sleep 0.05; done
 # The telemetry timeout is generous: this test is about the tool seeing every frame, and a
 # loaded machine may delay the Python emulator's answers past the flight default (100 ms).

@@ -25,9 +25,12 @@ ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
 # allows): on a loaded machine a starved receiver otherwise loses datagrams (seen: 249 of
 # 264 frames logged).
 export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+# The script waits on the Python tools' status lines ("Started", "ready"): unbuffered, or a
+# run without PYTHONUNBUFFERED in its environment (CI, a fresh root) sees them only at exit.
+export PYTHONUNBUFFERED=1
 D="$1"; PY="$2"; DRV="$3"; LOGGER="$4"; SENDER_ADCS="$5"
 "$LOGGER" -q -c "CAN_TCU|ADCS_TEST_PROBE" "$D/can.lcmlog" & LOG=$!
-"$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 20 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
+"$PY" hil/tcu_emulator.py -i lcm -c CAN_TCU --duration 300 > "$D/emu.json" 2> "$D/emu.err" & EMU=$!
 for i in $(seq 200); do grep -q ready "$D/emu.err" && break; sleep 0.05; done
 "$PY" tests/e2e/lcm_wait.py ready "$D/can.lcmlog"
 "$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 \
