@@ -20,6 +20,15 @@ import lcm
 PROBE = "ADCS_TEST_PROBE"
 
 
+def can_frame_t():
+    """The generated CAN frame type (hil/lcm_can.py caches it; the path is added once)."""
+    root = str(Path(__file__).resolve().parents[2])
+    if root not in sys.path:
+        sys.path.insert(0, root)
+    from hil import lcm_can
+    return lcm_can.can_frame_t()
+
+
 def events(path, channel, sender=None):
     """Events on channel in the log so far (a partly written last event is not counted)."""
     n = 0
@@ -27,11 +36,7 @@ def events(path, channel, sender=None):
         log = lcm.EventLog(str(path), "r")
     except (OSError, ValueError):
         return 0
-    cls = None
-    if sender is not None:
-        sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-        from hil import lcm_can
-        cls = lcm_can.can_frame_t()
+    cls = can_frame_t() if sender is not None else None
     try:
         for ev in log:
             if ev.channel == channel and (cls is None or cls.decode(ev.data).sender == sender):
