@@ -16,13 +16,16 @@ static float secs(uint64_t a, uint64_t b) { return a > b ? (float)(a - b) * 1.0e
 void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
 {
     d->magP.check = (SensCheckParams){p->mag_range_T, p->mag_min_norm_T, p->sens_max_gap_s,
-                                      (uint32_t)p->mag_max_repeats};
+                                      adcs_param_count(p->mag_max_repeats)};
     d->magP.bias_B = v3_make(p->mag_bias_x, p->mag_bias_y, p->mag_bias_z);
     d->magP.scale_B = (Mat3f){{{p->mag_s11, p->mag_s12, p->mag_s13}, {p->mag_s21, p->mag_s22, p->mag_s23},
                                {p->mag_s31, p->mag_s32, p->mag_s33}}};
     d->magP.tau_s = p->mag_tau_s;
+    d->magP.jump_T = p->mag_jump_T;
+    d->magP.jump_rate = p->mag_jump_rate;
+    d->magP.jump_max = adcs_param_count(p->mag_jump_max);
     d->gyroP.check = (SensCheckParams){p->gyro_range_rad_s, 0.0f, p->sens_max_gap_s,
-                                       (uint32_t)p->gyro_max_repeats};
+                                       adcs_param_count(p->gyro_max_repeats)};
     d->gyroP.bias_B = v3_make(p->gyro_bias_x, p->gyro_bias_y, p->gyro_bias_z);
     d->gyroP.tau_s = p->gyro_tau_s;
     d->winP = (CoilWindowParams){p->mtq_period_s, p->mtq_settle_s, p->mtq_on_frac_max};
@@ -42,7 +45,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->wheelP = (WheelDrvParams){p->wheel_i_m, p->wheel_t_g, p->wheel_mu, p->wheel_u_max};
     d->htP = (HtrackParams){p->wheel_k_h, p->wheel_h_err_max, p->cycle_period_s};
     d->modeP = (AdcsModeParams){p->mode_rate_low_deg_s * DEG, p->mode_rate_high_deg_s * DEG, p->mode_dwell_s,
-                                p->mode_safe_hold_s, p->mode_est_loss_s, p->mode_auto > 0.5f};
+                                p->mode_safe_hold_s, p->mode_est_loss_s, adcs_param_flag(p->mode_auto)};
     slew_params_default(&d->slewP);
     d->slewP.wheel_inertia = p->wheel_i_m;
     d->slewP.speed_gain = p->wheel_mu;
@@ -57,7 +60,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->slewP.accel_min_s = p->slew_accel_min_s;
     d->slewP.k_rate = p->slew_k_rate;
     d->slewP.k_att = p->slew_k_att;
-    d->slewP.rate_mean = (uint8_t)(p->slew_rate_mean > 0.5f);
+    d->slewP.rate_mean = (uint8_t)adcs_param_flag(p->slew_rate_mean);
     d->slewP.att_err_max = p->slew_att_err_max;
     d->slewP.done_att_rad = p->slew_done_deg * DEG;
     d->slewP.done_rate = p->slew_done_rate;
@@ -68,14 +71,15 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     }
     d->q_TO = q_from_axis_angle(axis, p->slew_angle_deg * DEG);
 
-    est_params_default(&d->estP);
+    memset(&d->estP, 0, sizeof d->estP);
+    est_field_params_default(&d->estP.field); /* the on-board IGRF coefficients: data, not tuning */
     d->estP.orbit.a_m = p->orbit_sma_m;
     d->estP.orbit.e = p->orbit_ecc;
     d->estP.orbit.i_rad = p->orbit_inc_deg * DEG;
     d->estP.orbit.raan_rad = p->orbit_raan_deg * DEG;
     d->estP.orbit.argp_rad = p->orbit_argp_deg * DEG;
     d->estP.orbit.m0_rad = p->orbit_ma0_deg * DEG;
-    d->estP.orbit.j2 = p->orbit_j2 > 0.5f;
+    d->estP.orbit.j2 = adcs_param_flag(p->orbit_j2);
     /* JD -> microseconds since J2000.0 (JD 2451545.0), whole days and fraction kept apart.
      * Conversions go through 32-bit integers: float -> 64-bit casts pull libgcc's
      * double-precision helpers into the flight image (the values fit: validated ranges). */
@@ -88,6 +92,64 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->estP.sigma_gyro_arw = p->est_gyro_arw;
     d->estP.sigma_gyro_rrw = p->est_gyro_rrw;
     d->estP.gate_chi2 = p->est_gate_chi2;
+    d->estP.tau_mag_model_s = p->est_tau_model_s;
+    d->estP.sigma_att0_rad = p->est_sigma_att0_rad;
+    d->estP.sigma_bias0_rad_s = p->est_sigma_bias0;
+    d->estP.gate_warmup_s = p->est_gate_warmup_s;
+    d->estP.mag_min_T = p->est_mag_min_T;
+    d->estP.dt_max_s = p->est_dt_max_s;
+    d->estP.triad_min_sin = p->est_triad_min_sin;
+    d->estP.valid_sigma_att_rad = p->est_valid_sigma_rad;
+    d->estP.diverge_sigma_att_rad = p->est_diverge_sigma_rad;
+    d->estP.diverge_rejects = (uint16_t)adcs_param_count(p->est_diverge_rejects);
+}
+
+/* Each module's own check on the derived parameters, with the parameter named when no
+ * single culprit can be found. */
+typedef struct {
+    AdcsStatus (*check)(const AdcsDerived *d);
+    const char *fallback;
+} ModuleCheck;
+
+static AdcsStatus chk_mag(const AdcsDerived *d) { return mag_proc_params_check(&d->magP); }
+static AdcsStatus chk_gyro(const AdcsDerived *d) { return gyro_proc_params_check(&d->gyroP); }
+static AdcsStatus chk_win(const AdcsDerived *d) { return coil_window_params_check(&d->winP); }
+static AdcsStatus chk_bdot(const AdcsDerived *d) { return bdot_params_check(&d->bdotP); }
+static AdcsStatus chk_mc(const AdcsDerived *d) { return magctrl_params_check(&d->mcP); }
+static AdcsStatus chk_il(const AdcsDerived *d) { return ideal_law_params_check(&d->ilP); }
+static AdcsStatus chk_ul(const AdcsDerived *d) { return unload_params_check(&d->ulP); }
+static AdcsStatus chk_coil(const AdcsDerived *d) { return coil_drv_params_check(&d->coilP); }
+static AdcsStatus chk_wheel(const AdcsDerived *d) { return wheel_drv_params_check(&d->wheelP); }
+static AdcsStatus chk_ht(const AdcsDerived *d) { return htrack_params_check(&d->htP); }
+static AdcsStatus chk_est(const AdcsDerived *d) { return est_params_check(&d->estP); }
+static AdcsStatus chk_slew(const AdcsDerived *d) { return slew_params_check(&d->slewP); }
+
+static const ModuleCheck k_module_checks[] = {
+    {chk_mag, "mag.s11"},     {chk_gyro, "gyro.range_rad_s"}, {chk_win, "mtq.settle_s"},
+    {chk_bdot, "bdot.gain"},  {chk_mc, "magctrl.k_s"},        {chk_il, "sc.j_xx"},
+    {chk_ul, "unload.k"},     {chk_coil, "coil.v_supply"},    {chk_wheel, "wheel.mu"},
+    {chk_ht, "wheel.h_err_max"}, {chk_est, "orbit.sma_m"},    {chk_slew, "slew.rate_max"},
+};
+
+/* The parameter whose return to its default makes the module's check pass: the one to name.
+ * Only on a refused set (the loop derives the set once per differing parameter). */
+static const char *find_culprit(const AdcsParams *p, const ModuleCheck *mc, AdcsDerived *scratch)
+{
+    for (int i = 0; i < adcs_params_count(); i++) {
+        const AdcsParamInfo *in = adcs_params_info(i);
+        float v = 0.0f;
+        (void)adcs_params_get(p, in->name, &v);
+        if (!(v < in->def || v > in->def)) {
+            continue; /* at its default: not the one that changed */
+        }
+        AdcsParams cand = *p;
+        (void)adcs_params_set(&cand, in->name, in->def, NULL);
+        adcs_app_derive(&cand, scratch);
+        if (mc->check(scratch) == ADCS_OK) {
+            return in->name;
+        }
+    }
+    return mc->fallback;
 }
 
 /* Whole-set check: the table's limits and cross-checks, then each module's own check on
@@ -100,24 +162,14 @@ static AdcsStatus validate_set(const AdcsParams *p, AdcsParamError *err)
     }
     AdcsDerived d;
     adcs_app_derive(p, &d);
-    const char *who = NULL;
-    if (mag_proc_params_check(&d.magP) != ADCS_OK) who = "mag.s11";
-    else if (gyro_proc_params_check(&d.gyroP) != ADCS_OK) who = "gyro.range_rad_s";
-    else if (coil_window_params_check(&d.winP) != ADCS_OK) who = "mtq.settle_s";
-    else if (bdot_params_check(&d.bdotP) != ADCS_OK) who = "bdot.gain";
-    else if (magctrl_params_check(&d.mcP) != ADCS_OK) who = "magctrl.k_s";
-    else if (ideal_law_params_check(&d.ilP) != ADCS_OK) who = "sc.j_xx";
-    else if (unload_params_check(&d.ulP) != ADCS_OK) who = "unload.k";
-    else if (coil_drv_params_check(&d.coilP) != ADCS_OK) who = "coil.v_supply";
-    else if (wheel_drv_params_check(&d.wheelP) != ADCS_OK) who = "wheel.mu";
-    else if (htrack_params_check(&d.htP) != ADCS_OK) who = "wheel.h_err_max";
-    else if (est_params_check(&d.estP) != ADCS_OK) who = "orbit.sma_m";
-    else if (slew_params_check(&d.slewP) != ADCS_OK) who = "slew.rate_max";
-    if (who != NULL) {
+    for (size_t k = 0; k < sizeof k_module_checks / sizeof k_module_checks[0]; k++) {
+        if (k_module_checks[k].check(&d) == ADCS_OK) {
+            continue;
+        }
         if (err != NULL) {
             err->code = ADCS_E_PARAM;
-            err->name = who;
-            (void)adcs_params_get(p, who, &err->value);
+            err->name = find_culprit(p, &k_module_checks[k], &d);
+            (void)adcs_params_get(p, err->name, &err->value);
             err->why = "refused by the module's own parameter check";
         }
         return ADCS_E_PARAM;
@@ -236,17 +288,19 @@ static void sensors_step(AdcsApp *a, const AdcsSensorInput *in, Vec3f *h_B, bool
     /* Coils-off window: the sample is clean once the coils have been off for settle_s. */
     uint64_t settle_us = (uint64_t)(uint32_t)(a->active.mtq_settle_s * 1.0e6f + 0.5f);
     bool clean = !a->coils_ever_on || (t >= a->t_coils_off_us && t - a->t_coils_off_us >= settle_us);
+    /* The gyro first: the magnetometer's spike check carries its last reading by this rate. */
+    (void)gyro_proc_update(&a->gyro, &a->d.gyroP, in->gyro_B, (in->valid & ADCS_IN_GYRO) != 0u, t);
     a->mag_fresh = false;
     if (clean) {
         a->mtq_phase = 0u; /* a new magnetic period starts with this sample */
-        a->mag_fresh = mag_proc_update(&a->mag, &a->d.magP, in->mag_B, (in->valid & ADCS_IN_MAG) != 0u, t) == ADCS_OK;
+        a->mag_fresh = mag_proc_update_rate(&a->mag, &a->d.magP, in->mag_B, (in->valid & ADCS_IN_MAG) != 0u, t,
+                                            a->gyro.omega_B, a->gyro.valid) == ADCS_OK;
     } else {
         a->mtq_phase++;
         if ((in->valid & ADCS_IN_MAG) != 0u) {
             a->cnt.mag_polluted++;
         }
     }
-    (void)gyro_proc_update(&a->gyro, &a->d.gyroP, in->gyro_B, (in->valid & ADCS_IN_GYRO) != 0u, t);
     if (a->mag.valid) {
         a->t_mag_ok_us = t;
         a->mag_seen = true;
@@ -325,7 +379,7 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
          * (law (7)'s k_w/k_S ~ 1e4 s turns an uncorrected 0.01 deg/s bias into tens of degrees
          * of standing error); an estimator that disagrees (e.g. its field model is not the
          * one flown) has no trustworthy bias either. */
-        bool agree = a->active.att_ext_bias > 0.5f && a->estOut.valid &&
+        bool agree = adcs_param_flag(a->active.att_ext_bias) && a->estOut.valid &&
                      q_angle(q_mul(q_conj(a->estOut.q_BO), qe)) < ADCS_EXT_BIAS_AGREE_RAD;
         Vec3f bias = agree ? a->estOut.bias_B : v3_zero();
         *w_BO = v3_sub(v3_sub(a->gyro.omega_B, bias), m3_mulv(*dcm_BO, *w0_O));
@@ -507,7 +561,7 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
     /* 5. actuators: coils inside the window, mean-torque compensation, then the limit */
     float on_total = coil_window_on_time(&a->d.winP);
     float on = coil_window_cycle_on_time(&a->d.winP, a->active.cycle_period_s, a->mtq_phase);
-    if (a->active.mtq_avg_comp > 0.5f && on_total > 0.0f) {
+    if (adcs_param_flag(a->active.mtq_avg_comp) && on_total > 0.0f) {
         m = v3_scale(m, a->d.winP.period_s / on_total);
         (void)dipole_saturate(&m, a->active.coil_m_max, BDOT_SAT_SCALE);
     }
@@ -598,7 +652,7 @@ static int32_t sat32(uint32_t v) { return v > 0x7FFFFFFFu ? 0x7FFFFFFF : (int32_
 
 static uint32_t rejects(const SensCounters *c)
 {
-    return c->invalid_flag + c->stale + c->nonfinite + c->range + c->frozen;
+    return c->invalid_flag + c->stale + c->nonfinite + c->range + c->frozen + c->jump;
 }
 
 void adcs_app_health(const AdcsApp *a, int32_t out[ADCS_HEALTH_N])

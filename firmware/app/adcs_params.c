@@ -14,7 +14,7 @@ static const AdcsParamInfo k_table[] = {
 #else
 #define ADCS_PARAM_DOC(doc) doc
 #endif
-#define ADCS_PARAM_ROW(f, n, u, lo, hi, d, doc) {n, u, lo, hi, d, offsetof(AdcsParams, f), ADCS_PARAM_DOC(doc)},
+#define ADCS_PARAM_ROW(f, n, u, k, lo, hi, d, doc) {n, u, ADCS_PARAM_##k, lo, hi, d, offsetof(AdcsParams, f), ADCS_PARAM_DOC(doc)},
     ADCS_PARAM_TABLE(ADCS_PARAM_ROW)
 #undef ADCS_PARAM_ROW
 };
@@ -66,6 +66,8 @@ static AdcsStatus fail(AdcsParamError *err, AdcsStatus code, const char *name, f
     return code;
 }
 
+static bool is_whole(float v) { return floorf(v) <= v && floorf(v) >= v; }
+
 static AdcsStatus check_one(const AdcsParamInfo *in, float v, AdcsParamError *err)
 {
     if (!adcs_isfinitef(v)) {
@@ -74,10 +76,14 @@ static AdcsStatus check_one(const AdcsParamInfo *in, float v, AdcsParamError *er
     if (v < in->min || v > in->max) {
         return fail(err, ADCS_E_RANGE, in->name, v, "outside [min, max]");
     }
+    if (in->kind != ADCS_PARAM_REAL && !is_whole(v)) {
+        return fail(err, ADCS_E_PARAM, in->name, v, "must be a whole number");
+    }
+    if (in->kind == ADCS_PARAM_BOOL && (v < 0.0f || v > 1.0f)) {
+        return fail(err, ADCS_E_PARAM, in->name, v, "must be 0 or 1");
+    }
     return ADCS_OK;
 }
-
-static bool is_whole(float v) { return floorf(v) <= v && floorf(v) >= v; }
 
 float adcs_params_orbit_rate(const AdcsParams *p)
 {
@@ -101,16 +107,6 @@ AdcsStatus adcs_params_validate(const AdcsParams *p, AdcsParamError *err)
         AdcsStatus st = check_one(&k_table[i], get(p, k_table[i].offset), err);
         if (st != ADCS_OK) {
             return st;
-        }
-    }
-    /* Switches and counts must be whole numbers. */
-    const struct { float v; const char *n; } whole[] = {
-        {p->bdot_law, "bdot.law"}, {p->slew_brake, "slew.brake"}, {p->bdot_sat_mode, "bdot.sat_mode"}, {p->mtq_avg_comp, "mtq.avg_comp"},
-        {p->mode_auto, "mode.auto"}, {p->mag_max_repeats, "mag.max_repeats"}, {p->gyro_max_repeats, "gyro.max_repeats"}, {p->mode_tt_mode, "mode.tt_mode"}, {p->orbit_j2, "orbit.j2"}, {p->orbit_epoch_jd_day, "orbit.epoch_jd_day"},
-    };
-    for (size_t i = 0; i < sizeof whole / sizeof whole[0]; i++) {
-        if (!is_whole(whole[i].v)) {
-            return fail(err, ADCS_E_PARAM, whole[i].n, whole[i].v, "must be a whole number");
         }
     }
     /* Cross-checks. */

@@ -38,42 +38,6 @@
  * first cycle, or after a gap): the nominal 10 Hz cycle */
 #define EST_DT_NOMINAL_S 0.1f
 
-void est_params_default(EstParams *p)
-{
-    if (p == NULL) {
-        return;
-    }
-    memset(p, 0, sizeof *p);
-    /* 550 km circular polar orbit (paper 000), epoch 2026-01-01 00:00 UTC. */
-    p->orbit.a_m = EST_R_E_M + 550.0e3f;
-    p->orbit.e = 0.0f;
-    p->orbit.i_rad = 0.5f * ADCS_PI_F;
-    p->orbit.j2 = true;
-    p->orbit.epoch_j2000_us = 9496LL * EST_US_PER_DAY + EST_US_PER_DAY / 2; /* JD 2461041.5 */
-    p->orbit.epoch_t_us = 0u;
-    est_field_params_default(&p->field);
-    /* Sensor figures of a typical CubeSat/microsat suite: AMR magnetometer 100 nT per axis
-     * after calibration; coarse-fine sun sensor 0.5 deg; MEMS gyro ARW 0.15 deg/sqrt(h)
-     * (4.4e-5 rad/sqrt(s)) and bias instability drift ~ 3e-7 rad/s^1.5. */
-    p->sigma_mag_T = 100.0e-9f;
-    /* IGRF n <= 8 truncation ~35 nT per axis at 550 km, plus crust and external fields. */
-    p->sigma_mag_model_T = 60.0e-9f;
-    p->tau_mag_model_s = 60.0f;
-    p->sigma_sun_rad = 0.5f * ADCS_PI_F / 180.0f;
-    p->sigma_gyro_arw = 4.4e-5f;
-    p->sigma_gyro_rrw = 3.0e-7f;
-    p->sigma_att0_rad = 5.0f * ADCS_PI_F / 180.0f;
-    p->sigma_bias0_rad_s = 0.2f * ADCS_PI_F / 180.0f;
-    p->gate_chi2 = 16.3f; /* chi^2, 3 dof, 99.9 % */
-    p->gate_warmup_s = 30.0f;
-    p->mag_min_T = 5.0e-6f;
-    p->dt_max_s = 5.0f;
-    p->triad_min_sin = 0.17f; /* ~10 deg between sun and field */
-    p->valid_sigma_att_rad = 2.0f * ADCS_PI_F / 180.0f;
-    p->diverge_sigma_att_rad = 45.0f * ADCS_PI_F / 180.0f;
-    p->diverge_rejects = 100u;
-}
-
 static bool pos_finite(float x)
 {
     return adcs_isfinitef(x) && x > 0.0f;

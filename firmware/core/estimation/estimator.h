@@ -3,7 +3,8 @@
  *  initialization and a multiplicative EKF (attitude + gyro bias, 6 error states).
  *
  *  Use (one call per firmware cycle, time only from the input):
- *      EstParams p; est_params_default(&p);  ... set p.orbit from the uploaded elements ...
+ *      EstParams p from the application's parameter table (app/adcs_app.c: adcs_app_derive;
+ *      the module has no defaults of its own: one source, firmware/app/adcs_params.h);
  *      if (est_params_check(&p) != ADCS_OK) reject the set;
  *      EstState s; estimator_reset(&s, &p);
  *      each cycle: estimator_update(&s, &p, &in, &out);  use out.q_BO, out.omega_BO_B
@@ -127,7 +128,6 @@ typedef struct {
 } EstOutput;
 
 /** Defaults: 550 km polar circular orbit, IGRF-14 n<=4, realistic sensor noise. */
-void       est_params_default(EstParams *p);
 AdcsStatus est_params_check(const EstParams *p);
 /** Clears the filter; the next cycle with sun and field initializes it by TRIAD. */
 AdcsStatus estimator_reset(EstState *s, const EstParams *p);

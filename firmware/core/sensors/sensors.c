@@ -86,7 +86,8 @@ static AdcsStatus accept(const SensCheckParams *p, SensCounters *c, SensRepeat *
 AdcsStatus mag_proc_params_check(const MagProcParams *p)
 {
     if (!check_params_ok(&p->check) || !v3_is_finite(p->bias_B) || !m3_is_finite(p->scale_B) ||
-        !adcs_isfinitef(p->tau_s) || p->tau_s < 0.0f) {
+        !adcs_isfinitef(p->tau_s) || p->tau_s < 0.0f || !adcs_isfinitef(p->jump_T) || p->jump_T < 0.0f ||
+        !adcs_isfinitef(p->jump_rate) || p->jump_rate < 0.0f) {
         return ADCS_E_PARAM;
     }
     /* A calibration matrix must keep handedness and be well away from singular. */
@@ -103,8 +104,24 @@ void mag_proc_reset(MagProcState *s)
     s->cnt = keep;
 }
 
-AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B, bool flag,
-                           uint64_t t_us)
+/* The last accepted field carried forward over dt by the body rate w: b' = b - dt w x b +
+ * dt^2/2 w x (w x b) (second order: at 10 deg/s and dt = 1 s the rest is ~1e-3 |b|). */
+static Vec3f field_carried(Vec3f b, Vec3f w, float dt)
+{
+    Vec3f wb = v3_cross(w, b);
+    return v3_add(v3_sub(b, v3_scale(wb, dt)), v3_scale(v3_cross(w, wb), 0.5f * dt * dt));
+}
+
+/* True when cal is a spike against the last accepted sample (see mag_proc_update_rate). */
+static bool mag_jump(const MagProcState *s, const MagProcParams *p, Vec3f cal, float dt, Vec3f w)
+{
+    Vec3f pred = field_carried(s->b_cal_B, w, dt);
+    float tol = p->jump_T + v3_norm(s->b_cal_B) * p->jump_rate * dt;
+    return v3_norm(v3_sub(cal, pred)) > tol;
+}
+
+AdcsStatus mag_proc_update_rate(MagProcState *s, const MagProcParams *p, Vec3f raw_B, bool flag,
+                                uint64_t t_us, Vec3f omega_B, bool omega_ok)
 {
     bool reprime = false;
     float dt = 0.0f;
@@ -115,6 +132,15 @@ AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B,
         return st;
     }
     Vec3f cal = m3_mulv(p->scale_B, v3_sub(raw_B, p->bias_B));
+    bool checked = p->jump_T > 0.0f && omega_ok && !reprime && v3_is_finite(omega_B);
+    if (checked && mag_jump(s, p, cal, dt, omega_B) && s->jump_run < p->jump_max) {
+        s->jump_run++;
+        s->cnt.accepted--; /* counted as accepted by the generic checks, refused here */
+        s->cnt.jump++;
+        s->valid = false;
+        return ADCS_E_RANGE;
+    }
+    s->jump_run = 0u;
     s->b_cal_B = cal;
     lpf_step(&s->b_B, cal, reprime, dt, p->tau_s);
     s->gap = reprime;
@@ -122,6 +148,12 @@ AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B,
     s->primed = true;
     s->valid = true;
     return ADCS_OK;
+}
+
+AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B, bool flag,
+                           uint64_t t_us)
+{
+    return mag_proc_update_rate(s, p, raw_B, flag, t_us, v3_zero(), false);
 }
 
 AdcsStatus gyro_proc_params_check(const GyroProcParams *p)

@@ -41,6 +41,7 @@ typedef struct {
     uint32_t range;        /**< component or norm outside the physical range */
     uint32_t frozen;       /**< reading repeated bit for bit beyond max_repeats */
     uint32_t gaps;         /**< accepted after a gap (filter re-primed) */
+    uint32_t jump;         /**< magnetometer: a change the body rate cannot explain (spike) */
 } SensCounters;
 
 /** Validation limits of one vector sensor. */
@@ -74,6 +75,12 @@ typedef struct {
     Vec3f bias_B;          /**< [T] hard-iron / offset */
     Mat3f scale_B;         /**< [-] scale and misalignment S: b = S (raw - bias) */
     float tau_s;           /**< [s] low-pass time constant */
+    float jump_T;          /**< [T] spike check: largest change from the last accepted sample,
+                                after rotating it by the gyro rate (0 = no check) */
+    float jump_rate;       /**< [rad/s] ... plus |b| dt times this (field rotation along the
+                                orbit, gyro error) */
+    uint32_t jump_max;     /**< consecutive spikes after which the new level is accepted (a
+                                real step, e.g. a new residual dipole, must not blind the sensor) */
 } MagProcParams;
 
 typedef struct {
@@ -83,15 +90,24 @@ typedef struct {
     bool     primed;    /**< false until the first accepted sample after reset */
     bool     valid;     /**< the last sample was accepted */
     bool     gap;       /**< the last accepted sample re-primed the filter */
+    uint32_t jump_run;  /**< consecutive samples refused by the spike check */
     SensRepeat rep;
     SensCounters cnt;
 } MagProcState;
 
 AdcsStatus mag_proc_params_check(const MagProcParams *p);
 void       mag_proc_reset(MagProcState *s);
-/** Process one raw reading.  On rejection `valid` is false and b_B keeps the last value. */
+/** Process one raw reading.  On rejection `valid` is false and b_B keeps the last value.
+ *  No body rate is known here: the spike check is skipped (mag_proc_update_rate has it). */
 AdcsStatus mag_proc_update(MagProcState *s, const MagProcParams *p, Vec3f raw_B, bool flag,
                            uint64_t t_us);
+/** The same with the body rate omega_B [rad/s] (omega_ok: it is this cycle's accepted gyro
+ *  rate): a reading that differs from the last accepted one, carried forward by the body's
+ *  rotation, by more than jump_T + |b| jump_rate dt is a spike (counted in cnt.jump) --
+ *  attitude-independent, so it needs neither the field model nor the estimator.  Without a
+ *  rate, after a gap, or when jump_T = 0 the check is skipped. */
+AdcsStatus mag_proc_update_rate(MagProcState *s, const MagProcParams *p, Vec3f raw_B, bool flag,
+                                uint64_t t_us, Vec3f omega_B, bool omega_ok);
 
 /* ---------------------------------------------------------------- gyro */
 typedef struct {

@@ -145,6 +145,43 @@ START_TEST(test_mag_loss_falls_back_to_safe)
 }
 END_TEST
 
+START_TEST(test_magnetometer_spike_refused_before_estimator)
+{
+    /* The flown parameters (mag.jump_T): a 20 uT spike on the clean sample of one magnetic
+     * period is refused by the sensor layer, counted in the health's mag_rejects, and the
+     * estimator never sees it; the clean samples around it are taken. */
+    init(&app);
+    AdcsCycleOutput out;
+    AdcsSensorInput in;
+    for (uint32_t k = 0; k < 300; k++) {
+        in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+    }
+    int32_t h0[ADCS_HEALTH_N], h1[ADCS_HEALTH_N];
+    adcs_app_health(&app, h0);
+    uint32_t used0 = app.estOut.cnt.mag_used + app.estOut.cnt.mag_gated;
+    /* A spike on successive cycles until one lands on a sample the app reads (within one
+     * magnetic period); a spike while the coils pollute the reading is never read. */
+    uint32_t k = 300;
+    for (; k < 310 && app.mag.cnt.jump == 0u; k++) {
+        in = sample(k);
+        in.mag_B.v[0] += 20e-6f;
+        adcs_app_cycle(&app, &in, &out);
+    }
+    adcs_app_health(&app, h1);
+    ck_assert_uint_eq(app.mag.cnt.jump, 1);
+    ck_assert_int_eq(h1[2], h0[2] + 1); /* mag_rejects */
+    ck_assert_uint_eq(app.estOut.cnt.mag_used + app.estOut.cnt.mag_gated, used0);
+    for (uint32_t end = k + 20u; k < end; k++) {
+        in = sample(k);
+        adcs_app_cycle(&app, &in, &out);
+    }
+    ck_assert_uint_eq(app.mag.cnt.jump, 1);
+    ck_assert(app.mag.valid || app.mag.cnt.accepted > 0u);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+}
+END_TEST
+
 START_TEST(test_frozen_magnetometer_is_lost)
 {
     init(&app);
@@ -401,6 +438,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_stale_time_gives_safe_output);
     tcase_add_test(tc, test_mag_loss_falls_back_to_safe);
     tcase_add_test(tc, test_frozen_magnetometer_is_lost);
+    tcase_add_test(tc, test_magnetometer_spike_refused_before_estimator);
     tcase_add_test(tc, test_ground_command_needs_attitude);
     tcase_add_test(tc, test_actuator_fault_latches_safe);
     tcase_add_test(tc, test_slew_and_point_commands);

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "core/estimation/estimator.h"
+#include "fw_flown.h"
 #include "golden_est_mekf.h"
 #include "test_util.h"
 
@@ -105,7 +106,7 @@ static void truth_rate(double t, double w[3])
 static void sim_init(Sim *sm, uint64_t seed)
 {
     rng_s = seed;
-    est_params_default(&sm->p);
+    sm->p = fw_flown_est_params();
     sm->p.orbit.a_m = (float)golden_mekf_el[0];
     sm->p.orbit.e = (float)golden_mekf_el[1];
     sm->p.orbit.i_rad = (float)golden_mekf_el[2];
@@ -391,15 +392,20 @@ START_TEST(test_gate_rejects_outliers)
     ck_assert_uint_eq(sm.o.cnt.mag_gated, mg + 1);
     att_error(&sm, e);
     ck_assert_double_lt(norm3(e) / DEG, before + 0.05);
-    /* A magnetometer spike alone (20 uT on one axis). */
+    /* A magnetometer spike alone (20 uT on one axis).  With the flown field-model error
+     * (150 nT, correlated over 60 s: weighted as ~5 uT white at 10 Hz) the gate cannot tell a
+     * spike from the model error; the firmware refuses it before the estimator
+     * (mag.jump_T: test_sensors, test_app).  What the filter must guarantee on its own is that
+     * one such sample cannot move it: the gain is ~ (sigma_att / sigma_meas)^2. */
     truth_step(&sm);
     EstInput in = make_input(&sm, NULL);
     in.mag_B.v[0] += 20e-6f;
     (void)estimator_update(&sm.s, &sm.p, &in, &sm.o);
-    ck_assert_uint_eq(sm.o.cnt.mag_gated, mg + 2);
     ck_assert_uint_eq(sm.o.cnt.sun_gated, sg + 1);
-    att_error(&sm, e);
-    ck_assert_double_lt(norm3(e) / DEG, 0.5);
+    double after[3];
+    att_error(&sm, after);
+    ck_assert_double_lt(norm3(after) / DEG, norm3(e) / DEG + 0.05);
+    ck_assert_double_lt(norm3(after) / DEG, 0.5);
     ck_assert(sm.o.valid);
     ck_assert_int_eq(sm.o.faults, 0);
 }
@@ -520,8 +526,7 @@ START_TEST(test_time_and_params)
     (void)sim_cycle(&sm, NULL);
     ck_assert_uint_eq(sm.o.cnt.inits, inits + 1);
     /* Parameter set validation. */
-    EstParams p;
-    est_params_default(&p);
+    EstParams p = fw_flown_est_params();
     ck_assert_int_eq(est_params_check(&p), ADCS_OK);
     EstParams q = p;
     q.sigma_sun_rad = NAN;

@@ -160,6 +160,69 @@ START_TEST(test_app_staged_swap_and_rejection_keeps_old)
 }
 END_TEST
 
+START_TEST(test_kinds_enforced)
+{
+    /* The values the firmware reads as switches are BOOL, counts and enumerations INT. */
+    const char *const flags[] = {"mtq.avg_comp", "mode.auto", "orbit.j2", "slew.rate_mean", "att.ext_bias",
+                                 "slew.rotor_coupling"};
+    for (size_t i = 0; i < sizeof flags / sizeof flags[0]; i++) {
+        ck_assert_ptr_nonnull(adcs_params_find(flags[i]));
+        ck_assert_msg(adcs_params_find(flags[i])->kind == ADCS_PARAM_BOOL, "%s is not BOOL", flags[i]);
+    }
+    const char *const counts[] = {"mag.max_repeats", "gyro.max_repeats", "bdot.law", "bdot.sat_mode", "slew.brake",
+                                  "mode.tt_mode", "est.diverge_rejects", "mag.jump_max"};
+    for (size_t i = 0; i < sizeof counts / sizeof counts[0]; i++) {
+        ck_assert_ptr_nonnull(adcs_params_find(counts[i]));
+        ck_assert_msg(adcs_params_find(counts[i])->kind == ADCS_PARAM_INT, "%s is not INT", counts[i]);
+    }
+    /* Every INT or BOOL row refuses a fraction inside its limits, by name; a REAL row takes it. */
+    int n_whole = 0;
+    for (int i = 0; i < adcs_params_count(); i++) {
+        const AdcsParamInfo *in = adcs_params_info(i);
+        float v = 0.5f * (in->min + in->max);
+        v = (floorf(v) + 0.5f <= in->max && floorf(v) + 0.5f >= in->min) ? floorf(v) + 0.5f : v;
+        if (in->kind == ADCS_PARAM_REAL || !(floorf(v) < v)) {
+            continue;
+        }
+        AdcsParams p;
+        adcs_params_default(&p);
+        AdcsParamError e;
+        ck_assert_msg(adcs_params_set(&p, in->name, v, &e) == ADCS_E_PARAM, "%s took %g", in->name, (double)v);
+        ck_assert_str_eq(e.name, in->name);
+        ck_assert_str_eq(e.why, "must be a whole number");
+        n_whole++;
+    }
+    ck_assert_int_ge(n_whole, 14);
+    AdcsParams p;
+    adcs_params_default(&p);
+    ck_assert_int_eq(adcs_params_set(&p, "magctrl.k_w", 0.25f, NULL), ADCS_OK);
+}
+END_TEST
+
+START_TEST(test_module_refusal_names_the_changed_parameter)
+{
+    /* Table-valid values the estimator's own check refuses (attitude valid below 1 rad but a
+     * divergence only above 0.785 rad): the set is refused and the parameter named is the one
+     * that was changed, not a module's representative. */
+    AdcsParams p;
+    AdcsParamError e;
+    adcs_params_default(&p);
+    p.est_valid_sigma_rad = 1.0f;
+    ck_assert_int_eq(adcs_params_validate(&p, &e), ADCS_OK);
+    ck_assert_int_eq(adcs_app_validate_params(&p, &e), ADCS_E_PARAM);
+    ck_assert_str_eq(e.name, "est.valid_sigma_rad");
+    ck_near(e.value, 1.0, 0.0);
+    adcs_params_default(&p);
+    p.est_diverge_sigma_rad = 0.01f;
+    ck_assert_int_eq(adcs_app_validate_params(&p, &e), ADCS_E_PARAM);
+    ck_assert_str_eq(e.name, "est.diverge_sigma_rad");
+    /* Another changed parameter alongside does not take the blame. */
+    p.magctrl_k_w = 0.3f;
+    ck_assert_int_eq(adcs_app_validate_params(&p, &e), ADCS_E_PARAM);
+    ck_assert_str_eq(e.name, "est.diverge_sigma_rad");
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("params");
@@ -169,6 +232,8 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_cross_checks_named);
     tcase_add_test(tc, test_derived_orbit_rate_and_bdot_gain);
     tcase_add_test(tc, test_app_staged_swap_and_rejection_keeps_old);
+    tcase_add_test(tc, test_kinds_enforced);
+    tcase_add_test(tc, test_module_refusal_names_the_changed_parameter);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -9,7 +9,7 @@
 
 static MagProcParams mag_params(void)
 {
-    MagProcParams p = {{1.0e-4f, 1.0e-6f, 3.0f, 0u}, v3_zero(), m3_identity(), 0.0f};
+    MagProcParams p = {{1.0e-4f, 1.0e-6f, 3.0f, 0u}, v3_zero(), m3_identity(), 0.0f, 0.0f, 0.0f, 0u};
     return p;
 }
 
@@ -139,6 +139,81 @@ START_TEST(test_frozen_reading_rejected)
 }
 END_TEST
 
+/* The field seen by a body turning at constant rate w about a fixed axis, exactly (Rodrigues,
+ * double): b_B(t) = R(-|w| t) b0, the truth the spike check's second-order carry is held to. */
+static Vec3f rotating_field(const double b0[3], const double axis[3], double rate, double t)
+{
+    double th = -rate * t, c = cos(th), s = sin(th), kb = 0.0, kxb[3];
+    kxb[0] = axis[1] * b0[2] - axis[2] * b0[1];
+    kxb[1] = axis[2] * b0[0] - axis[0] * b0[2];
+    kxb[2] = axis[0] * b0[1] - axis[1] * b0[0];
+    for (int i = 0; i < 3; i++) {
+        kb += axis[i] * b0[i];
+    }
+    Vec3f out;
+    for (int i = 0; i < 3; i++) {
+        out.v[i] = (float)(b0[i] * c + kxb[i] * s + axis[i] * kb * (1.0 - c));
+    }
+    return out;
+}
+
+START_TEST(test_mag_spike_refused_by_rate_carry)
+{
+    MagProcParams p = mag_params();
+    p.jump_T = 2e-6f;
+    p.jump_rate = 0.01f;
+    p.jump_max = 3u;
+    const double b0[3] = {2.1e-5, -1.3e-5, 3.4e-5}, axis[3] = {0.6, 0.0, 0.8};
+    const double rate = 10.0 * 3.14159265358979 / 180.0; /* 10 deg/s tumble, 1 Hz samples */
+    Vec3f w = v3_make((float)(rate * axis[0]), (float)(rate * axis[1]), (float)(rate * axis[2]));
+    MagProcState s = {0};
+    mag_proc_reset(&s);
+    /* 600 clean samples with 100 nT noise (a fixed pseudo-random sequence): none refused. */
+    uint32_t r = 12345u;
+    for (int k = 0; k < 600; k++) {
+        Vec3f b = rotating_field(b0, axis, rate, (double)k);
+        for (int i = 0; i < 3; i++) {
+            r = r * 1664525u + 1013904223u;
+            b.v[i] += 1e-7f * ((float)(r >> 8) / 8388608.0f - 1.0f) * 1.732f;
+        }
+        ck_assert_int_eq(mag_proc_update_rate(&s, &p, b, true, 1000000u * (uint64_t)(k + 1), w, true), ADCS_OK);
+    }
+    ck_assert_uint_eq(s.cnt.jump, 0);
+    /* A 20 uT spike on one axis: refused and counted, the output keeps the last good field. */
+    Vec3f last = s.b_B, spike = rotating_field(b0, axis, rate, 600.0);
+    spike.v[0] += 20e-6f;
+    ck_assert_int_eq(mag_proc_update_rate(&s, &p, spike, true, 601000000u, w, true), ADCS_E_RANGE);
+    ck_assert_uint_eq(s.cnt.jump, 1);
+    ck_assert(!s.valid);
+    ck_near(s.b_B.v[0], last.v[0], 0.0);
+    /* The next clean sample (2 s after the last accepted one) is taken. */
+    ck_assert_int_eq(mag_proc_update_rate(&s, &p, rotating_field(b0, axis, rate, 601.0), true, 602000000u, w, true),
+                     ADCS_OK);
+    /* Without a body rate the check cannot carry the reading forward: skipped. */
+    Vec3f spike2 = rotating_field(b0, axis, rate, 602.0);
+    spike2.v[1] -= 20e-6f;
+    ck_assert_int_eq(mag_proc_update_rate(&s, &p, spike2, true, 603000000u, w, false), ADCS_OK);
+    ck_assert_int_eq(mag_proc_update_rate(&s, &p, rotating_field(b0, axis, rate, 603.0), true, 604000000u, w, false),
+                     ADCS_OK);
+    /* A real step (a new 5 uT body-fixed residual field from now on) is refused jump_max
+     * times, then taken as the new level; carrying a body-fixed part by the rate leaves
+     * |w| dt 5 uT = 0.9 uT, inside the tolerance. */
+    int refused = 0;
+    for (int k = 604; k < 614; k++) {
+        Vec3f b = rotating_field(b0, axis, rate, (double)k);
+        b.v[1] += 5e-6f;
+        if (mag_proc_update_rate(&s, &p, b, true, 1000000u * (uint64_t)(k + 1), w, true) != ADCS_OK) {
+            refused++;
+        }
+    }
+    ck_assert_int_eq(refused, 3);
+    ck_assert_uint_eq(s.cnt.jump, 4);
+    /* The spike check is a parameter like the others: negative tolerances are refused. */
+    p.jump_T = -1e-6f;
+    ck_assert_int_eq(mag_proc_params_check(&p), ADCS_E_PARAM);
+}
+END_TEST
+
 START_TEST(test_coil_window)
 {
     CoilWindowParams p = {1.0f, 0.2f, 0.9f};
@@ -177,6 +252,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_gap_reprimes);
     tcase_add_test(tc, test_frozen_reading_rejected);
     tcase_add_test(tc, test_coil_window);
+    tcase_add_test(tc, test_mag_spike_refused_by_rate_carry);
     suite_add_tcase(s, tc);
     return s;
 }
