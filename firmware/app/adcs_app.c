@@ -10,6 +10,15 @@
 
 #define DEG 0.017453292519943295f
 
+/** [us] a refused time-tagged mode command is retried this often ... */
+#define ADCS_TT_RETRY_US 10000000u
+/** ... this many times in all, then given up (its refusals are counted and logged). */
+#define ADCS_TT_MAX_TRIES 10u
+/** [-] a wheel speed beyond this multiple of wheel.speed_max is not a measurement */
+#define ADCS_WHEEL_SPEED_SANITY 1.2f
+/** [-] an external attitude quaternion whose norm is off by more than this is refused */
+#define ADCS_EXT_Q_NORM_TOL 0.01f
+
 static float secs(uint64_t a, uint64_t b) { return a > b ? (float)(a - b) * 1.0e-6f : 0.0f; }
 
 /* ------------------------------------------------------------ derive module params */
@@ -282,14 +291,11 @@ static void safe_output(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *
     out->q_BO_est = q_identity();
 }
 
-static void sensors_step(AdcsApp *a, const AdcsSensorInput *in, Vec3f *h_B, bool *wheels_ok)
+/* The magnetometer, read only on the clean (coils-off, settled) sample of a period. */
+static void mag_step(AdcsApp *a, const AdcsSensorInput *in, uint64_t t)
 {
-    uint64_t t = in->t_us;
-    /* Coils-off window: the sample is clean once the coils have been off for settle_s. */
     uint64_t settle_us = (uint64_t)(uint32_t)(a->active.mtq_settle_s * 1.0e6f + 0.5f);
     bool clean = !a->coils_ever_on || (t >= a->t_coils_off_us && t - a->t_coils_off_us >= settle_us);
-    /* The gyro first: the magnetometer's spike check carries its last reading by this rate. */
-    (void)gyro_proc_update(&a->gyro, &a->d.gyroP, in->gyro_B, (in->valid & ADCS_IN_GYRO) != 0u, t);
     a->mag_fresh = false;
     if (clean) {
         a->mtq_phase = 0u; /* a new magnetic period starts with this sample */
@@ -301,17 +307,14 @@ static void sensors_step(AdcsApp *a, const AdcsSensorInput *in, Vec3f *h_B, bool
             a->cnt.mag_polluted++;
         }
     }
-    if (a->mag.valid) {
-        a->t_mag_ok_us = t;
-        a->mag_seen = true;
-    }
-    if (a->gyro.valid) {
-        a->t_gyro_ok_us = t;
-        a->gyro_seen = true;
-    }
+}
+
+/* The tachometers: wheel momentum h_B, zero when the sample is absent or not physical. */
+static void wheel_step(AdcsApp *a, const AdcsSensorInput *in, uint64_t t, Vec3f *h_B, bool *wheels_ok)
+{
     bool wok = (in->valid & ADCS_IN_WHEELS) != 0u && v3_is_finite(in->wheel_speed);
     for (int i = 0; wok && i < 3; i++) {
-        wok = adcs_fabsf(in->wheel_speed.v[i]) <= 1.2f * a->active.wheel_speed_max;
+        wok = adcs_fabsf(in->wheel_speed.v[i]) <= ADCS_WHEEL_SPEED_SANITY * a->active.wheel_speed_max;
     }
     if (wok) {
         a->t_wheel_ok_us = t;
@@ -323,24 +326,46 @@ static void sensors_step(AdcsApp *a, const AdcsSensorInput *in, Vec3f *h_B, bool
         }
         *h_B = v3_zero();
     }
-    float loss = a->active.sens_loss_s;
-    *wheels_ok = a->wheel_seen && secs(t, a->t_wheel_ok_us) < loss;
+    *wheels_ok = a->wheel_seen && secs(t, a->t_wheel_ok_us) < a->active.sens_loss_s;
+}
 
-    /* Actuator check: TCU-measured mean current of the last on-time vs the command. */
-    if ((in->valid & ADCS_IN_TCU) != 0u && a->coils_were_on) {
-        bool bad = !v3_is_finite(in->coil_current);
-        for (int i = 0; !bad && i < 3; i++) {
-            bad = adcs_fabsf(in->coil_current.v[i] - a->i_cmd_prev.v[i]) > a->active.coil_fault_tol_A;
-        }
-        if (!bad) {
-            a->mismatch_active = false;
-        } else if (!a->mismatch_active) {
-            a->mismatch_active = true;
-            a->t_mismatch_us = t;
-        } else if (secs(t, a->t_mismatch_us) >= a->active.coil_fault_s) {
-            a->act_fault = true; /* latched */
-        }
+/* Actuator check: the TCU-measured mean current of the last on-time against the command;
+ * a mismatch held for coil.fault_s latches the actuator fault. */
+static void actuator_check(AdcsApp *a, const AdcsSensorInput *in, uint64_t t)
+{
+    if ((in->valid & ADCS_IN_TCU) == 0u || !a->coils_were_on) {
+        return;
     }
+    bool bad = !v3_is_finite(in->coil_current);
+    for (int i = 0; !bad && i < 3; i++) {
+        bad = adcs_fabsf(in->coil_current.v[i] - a->i_cmd_prev.v[i]) > a->active.coil_fault_tol_A;
+    }
+    if (!bad) {
+        a->mismatch_active = false;
+    } else if (!a->mismatch_active) {
+        a->mismatch_active = true;
+        a->t_mismatch_us = t;
+    } else if (secs(t, a->t_mismatch_us) >= a->active.coil_fault_s) {
+        a->act_fault = true; /* latched */
+    }
+}
+
+static void sensors_step(AdcsApp *a, const AdcsSensorInput *in, Vec3f *h_B, bool *wheels_ok)
+{
+    uint64_t t = in->t_us;
+    /* The gyro first: the magnetometer's spike check carries its last reading by this rate. */
+    (void)gyro_proc_update(&a->gyro, &a->d.gyroP, in->gyro_B, (in->valid & ADCS_IN_GYRO) != 0u, t);
+    mag_step(a, in, t);
+    if (a->mag.valid) {
+        a->t_mag_ok_us = t;
+        a->mag_seen = true;
+    }
+    if (a->gyro.valid) {
+        a->t_gyro_ok_us = t;
+        a->gyro_seen = true;
+    }
+    wheel_step(a, in, t, h_B, wheels_ok);
+    actuator_check(a, in, t);
 }
 
 static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, Vec3f *w_BO, Quatf *q_BO,
@@ -371,7 +396,7 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
     Quatf qe;
     const float *qx = in->att_q_BO.q;
     float qn = adcs_sqrtf(qx[0] * qx[0] + qx[1] * qx[1] + qx[2] * qx[2] + qx[3] * qx[3]);
-    if ((in->valid & ADCS_IN_ATT_EXT) != 0u && adcs_isfinitef(qn) && adcs_fabsf(qn - 1.0f) < 0.01f &&
+    if ((in->valid & ADCS_IN_ATT_EXT) != 0u && adcs_isfinitef(qn) && adcs_fabsf(qn - 1.0f) < ADCS_EXT_Q_NORM_TOL &&
         q_normalize(in->att_q_BO, &qe) == ADCS_OK && a->gyro.valid) {
         *q_BO = qe;
         *dcm_BO = q_to_dcm(qe);
@@ -389,75 +414,71 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
     }
 }
 
-void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
+/* A refused time stamp: the safe output with the bookkeeping fields filled in. */
+static void stale_time_output(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
 {
-    uint64_t t = in->t_us;
-    a->cnt.cycles++;
-    a->faults &= ADCS_FAULT_PARAMS;
-    if (a->have_time && t <= a->t_prev_us) {
-        /* Repeated or backwards time: refuse the sample, command the safe output. */
-        a->cnt.time_stale++;
-        a->faults |= ADCS_FAULT_TIME;
-        safe_output(a, in, out);
-        out->faults = a->faults;
-        out->coil_seq = a->coil.seq;
-        out->wheel_seq = a->wheel.seq;
-        out->mode_reason = a->modes.last_reason;
-        out->mode_events = a->modes.n_events;
-        return;
-    }
-    if (!a->have_time) {
-        a->t_boot_us = t;
-    }
-    a->have_time = true;
-    a->t_prev_us = t;
-    if (a->staged_ready) {
-        swap_params(a, t);
-    }
+    a->cnt.time_stale++;
+    a->faults |= ADCS_FAULT_TIME;
+    safe_output(a, in, out);
+    out->faults = a->faults;
+    out->coil_seq = a->coil.seq;
+    out->wheel_seq = a->wheel.seq;
+    out->mode_reason = a->modes.last_reason;
+    out->mode_events = a->modes.n_events;
+}
 
-    /* 1. sensors */
-    Vec3f h_B;
-    bool wheels_ok;
-    sensors_step(a, in, &h_B, &wheels_ok);
+/* Which sensors count as present this cycle (a sensor is lost after sens.loss_s without an
+ * accepted sample; the magnetometer is given loss_s from boot to deliver its first). */
+typedef struct {
+    bool mag_ok, gyro_ok, wheels_ok;
+} SensorHealth;
+
+static SensorHealth sensor_health(AdcsApp *a, uint64_t t, bool wheels_ok)
+{
     float loss = a->active.sens_loss_s;
-    bool mag_ok = a->mag.valid || (a->mag_seen && secs(t, a->t_mag_ok_us) < loss) ||
-                  (!a->mag_seen && secs(t, a->t_boot_us) < loss);
-    bool gyro_ok = a->gyro_seen && secs(t, a->t_gyro_ok_us) < loss;
-    if (!mag_ok) a->faults |= ADCS_FAULT_MAG_LOST;
-    if (!gyro_ok) a->faults |= ADCS_FAULT_GYRO_LOST;
-    if (!wheels_ok) a->faults |= ADCS_FAULT_WHEELS_LOST;
+    SensorHealth h;
+    h.mag_ok = a->mag.valid || (a->mag_seen && secs(t, a->t_mag_ok_us) < loss) ||
+               (!a->mag_seen && secs(t, a->t_boot_us) < loss);
+    h.gyro_ok = a->gyro_seen && secs(t, a->t_gyro_ok_us) < loss;
+    h.wheels_ok = wheels_ok;
+    if (!h.mag_ok) a->faults |= ADCS_FAULT_MAG_LOST;
+    if (!h.gyro_ok) a->faults |= ADCS_FAULT_GYRO_LOST;
+    if (!h.wheels_ok) a->faults |= ADCS_FAULT_WHEELS_LOST;
     if (a->act_fault) a->faults |= ADCS_FAULT_ACTUATOR;
+    return h;
+}
 
-    /* 2. attitude */
-    Mat3f dcm_BO;
-    Vec3f w_BO, w0_O;
-    Quatf q_BO;
-    bool att_valid, diverged;
-    attitude_step(a, in, &dcm_BO, &w_BO, &q_BO, &w0_O, &att_valid, &diverged);
-    if (!att_valid || diverged) a->faults |= ADCS_FAULT_EST;
-
-    /* 3. slew outcome of the previous cycle */
-    bool slew_done = a->modes.mode == ADCS_MODE_SLEW && a->slew.started && a->slewOut.done;
-
-    /* Time-tagged (stored) mode command: issued at mode.tt_t_s, retried while refused. */
-    bool tt_now = false;
+/* The time-tagged (stored) mode command: issued at mode.tt_t_s, retried while refused.
+ * Returns true when it was issued this cycle. */
+static bool time_tagged_command(AdcsApp *a, uint64_t t)
+{
     float tt_s = a->active.mode_tt_t_s;
     uint64_t tt_us = (uint64_t)(uint32_t)tt_s * 1000000u + (uint64_t)(uint32_t)((tt_s - floorf(tt_s)) * 1.0e6f);
-    if (!a->tt_done && a->active.mode_tt_mode >= 0.0f && a->cmd_mode == ADCS_MODE_NONE && t >= tt_us &&
-        t >= a->tt_next_us) {
-        a->cmd_mode = (uint8_t)a->active.mode_tt_mode;
-        a->tt_tries++;
-        a->tt_next_us = t + 10000000u;
-        tt_now = true;
+    if (a->tt_done || a->active.mode_tt_mode < 0.0f || a->cmd_mode != ADCS_MODE_NONE || t < tt_us ||
+        t < a->tt_next_us) {
+        return false;
     }
-    AdcsModeInputs mi = {t, a->gyro.valid ? v3_norm(a->gyro.omega_B) : -1.0f, mag_ok, gyro_ok, wheels_ok,
-                         att_valid, diverged, a->act_fault, slew_done, a->slew_failed, a->cmd_mode};
+    a->cmd_mode = (uint8_t)a->active.mode_tt_mode;
+    a->tt_tries++;
+    a->tt_next_us = t + ADCS_TT_RETRY_US;
+    return true;
+}
+
+/* The mode manager's cycle, with the command bookkeeping around it. */
+static uint8_t mode_step(AdcsApp *a, uint64_t t, const SensorHealth *h, bool att_valid, bool diverged)
+{
+    bool tt_now = time_tagged_command(a, t);
+    /* The slew outcome of the previous cycle. */
+    bool slew_done = a->modes.mode == ADCS_MODE_SLEW && a->slew.started && a->slewOut.done;
+    AdcsModeInputs mi = {t,         a->gyro.valid ? v3_norm(a->gyro.omega_B) : -1.0f,
+                         h->mag_ok, h->gyro_ok, h->wheels_ok, att_valid, diverged, a->act_fault, slew_done,
+                         a->slew_failed, a->cmd_mode};
     uint32_t nev = a->modes.n_events;
     uint8_t mode = adcs_modes_update(&a->modes, &a->d.modeP, &mi);
     if (a->cmd_mode != ADCS_MODE_NONE && a->modes.n_events > nev && a->modes.last_reason == ADCS_REASON_CMD_REFUSED) {
         a->cnt.cmd_rejects++;
     }
-    if (tt_now && (a->modes.last_reason == ADCS_REASON_GROUND_CMD || a->tt_tries >= 10u)) {
+    if (tt_now && (a->modes.last_reason == ADCS_REASON_GROUND_CMD || a->tt_tries >= ADCS_TT_MAX_TRIES)) {
         a->tt_done = true;
     }
     a->cmd_mode = ADCS_MODE_NONE;
@@ -465,124 +486,183 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
     if (a->modes.entered && mode == ADCS_MODE_POINT && a->modes.last_reason == ADCS_REASON_SLEW_DONE) {
         a->cnt.slew_done++;
     }
-    if (a->modes.entered) {
-        bdot_reset(&a->bdot); /* a fresh derivative in a new mode: no stale history */
-        slew_reset(&a->slew);
-        memset(&a->slewOut, 0, sizeof a->slewOut);
-        if (mode == ADCS_MODE_SLEW) {
-            SlewPlan plan;
-            (void)slew_plan_from_attitude(&a->d.slewP, q_BO, a->d.q_TO, in->wheel_speed, a->d.inertia_B, &plan);
-            if (plan.status != ADCS_OK || slew_start(&a->slew, &a->d.slewP, &plan, q_BO, t) != ADCS_OK) {
-                a->slew_failed = true; /* the mode manager moves to POINT (hold) next cycle */
-            }
+    return mode;
+}
+
+/* What this cycle's law works from. */
+typedef struct {
+    uint64_t t;
+    Mat3f    dcm_BO;
+    Vec3f    w_BO, w0_O, h_B, wheel_speed;
+    Quatf    q_BO;
+    bool     att_valid, wheels_ok;
+    bool     fresh; /**< this magnetic period's clean magnetometer sample came this cycle */
+} LawInput;
+
+/* What it commands: the dipole (held over the period), the wheel-momentum rate, or the
+ * slew's own wheel voltages. */
+typedef struct {
+    Vec3f m, hdot;
+    bool  sat, wheels_by_slew;
+} LawOutput;
+
+/* ---- entry actions, one per mode (NULL: none besides the common resets) */
+static void enter_slew(AdcsApp *a, const LawInput *li)
+{
+    SlewPlan plan;
+    (void)slew_plan_from_attitude(&a->d.slewP, li->q_BO, a->d.q_TO, li->wheel_speed, a->d.inertia_B, &plan);
+    if (plan.status != ADCS_OK || slew_start(&a->slew, &a->d.slewP, &plan, li->q_BO, li->t) != ADCS_OK) {
+        a->slew_failed = true; /* the mode manager moves to POINT (hold) next cycle */
+    }
+    htrack_reset(&a->ht, li->h_B); /* a refused plan holds with law (6): track from here */
+}
+
+static void enter_point(AdcsApp *a, const LawInput *li) { htrack_reset(&a->ht, li->h_B); }
+
+/* ---- laws, one per mode.  The magnetic laws run once per magnetic period, on its clean
+ * sample; their dipole is held over the period. */
+static AdcsStatus law_detumble(AdcsApp *a, const LawInput *li, LawOutput *lo)
+{
+    if (!li->fresh) {
+        return ADCS_OK;
+    }
+    AdcsStatus st = bdot_update(&a->bdot, &a->d.bdotP, a->mag.b_B, li->t, a->mag.gap, &lo->m, &lo->sat);
+    return st == ADCS_E_STATE ? ADCS_OK : st; /* priming the derivative: zero dipole this period */
+}
+
+static AdcsStatus law_stabilize(AdcsApp *a, const LawInput *li, LawOutput *lo)
+{
+    return li->fresh ? magctrl_update(&a->mc, &a->d.mcP, li->dcm_BO, li->w_BO, a->mag.b_B, &lo->m, &lo->sat)
+                     : ADCS_OK;
+}
+
+/* Law (6) in the target frame T (fixed in O) on the wheels, the coils unloading them. */
+static AdcsStatus law_point(AdcsApp *a, const LawInput *li, LawOutput *lo)
+{
+    /* dcm_BT = dcm_BO dcm_OT */
+    Mat3f dcm_BT = m3_mul(li->dcm_BO, m3_transpose(q_to_dcm(a->d.q_TO)));
+    Vec3f w0_T = m3_mulv(q_to_dcm(a->d.q_TO), li->w0_O);
+    Vec3f M;
+    AdcsStatus st = ideal_law_torque(&a->d.ilP, dcm_BT, li->w_BO, w0_T, v3_zero(), &M, &lo->sat);
+    a->torque_wheel_B = M;
+    if (li->fresh) {
+        /* refused: no unloading dipole this period (the module zeroed it), law (6) goes on */
+        if (unload_update(&a->ul, &a->d.ulP, li->h_B, a->mag.b_B, &lo->m, &lo->sat) != ADCS_OK) {
+            count_law_error(a);
         }
     }
+    /* Wheels make M and absorb the unloading torque while the coils are on:
+     * dH/dt = -M - w x H + m x B. */
+    Vec3f w_BN = v3_add(li->w_BO, m3_mulv(li->dcm_BO, li->w0_O));
+    float on_c = coil_window_cycle_on_time(&a->d.winP, a->active.cycle_period_s, a->mtq_phase);
+    Vec3f tau_m = v3_scale(v3_cross(lo->m, a->mag.b_B), on_c / a->active.cycle_period_s);
+    Vec3f hdot = v3_add(v3_sub(v3_scale(M, -1.0f), v3_cross(w_BN, li->h_B)), tau_m);
+    /* Momentum tracking (core/control/htrack.h), from the momentum at mode entry. */
+    lo->hdot = htrack_update(&a->ht, &a->d.htP, li->h_B, hdot);
+    return st;
+}
 
-    /* 4. control law.  The magnetic laws run once per magnetic period, on its clean
-     * sample; their dipole is held over the period (a new mode starts with zero). */
+static AdcsStatus law_slew(AdcsApp *a, const LawInput *li, LawOutput *lo)
+{
+    if (!a->slew.started) {
+        return law_point(a, li, lo); /* no plan (refused): hold until the mode manager moves to POINT */
+    }
+    SlewInput si = {li->t, li->q_BO, li->w_BO, li->wheel_speed, li->att_valid, li->wheels_ok};
+    /* A degraded cycle still commands the slew's own fallback (feedforward, or the last
+     * voltages); it is counted like any refusing law. */
+    if (slew_update(&a->slew, &a->d.slewP, &si, &a->slewOut) != ADCS_OK) {
+        count_law_error(a);
+    }
+    lo->wheels_by_slew = true;
+    lo->m = v3_zero(); /* no magnetic torque inside the planned slew */
+    return ADCS_OK;
+}
+
+/* Per mode: what entering it does and which law it flies (its actuators and preconditions
+ * are adcs_mode_spec's). */
+typedef struct {
+    void (*enter)(AdcsApp *a, const LawInput *li);
+    AdcsStatus (*law)(AdcsApp *a, const LawInput *li, LawOutput *lo);
+} ModeActions;
+
+static const ModeActions k_mode_actions[ADCS_MODE_COUNT] = {
+    [ADCS_MODE_SAFE] = {NULL, NULL},
+    [ADCS_MODE_DETUMBLE] = {NULL, law_detumble},
+    [ADCS_MODE_STABILIZE] = {NULL, law_stabilize},
+    [ADCS_MODE_SLEW] = {enter_slew, law_slew},
+    [ADCS_MODE_POINT] = {enter_point, law_point},
+};
+
+/* Entering a mode: a fresh derivative and no slew left over, then the mode's own action. */
+static void enter_mode(AdcsApp *a, uint8_t mode, const LawInput *li)
+{
+    bdot_reset(&a->bdot);
+    slew_reset(&a->slew);
+    memset(&a->slewOut, 0, sizeof a->slewOut);
+    if (mode < (uint8_t)ADCS_MODE_COUNT && k_mode_actions[mode].enter != NULL) {
+        k_mode_actions[mode].enter(a, li);
+    }
+}
+
+/* The mode's law; a refusal is counted and commands nothing. */
+static AdcsStatus run_law(AdcsApp *a, uint8_t mode, const LawInput *li, LawOutput *lo)
+{
     if (a->modes.entered || a->mtq_phase == 0u) {
         a->m_hold_B = v3_zero(); /* new mode or new period: nothing held until the law runs */
     }
-    Vec3f m = a->m_hold_B, hdot = v3_zero();
-    bool coils_on = false, wheels_on = false, sat = false, wheels_by_slew = false;
-    bool fresh = a->mag_fresh;
-    AdcsStatus lst = ADCS_OK;
-    switch (mode) {
-    case ADCS_MODE_DETUMBLE:
-        if (fresh) {
-            lst = bdot_update(&a->bdot, &a->d.bdotP, a->mag.b_B, t, a->mag.gap, &m, &sat);
-            if (lst == ADCS_E_STATE) {
-                lst = ADCS_OK; /* priming the derivative: zero dipole this period */
-            }
-        }
-        coils_on = true;
-        break;
-    case ADCS_MODE_STABILIZE:
-        if (fresh) {
-            lst = magctrl_update(&a->mc, &a->d.mcP, dcm_BO, w_BO, a->mag.b_B, &m, &sat);
-        }
-        coils_on = true;
-        break;
-    case ADCS_MODE_SLEW:
-        if (a->slew.started) {
-            SlewInput si = {t, q_BO, w_BO, in->wheel_speed, att_valid, wheels_ok};
-            /* A degraded cycle still commands the slew's own fallback (feedforward, or the
-             * last voltages); it is counted like any refusing law. */
-            if (slew_update(&a->slew, &a->d.slewP, &si, &a->slewOut) != ADCS_OK) {
-                count_law_error(a);
-            }
-            wheels_by_slew = true;
-            wheels_on = true;
-            m = v3_zero(); /* no magnetic torque inside the planned slew */
-            break;
-        }
-        /* no plan (refused): hold with law (6) until the mode manager moves to POINT */
-        /* fall through */
-    case ADCS_MODE_POINT: {
-        /* law (6) in the target frame T (fixed in O): dcm_BT = dcm_BO dcm_OT */
-        Mat3f dcm_BT = m3_mul(dcm_BO, m3_transpose(q_to_dcm(a->d.q_TO)));
-        Vec3f w0_T = m3_mulv(q_to_dcm(a->d.q_TO), w0_O);
-        Vec3f M;
-        lst = ideal_law_torque(&a->d.ilP, dcm_BT, w_BO, w0_T, v3_zero(), &M, &sat);
-        a->torque_wheel_B = M;
-        if (fresh) {
-            /* refused: no unloading dipole this period (the module zeroed it), law (6) goes on */
-            if (unload_update(&a->ul, &a->d.ulP, h_B, a->mag.b_B, &m, &sat) != ADCS_OK) {
-                count_law_error(a);
-            }
-        }
-        /* Wheels make M and absorb the unloading torque while the coils are on:
-         * dH/dt = -M - w x H + m x B. */
-        Vec3f w_BN = v3_add(w_BO, m3_mulv(dcm_BO, w0_O));
-        float on_c = coil_window_cycle_on_time(&a->d.winP, a->active.cycle_period_s, a->mtq_phase);
-        Vec3f tau_m = v3_scale(v3_cross(m, a->mag.b_B), on_c / a->active.cycle_period_s);
-        hdot = v3_add(v3_sub(v3_scale(M, -1.0f), v3_cross(w_BN, h_B)), tau_m);
-        /* Momentum tracking (core/control/htrack.h), from the momentum at mode entry. */
-        if (a->modes.entered) {
-            htrack_reset(&a->ht, h_B);
-        }
-        hdot = htrack_update(&a->ht, &a->d.htP, h_B, hdot);
-        coils_on = true;
-        wheels_on = true;
-        break;
+    lo->m = a->m_hold_B;
+    lo->hdot = v3_zero();
+    lo->sat = false;
+    lo->wheels_by_slew = false;
+    AdcsStatus st = ADCS_OK;
+    if (mode < (uint8_t)ADCS_MODE_COUNT && k_mode_actions[mode].law != NULL) {
+        st = k_mode_actions[mode].law(a, li, lo);
+    } else {
+        lo->m = v3_zero();
     }
-    default:
-        m = v3_zero();
-        break;
-    }
-    if (lst != ADCS_OK) {
+    if (st != ADCS_OK) {
         count_law_error(a);
-        m = v3_zero();
-        hdot = v3_zero();
+        lo->m = v3_zero();
+        lo->hdot = v3_zero();
     }
-    a->m_hold_B = m;
-    a->m_law_B = m;
+    a->m_hold_B = lo->m;
+    a->m_law_B = lo->m;
+    return st;
+}
 
-    /* 5. actuators: coils inside the window, mean-torque compensation, then the limit */
+/* Coils inside the window with mean-torque compensation and the limit; wheels by momentum
+ * rate or by the slew's voltages; the actuator check's expected currents for next cycle. */
+static void command_actuators(AdcsApp *a, uint8_t mode, const LawInput *li, const LawOutput *lo)
+{
+    const AdcsModeSpec *spec = adcs_mode_spec(mode);
+    Vec3f m = lo->m;
     float on_total = coil_window_on_time(&a->d.winP);
     float on = coil_window_cycle_on_time(&a->d.winP, a->active.cycle_period_s, a->mtq_phase);
     if (adcs_param_flag(a->active.mtq_avg_comp) && on_total > 0.0f) {
         m = v3_scale(m, a->d.winP.period_s / on_total);
         (void)dipole_saturate(&m, a->active.coil_m_max, BDOT_SAT_SCALE);
     }
-    bool drive = coils_on && on > 0.0f && v3_norm(m) > 0.0f;
+    bool drive = spec->coils && on > 0.0f && v3_norm(m) > 0.0f;
     (void)coil_command(&a->act, &a->d.coilP, m, on, drive, &a->coil);
     if (a->coil.enable != 0u) {
         a->coils_ever_on = true;
-        a->t_coils_off_us = t + (uint64_t)(uint32_t)(on * 1.0e6f + 0.5f);
+        a->t_coils_off_us = li->t + (uint64_t)(uint32_t)(on * 1.0e6f + 0.5f);
     }
-    if (wheels_by_slew) {
-        (void)wheel_command_voltage(&a->act, &a->d.wheelP, a->slewOut.wheel_voltage_V, wheels_on && wheels_ok,
-                                    &a->wheel);
+    bool wheels = spec->wheels && li->wheels_ok;
+    if (lo->wheels_by_slew) {
+        (void)wheel_command_voltage(&a->act, &a->d.wheelP, a->slewOut.wheel_voltage_V, wheels, &a->wheel);
     } else {
-        (void)wheel_command(&a->act, &a->d.wheelP, h_B, hdot, wheels_on && wheels_ok, &a->wheel);
+        (void)wheel_command(&a->act, &a->d.wheelP, li->h_B, lo->hdot, wheels, &a->wheel);
     }
     a->coils_were_on = a->coil.enable != 0u;
     for (int i = 0; i < 3; i++) {
         a->i_cmd_prev.v[i] = a->coil.enable ? a->coil.duty[i] * a->d.coilP.v_supply / a->d.coilP.res_ohm[i] : 0.0f;
     }
+}
 
-    /* outputs */
+static void fill_output(const AdcsApp *a, const AdcsSensorInput *in, uint8_t mode, const LawInput *li,
+                        AdcsStatus lst, AdcsCycleOutput *out)
+{
     memset(out, 0, sizeof *out);
     out->seq = in->seq;
     out->mode = mode;
@@ -597,17 +677,56 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
         out->wheel_voltage[i] = a->wheel.voltage[i];
     }
     out->coil_on_time_s = a->coil.on_time_s;
-    out->q_BO_est = q_BO;
-    out->omega_BO_est = w_BO;
+    out->q_BO_est = li->q_BO;
+    out->omega_BO_est = li->w_BO;
     out->gyro_bias_est = a->estOut.bias_B;
     out->faults = a->faults;
-    out->att_valid = (uint8_t)att_valid;
+    out->att_valid = (uint8_t)li->att_valid;
     out->coil_enable = a->coil.enable;
     out->coil_seq = a->coil.seq;
     out->wheel_enable = a->wheel.enable;
     out->wheel_seq = a->wheel.seq;
     out->mode_reason = a->modes.last_reason;
     out->mode_events = a->modes.n_events;
+}
+
+void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
+{
+    uint64_t t = in->t_us;
+    a->cnt.cycles++;
+    a->faults &= ADCS_FAULT_PARAMS;
+    if (a->have_time && t <= a->t_prev_us) {
+        stale_time_output(a, in, out); /* repeated or backwards time: refused, safe output */
+        return;
+    }
+    if (!a->have_time) {
+        a->t_boot_us = t;
+    }
+    a->have_time = true;
+    a->t_prev_us = t;
+    if (a->staged_ready) {
+        swap_params(a, t);
+    }
+
+    LawInput li;
+    li.t = t;
+    li.wheel_speed = in->wheel_speed;
+    bool wheels_ok, diverged;
+    sensors_step(a, in, &li.h_B, &wheels_ok);
+    SensorHealth h = sensor_health(a, t, wheels_ok);
+    li.wheels_ok = h.wheels_ok;
+    attitude_step(a, in, &li.dcm_BO, &li.w_BO, &li.q_BO, &li.w0_O, &li.att_valid, &diverged);
+    if (!li.att_valid || diverged) a->faults |= ADCS_FAULT_EST;
+    li.fresh = a->mag_fresh;
+
+    uint8_t mode = mode_step(a, t, &h, li.att_valid, diverged);
+    if (a->modes.entered) {
+        enter_mode(a, mode, &li);
+    }
+    LawOutput lo;
+    AdcsStatus lst = run_law(a, mode, &li, &lo);
+    command_actuators(a, mode, &li, &lo);
+    fill_output(a, in, mode, &li, lst, out);
 }
 
 AdcsStatus adcs_app_step_hal(AdcsApp *app, const AdcsHal *hal)
