@@ -233,10 +233,66 @@ Quatf slew_reference_attitude(const SlewPlan *plan, Quatf q_start_BR, float t)
 
 /* ---- planning ----------------------------------------------------------------------- */
 
+/* Mirrored brake, no coast: w_inf tg xm1e(t1/tg) = phi0/2, monotone in t1 -> bisection. */
+static float mirrored_half_time(float wi, float tg, float phi0)
+{
+    float lo = 0.0f, hi = 0.5f * phi0 / wi + tg;
+    for (int k = 0; k < 40; k++) {
+        float mid = 0.5f * (lo + hi);
+        if (wi * tg * xm1e(mid / tg) < 0.5f * phi0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5f * (lo + hi);
+}
+
+/* MIRRORED (paper 2.5) timing: x = w_m / w_inf, coast if reaching and leaving w_m takes at
+ * most phi0. */
+static void profile_mirrored(SlewPlan *pl, float x, float w_m)
+{
+    const float tg = pl->tau, phi0 = pl->phi0, wi = pl->w_inf;
+    float phi_a_cap = (x < 1.0f) ? wi * tg * lnm(x) : phi0; /* angle to reach w_m */
+    if (x < 1.0f && 2.0f * phi_a_cap <= phi0) {
+        pl->t1 = -tg * log1pf(-x);
+        pl->w_c = w_m;
+        pl->phi_a = phi_a_cap;
+        pl->t2 = pl->t1 + (phi0 - 2.0f * phi_a_cap) / w_m;
+        pl->T = pl->t2 + pl->t1;
+        pl->flags |= SLEW_PLAN_COAST;
+    } else {
+        pl->t1 = mirrored_half_time(wi, tg, phi0);
+        pl->t2 = pl->t1;
+        pl->T = 2.0f * pl->t1;
+        pl->w_c = -wi * expm1f(-pl->t1 / tg);
+        pl->phi_a = 0.5f * phi0;
+    }
+}
+
+/* BANG timing: accelerate at +f U_ms to x w_inf, coast, brake at -f U_ms to rest. */
+static void profile_bang(SlewPlan *pl, float x, float w_m)
+{
+    const float tg = pl->tau, phi0 = pl->phi0, wi = pl->w_inf;
+    float phi_ab = (x < 1.0f) ? wi * tg * (lnm(x) + lnp(x)) : phi0;
+    if (x < 1.0f && phi_ab <= phi0) {
+        pl->w_c = w_m;
+        pl->flags |= SLEW_PLAN_COAST;
+    } else {
+        /* -tg w_inf ln(1 - x^2) = phi0 in closed form. */
+        x = sqrtf(-expm1f(-phi0 / (tg * wi)));
+        pl->w_c = x * wi;
+        phi_ab = phi0;
+    }
+    pl->t1 = -tg * log1pf(-x);
+    pl->phi_a = wi * tg * lnm(x);
+    pl->t2 = pl->t1 + (phi0 - phi_ab) / pl->w_c;
+    pl->T = pl->t2 + tg * log1pf(x);
+}
+
 /* Group I timing for acceleration fraction f and rate cap w_m. */
 static void build_profile(SlewPlan *pl, float f, float w_m)
 {
-    const float tg = pl->tau, phi0 = pl->phi0;
     float wi = pl->mu_im * f * pl->u_max_full / pl->d_major;
     pl->frac = f;
     pl->w_inf = wi;
@@ -249,47 +305,29 @@ static void build_profile(SlewPlan *pl, float f, float w_m)
         w_m = x * wi;
     }
     if (pl->brake == (uint8_t)SLEW_BRAKE_MIRRORED) {
-        float phi_a_cap = (x < 1.0f) ? wi * tg * lnm(x) : phi0; /* angle to reach w_m */
-        if (x < 1.0f && 2.0f * phi_a_cap <= phi0) {
-            pl->t1 = -tg * log1pf(-x);
-            pl->w_c = w_m;
-            pl->phi_a = phi_a_cap;
-            pl->t2 = pl->t1 + (phi0 - 2.0f * phi_a_cap) / w_m;
-            pl->T = pl->t2 + pl->t1;
-            pl->flags |= SLEW_PLAN_COAST;
-        } else {
-            /* No coast: w_inf tg xm1e(t1/tg) = phi0/2, monotone in t1 -> bisection. */
-            float lo = 0.0f, hi = 0.5f * phi0 / wi + tg;
-            for (int k = 0; k < 40; k++) {
-                float mid = 0.5f * (lo + hi);
-                if (wi * tg * xm1e(mid / tg) < 0.5f * phi0) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            pl->t1 = 0.5f * (lo + hi);
-            pl->t2 = pl->t1;
-            pl->T = 2.0f * pl->t1;
-            pl->w_c = -wi * expm1f(-pl->t1 / tg);
-            pl->phi_a = 0.5f * phi0;
-        }
+        profile_mirrored(pl, x, w_m);
     } else {
-        float phi_ab = (x < 1.0f) ? wi * tg * (lnm(x) + lnp(x)) : phi0;
-        if (x < 1.0f && phi_ab <= phi0) {
-            pl->w_c = w_m;
-            pl->flags |= SLEW_PLAN_COAST;
-        } else {
-            /* -tg w_inf ln(1 - x^2) = phi0 in closed form. */
-            x = sqrtf(-expm1f(-phi0 / (tg * wi)));
-            pl->w_c = x * wi;
-            phi_ab = phi0;
-        }
-        pl->t1 = -tg * log1pf(-x);
-        pl->phi_a = wi * tg * lnm(x);
-        pl->t2 = pl->t1 + (phi0 - phi_ab) / pl->w_c;
-        pl->T = pl->t2 + tg * log1pf(x);
+        profile_bang(pl, x, w_m);
     }
+}
+
+/* One sampled reference against the voltage, wheel-speed and torque limits; raises the
+ * peaks.  Every axis is looked at (the peaks are reported even when a limit is broken). */
+static bool sample_within_limits(const SlewParams *p, const SlewPlan *pl, const SlewRef *r,
+                                 float *u_pk, float *w_pk)
+{
+    bool ok = true;
+    for (int i = 0; i < 3; i++) {
+        float u = adcs_fabsf(r->u_ff_V.v[i]);
+        float w = adcs_fabsf(r->h_B.v[i]) / p->wheel_inertia;
+        *u_pk = (u > *u_pk) ? u : *u_pk;
+        *w_pk = (w > *w_pk) ? w : *w_pk;
+        if (!(u <= pl->u_lim_V * (1.0f + SLEW_U_SLACK)) || !(w <= p->wheel_speed_max) ||
+            (p->hdot_max > 0.0f && !(adcs_fabsf(r->tau_motor_B.v[i]) <= p->hdot_max))) {
+            ok = false;
+        }
+    }
+    return ok;
 }
 
 /* Sample every segment (both ends included); true if within all limits. */
@@ -309,15 +347,8 @@ static bool plan_feasible(const SlewParams *p, SlewPlan *pl)
             SlewRef r;
             eval_seg(pl, seg, t, &r);
             pl->evals++;
-            for (int i = 0; i < 3; i++) {
-                float u = adcs_fabsf(r.u_ff_V.v[i]);
-                float w = adcs_fabsf(r.h_B.v[i]) / p->wheel_inertia;
-                u_pk = (u > u_pk) ? u : u_pk;
-                w_pk = (w > w_pk) ? w : w_pk;
-                if (!(u <= pl->u_lim_V * (1.0f + SLEW_U_SLACK)) || !(w <= p->wheel_speed_max) ||
-                    (p->hdot_max > 0.0f && !(adcs_fabsf(r.tau_motor_B.v[i]) <= p->hdot_max))) {
-                    ok = false;
-                }
+            if (!sample_within_limits(p, pl, &r, &u_pk, &w_pk)) {
+                ok = false;
             }
         }
     }
@@ -340,20 +371,19 @@ static void plan_hold(SlewPlan *pl, AdcsStatus st)
     pl->phi_a = 0.0f;
 }
 
-AdcsStatus slew_plan(const SlewParams *p, float phi0, Vec3f e_B, Vec3f h0_B, Vec3f inertia_B,
-                     SlewPlan *plan)
+/* Before any check: a hold about y whose reference evaluates finitely. */
+static void plan_init(SlewPlan *pl)
 {
-    SlewPlan *pl = plan;
     memset(pl, 0, sizeof *pl);
     pl->r_xi = m3_identity();
     pl->e_B = v3_make(0.0f, 1.0f, 0.0f);
     pl->tau = 1.0f;
     pl->mu_im = 1.0f;
-    AdcsStatus st = slew_params_check(p);
-    if (st != ADCS_OK) {
-        plan_hold(pl, st);
-        return st;
-    }
+}
+
+/* The motor's constants, cached for the reference; u_lim_V keeps the feedback margin. */
+static void plan_motor(SlewPlan *pl, const SlewParams *p)
+{
     pl->tau = p->motor_tau_s;
     pl->mu_im = p->speed_gain * p->wheel_inertia;
     pl->brake = p->brake;
@@ -361,40 +391,51 @@ AdcsStatus slew_plan(const SlewParams *p, float phi0, Vec3f e_B, Vec3f h0_B, Vec
     pl->wheel_inertia = p->wheel_inertia;
     pl->u_max_full = p->u_max_V;
     pl->u_lim_V = p->u_max_V * (1.0f - p->u_margin);
+}
+
+/* Finite inputs, then a positive inertia (H0 and the inertia are kept in the plan from the
+ * moment they are finite, also when the inertia is refused). */
+static AdcsStatus plan_body(SlewPlan *pl, float phi0, Vec3f e_B, Vec3f h0_B, Vec3f inertia_B)
+{
     if (!adcs_isfinitef(phi0) || !v3_is_finite(e_B) || !v3_is_finite(h0_B) ||
         !v3_is_finite(inertia_B)) {
-        plan_hold(pl, ADCS_E_NONFINITE);
         return ADCS_E_NONFINITE;
     }
     pl->h0_B = h0_B;
     pl->inertia_B = inertia_B;
     for (int i = 0; i < 3; i++) {
         if (!(inertia_B.v[i] > 0.0f)) {
-            plan_hold(pl, ADCS_E_RANGE);
             return ADCS_E_RANGE;
         }
     }
-    if (phi0 < 0.0f) { /* a negative turn is a positive one about -e */
-        phi0 = -phi0;
+    return ADCS_OK;
+}
+
+/* Angle (made >= 0: a negative turn is a positive one about -e, at most a full turn) and
+ * unit axis (any axis for a turn below SLEW_PHI_EPS). */
+static AdcsStatus plan_axis_angle(float *phi0, Vec3f e_B, Vec3f *e)
+{
+    if (*phi0 < 0.0f) {
+        *phi0 = -*phi0;
         e_B = v3_scale(e_B, -1.0f);
     }
-    if (phi0 > 2.0f * ADCS_PI_F) {
-        plan_hold(pl, ADCS_E_RANGE);
+    if (*phi0 > 2.0f * ADCS_PI_F) {
         return ADCS_E_RANGE;
     }
-    Vec3f e;
-    if (v3_normalize(e_B, &e) != ADCS_OK) {
-        if (phi0 < SLEW_PHI_EPS) { /* nothing to do, any axis */
-            e = v3_make(0.0f, 0.0f, 1.0f);
+    if (v3_normalize(e_B, e) != ADCS_OK) {
+        if (*phi0 < SLEW_PHI_EPS) { /* nothing to do, any axis */
+            *e = v3_make(0.0f, 0.0f, 1.0f);
         } else {
-            plan_hold(pl, ADCS_E_ZERO);
             return ADCS_E_ZERO;
         }
     }
-    pl->e_B = e;
+    return ADCS_OK;
+}
 
-    /* Torque direction of group I and the major axis of (2.2). */
-    pl->ie_B = v3_hadamard(inertia_B, e);
+/* Torque direction of group I, I e / |I e|, and the major axis s of (2.2) with D. */
+static void plan_major_axis(SlewPlan *pl)
+{
+    pl->ie_B = v3_hadamard(pl->inertia_B, pl->e_B);
     float ie_n = v3_norm(pl->ie_B);
     pl->beta_B = v3_scale(pl->ie_B, 1.0f / ie_n);
     pl->major_axis = 0;
@@ -404,24 +445,37 @@ AdcsStatus slew_plan(const SlewParams *p, float phi0, Vec3f e_B, Vec3f h0_B, Vec
         }
     }
     pl->d_major = adcs_fabsf(pl->ie_B.v[pl->major_axis]);
+}
 
-    /* xi frame: xi2 = e, xi1 = the part of H0 normal to e (so H0_xi1 >= 0, H0_xi3 = 0),
-     * xi3 = xi1 x xi2.  Solves (2.10) without the paper's division by v1. */
+/* xi1 when H0 has no part normal to e: any unit vector normal to e (from the basis axis
+ * least aligned with e). */
+static Vec3f any_normal(Vec3f e)
+{
+    int k = 0;
+    for (int i = 1; i < 3; i++) {
+        if (adcs_fabsf(e.v[i]) < adcs_fabsf(e.v[k])) {
+            k = i;
+        }
+    }
+    Vec3f ax = v3_zero();
+    ax.v[k] = 1.0f;
+    Vec3f n;
+    (void)v3_normalize(v3_cross(e, ax), &n);
+    return n;
+}
+
+/* xi frame: xi2 = e, xi1 = the part of H0 normal to e (so H0_xi1 >= 0, H0_xi3 = 0),
+ * xi3 = xi1 x xi2.  Solves (2.10) without the paper's division by v1. */
+static void plan_xi_frame(SlewPlan *pl)
+{
+    const Vec3f e = pl->e_B, h0_B = pl->h0_B;
     Vec3f h_perp = v3_sub(h0_B, v3_scale(e, v3_dot(h0_B, e)));
     Vec3f gam;
     if (v3_norm(h_perp) > SLEW_H0_PLANE_EPS) {
         (void)v3_normalize(h_perp, &gam);
     } else {
         /* H0 along e (or zero): no gyroscopic torque; any xi1 normal to e. */
-        int k = 0;
-        for (int i = 1; i < 3; i++) {
-            if (adcs_fabsf(e.v[i]) < adcs_fabsf(e.v[k])) {
-                k = i;
-            }
-        }
-        Vec3f ax = v3_zero();
-        ax.v[k] = 1.0f;
-        (void)v3_normalize(v3_cross(e, ax), &gam);
+        gam = any_normal(e);
         pl->flags |= SLEW_PLAN_NO_H0_PLANE;
     }
     Vec3f mu = v3_cross(gam, e);
@@ -435,57 +489,109 @@ AdcsStatus slew_plan(const SlewParams *p, float phi0, Vec3f e_B, Vec3f h0_B, Vec
         pl->h0_xi.v[0] = 0.0f; /* no normal part by construction */
     }
     pl->h0_xi.v[2] = 0.0f;
+}
 
-    /* Holding H0 at all must be within the limits. */
+/* Holding H0 at all must be within the limits: |H0_s| / (mu I_M) <= U_ms (1 - margin) and
+ * |H0_s| / I_M <= the wheel speed limit, per wheel (raises u_peak_V). */
+static bool plan_h0_holdable(const SlewParams *p, SlewPlan *pl)
+{
     for (int i = 0; i < 3; i++) {
-        float u = adcs_fabsf(h0_B.v[i]) / pl->mu_im;
+        float u = adcs_fabsf(pl->h0_B.v[i]) / pl->mu_im;
         pl->u_peak_V = (u > pl->u_peak_V) ? u : pl->u_peak_V;
         if (!(u <= pl->u_lim_V) ||
-            !(adcs_fabsf(h0_B.v[i]) / p->wheel_inertia <= p->wheel_speed_max)) {
-            plan_hold(pl, ADCS_E_RANGE);
-            return ADCS_E_RANGE;
+            !(adcs_fabsf(pl->h0_B.v[i]) / p->wheel_inertia <= p->wheel_speed_max)) {
+            return false;
         }
     }
-    if (phi0 < SLEW_PHI_EPS) {
-        plan_hold(pl, ADCS_OK);
-        return ADCS_OK;
-    }
-    pl->phi0 = phi0;
+    return true;
+}
 
-    /* Re-plan: keep the rate limit, lower f by bisection; if even f_min fails, halve the
-     * coast rate and repeat.  Bounded by SLEW_PLAN_MAX_EVALS. */
+/* At rate cap w_m: the full acceleration if feasible, else the largest feasible fraction
+ * in [SLEW_FRAC_MIN, 1) by bisection; false if even SLEW_FRAC_MIN breaks a limit. */
+static bool plan_at_rate(const SlewParams *p, SlewPlan *pl, float w_m)
+{
+    build_profile(pl, 1.0f, w_m);
+    if (plan_feasible(p, pl)) {
+        return true;
+    }
+    build_profile(pl, SLEW_FRAC_MIN, w_m);
+    if (!plan_feasible(p, pl)) {
+        return false;
+    }
+    float lo = SLEW_FRAC_MIN, hi = 1.0f;
+    for (int k = 0; k < SLEW_PLAN_BISECT_STEPS; k++) {
+        float mid = 0.5f * (lo + hi);
+        build_profile(pl, mid, w_m);
+        if (plan_feasible(p, pl)) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    build_profile(pl, lo, w_m);
+    (void)plan_feasible(p, pl); /* refresh the peaks for the chosen f */
+    pl->flags |= SLEW_PLAN_REDUCED_ACC;
+    return true;
+}
+
+/* Re-plan: keep the rate limit, lower f by bisection; if even f_min fails, halve the
+ * coast rate and repeat.  Bounded by SLEW_PLAN_MAX_EVALS. */
+static bool plan_search(const SlewParams *p, SlewPlan *pl)
+{
     float w_m = p->rate_max;
     for (int r = 0; r < SLEW_PLAN_RATE_STEPS; r++) {
         if (r > 0) {
             pl->flags |= SLEW_PLAN_REDUCED_RATE;
         }
-        build_profile(pl, 1.0f, w_m);
-        if (plan_feasible(p, pl)) {
-            pl->status = ADCS_OK;
-            return ADCS_OK;
-        }
-        build_profile(pl, SLEW_FRAC_MIN, w_m);
-        if (plan_feasible(p, pl)) {
-            float lo = SLEW_FRAC_MIN, hi = 1.0f;
-            for (int k = 0; k < SLEW_PLAN_BISECT_STEPS; k++) {
-                float mid = 0.5f * (lo + hi);
-                build_profile(pl, mid, w_m);
-                if (plan_feasible(p, pl)) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            build_profile(pl, lo, w_m);
-            (void)plan_feasible(p, pl); /* refresh the peaks for the chosen f */
-            pl->flags |= SLEW_PLAN_REDUCED_ACC;
-            pl->status = ADCS_OK;
-            return ADCS_OK;
+        if (plan_at_rate(p, pl, w_m)) {
+            return true;
         }
         w_m *= 0.5f;
     }
-    plan_hold(pl, ADCS_E_RANGE);
-    return ADCS_E_RANGE;
+    return false;
+}
+
+/* Checks and geometry, in order: parameters, finite inputs and inertia, angle and axis,
+ * major axis and xi frame, holding H0. */
+static AdcsStatus plan_geometry(const SlewParams *p, float *phi0, Vec3f e_B, Vec3f h0_B,
+                                Vec3f inertia_B, SlewPlan *pl)
+{
+    AdcsStatus st = slew_params_check(p);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    plan_motor(pl, p);
+    st = plan_body(pl, *phi0, e_B, h0_B, inertia_B);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    Vec3f e;
+    st = plan_axis_angle(phi0, e_B, &e);
+    if (st != ADCS_OK) {
+        return st;
+    }
+    pl->e_B = e;
+    plan_major_axis(pl);
+    plan_xi_frame(pl);
+    return plan_h0_holdable(p, pl) ? ADCS_OK : ADCS_E_RANGE;
+}
+
+AdcsStatus slew_plan(const SlewParams *p, float phi0, Vec3f e_B, Vec3f h0_B, Vec3f inertia_B,
+                     SlewPlan *plan)
+{
+    plan_init(plan);
+    AdcsStatus st = plan_geometry(p, &phi0, e_B, h0_B, inertia_B, plan);
+    if (st != ADCS_OK || phi0 < SLEW_PHI_EPS) { /* refused, or already there */
+        plan_hold(plan, st);
+        return st;
+    }
+    plan->phi0 = phi0;
+    if (!plan_search(p, plan)) {
+        plan_hold(plan, ADCS_E_RANGE);
+        return ADCS_E_RANGE;
+    }
+    plan->status = ADCS_OK;
+    return ADCS_OK;
 }
 
 AdcsStatus slew_plan_from_attitude(const SlewParams *p, Quatf q_BR_now, Quatf q_BR_target,
@@ -551,6 +657,174 @@ static float clamp_sat(float u, float umax, bool *sat)
     return adcs_clampf(u, -umax, umax);
 }
 
+/* Not slewing: hold the wheels where they are (0 V would spin them down and dump their
+ * momentum into the body). */
+static AdcsStatus update_idle(const SlewParams *p, const SlewInput *in, bool wheels_ok,
+                              SlewOutput *out)
+{
+    const float umax = p->u_max_V;
+    for (int i = 0; i < 3; i++) {
+        float u = wheels_ok ? in->wheel_speed.v[i] / p->speed_gain : 0.0f;
+        out->wheel_voltage_V[i] = adcs_clampf(u, -umax, umax);
+    }
+    out->status = ADCS_E_STATE;
+    return out->status;
+}
+
+/* Time went back or did not advance: repeat the last command. */
+static bool sample_stale(const SlewState *s, const SlewInput *in)
+{
+    return in->t_us < s->t_prev_us || (in->t_us == s->t_prev_us && s->n_cycles > 0u);
+}
+
+static AdcsStatus update_stale(SlewState *s, SlewOutput *out)
+{
+    s->n_rejected++;
+    s->faults |= SLEW_FAULT_STALE;
+    for (int i = 0; i < 3; i++) {
+        out->wheel_voltage_V[i] = s->u_prev_V[i];
+    }
+    out->done = s->done;
+    out->faults = s->faults;
+    out->status = ADCS_E_STALE;
+    return out->status;
+}
+
+/* Wheel momentum I_M Omega from the tachometers; without them the plan's momentum
+ * (feedforward only), counted, with the cycle's status in *st. */
+static Vec3f measured_momentum(SlewState *s, const SlewParams *p, const SlewInput *in,
+                               bool wheels_ok, const SlewRef *r0, AdcsStatus *st)
+{
+    if (wheels_ok) {
+        return v3_scale(in->wheel_speed, p->wheel_inertia);
+    }
+    s->n_degraded++;
+    s->faults |= SLEW_FAULT_WHEEL_INV;
+    *st = in->wheel_valid ? ADCS_E_NONFINITE : ADCS_E_INVALID;
+    if (in->wheel_valid) { /* flagged valid but not finite: a rejected sample */
+        s->n_rejected++;
+        s->faults |= SLEW_FAULT_NONFINITE;
+    }
+    return r0->h_B;
+}
+
+/* Small rotation of the body relative to the reference attitude at phi (out->att_err_B),
+ * returned clamped to att_err_max. */
+static Vec3f attitude_error(const SlewState *s, const SlewParams *p, Quatf q_est, float phi,
+                            SlewOutput *out)
+{
+    Quatf q_ref = q_mul(s->q_start_BR, q_from_axis_angle(s->plan.e_B, phi));
+    /* q_BR = q_B'R (x) q_BB'  ->  q_BB' = conj(q_B'R) (x) q_BR (body relative to ref). */
+    Quatf qe = q_mul(q_conj(q_ref), q_est);
+    float sg = (qe.q[0] < 0.0f) ? -2.0f : 2.0f;
+    Vec3f th = v3_make(sg * qe.q[1], sg * qe.q[2], sg * qe.q[3]);
+    float thn = v3_norm(th);
+    out->att_err_B = th;
+    if (thn > p->att_err_max) {
+        th = v3_scale(th, p->att_err_max / thn);
+    }
+    return th;
+}
+
+/* The reference rate the gyro is compared with.  An integrating gyro's rate is the mean
+ * over the last cycle.  Against the instantaneous reference the loop saw the body half a
+ * cycle of acceleration late, drove it on and overshot phi'_m by 10 % after the
+ * acceleration; compared with the reference's mean over the same cycle, both lag alike. */
+static Vec3f reference_rate(const SlewPlan *pl, const SlewParams *p, const SlewRef *r0, float t)
+{
+    Vec3f w_ref = r0->omega_B;
+    if (p->rate_mean != 0u) { /* before the start the reference is at rest */
+        float phi_prev = reference_phi(pl, t - p->cycle_dt_s);
+        w_ref = v3_scale(pl->e_B, (r0->phi - phi_prev) / p->cycle_dt_s);
+    }
+    return w_ref;
+}
+
+/* The loop tracks the rate command w_c = w_ref - k_att th, held within the slew rate limit
+ * so that catching up an attitude lag never drives the body past phi'_m.  Body momentum is
+ * K - H: raising H by I (w - w_c) removes that much body rate; k_rate < 1 spreads it over
+ * cycles (gyro noise, model error).  Returns that momentum step. */
+static Vec3f feedback_momentum(const SlewPlan *pl, const SlewParams *p, Vec3f omega, Vec3f w_ref,
+                               Vec3f th)
+{
+    Vec3f w_c = v3_sub(w_ref, v3_scale(th, p->k_att));
+    float wcn = v3_norm(w_c);
+    if (wcn > p->rate_max) {
+        w_c = v3_scale(w_c, p->rate_max / wcn);
+    }
+    return v3_scale(v3_hadamard(pl->inertia_B, v3_sub(omega, w_c)), p->k_rate);
+}
+
+/* Done: past T with the attitude and rate errors within done_att_rad / done_rate. */
+static bool slew_settled(const SlewPlan *pl, const SlewParams *p, float t, const SlewOutput *out)
+{
+    return t >= pl->T && v3_norm(out->att_err_B) <= p->done_att_rad &&
+           v3_norm(out->rate_err_B) <= p->done_rate;
+}
+
+/* Attitude and rate feedback with the done test; false (and *dh_fb untouched) if the
+ * attitude or the rate is unusable. */
+static bool attitude_feedback(SlewState *s, const SlewParams *p, const SlewInput *in,
+                              const SlewRef *r0, float t, SlewOutput *out, Vec3f *dh_fb)
+{
+    const SlewPlan *pl = &s->plan;
+    Quatf q_est;
+    bool att_ok = in->att_valid && v3_is_finite(in->omega_BR_B) &&
+                  q_normalize(in->q_BR, &q_est) == ADCS_OK;
+    if (!att_ok) {
+        return false;
+    }
+    Vec3f th = attitude_error(s, p, q_est, r0->phi, out);
+    Vec3f w_ref = reference_rate(pl, p, r0, t);
+    out->rate_err_B = v3_sub(in->omega_BR_B, w_ref);
+    *dh_fb = feedback_momentum(pl, p, in->omega_BR_B, w_ref, th);
+    out->feedback = true;
+    if (slew_settled(pl, p, t, out)) {
+        s->done = true;
+    }
+    return true;
+}
+
+/* Feedforward only this cycle: counted, and the status if the wheels left it OK. */
+static void attitude_lost(SlewState *s, const SlewInput *in, AdcsStatus *st)
+{
+    s->n_degraded++;
+    s->faults |= SLEW_FAULT_ATT_INV;
+    if (in->att_valid) {
+        s->n_rejected++;
+        s->faults |= SLEW_FAULT_NONFINITE;
+        if (*st == ADCS_OK) {
+            *st = ADCS_E_NONFINITE;
+        }
+    } else if (*st == ADCS_OK) {
+        *st = ADCS_E_INVALID;
+    }
+}
+
+/* Zero-order-hold exact inverse of (2.3): constant U over dt takes H to
+ * a H + (1 - a) mu I_M U, a = exp(-dt/T_g); aim at H_meas + dH_ref + dH_fb.  Clamped to
+ * +-U_ms (counted), kept for a stale sample. */
+static void motor_voltages(SlewState *s, const SlewParams *p, Vec3f h_meas, const SlewRef *r0,
+                           const SlewRef *r1, Vec3f dh_fb, SlewOutput *out)
+{
+    const SlewPlan *pl = &s->plan;
+    float g = -pl->mu_im * expm1f(-p->cycle_dt_s / pl->tau);
+    /* With rotor coupling the motor must also carry the rotor along with the body. */
+    float kc = (pl->rotor_coupling != 0u) ? pl->wheel_inertia : 0.0f;
+    bool sat = false;
+    for (int i = 0; i < 3; i++) {
+        float u = h_meas.v[i] / pl->mu_im +
+                  (r1->h_B.v[i] - r0->h_B.v[i] + kc * (r1->omega_B.v[i] - r0->omega_B.v[i]) +
+                   dh_fb.v[i]) / g;
+        out->wheel_voltage_V[i] = clamp_sat(u, p->u_max_V, &sat);
+        s->u_prev_V[i] = out->wheel_voltage_V[i];
+    }
+    if (sat) {
+        s->n_saturated++;
+        s->faults |= SLEW_FAULT_SATURATED;
+    }
+}
+
 AdcsStatus slew_update(SlewState *s, const SlewParams *p, const SlewInput *in, SlewOutput *out)
 {
     memset(out, 0, sizeof *out);
@@ -559,130 +833,32 @@ AdcsStatus slew_update(SlewState *s, const SlewParams *p, const SlewInput *in, S
         out->status = ADCS_E_PARAM;
         return out->status;
     }
-    const float umax = p->u_max_V;
     bool wheels_ok = in->wheel_valid && v3_is_finite(in->wheel_speed);
-
     if (!s->started) {
-        /* Not slewing: hold the wheels where they are (0 V would spin them down and dump
-         * their momentum into the body). */
-        for (int i = 0; i < 3; i++) {
-            float u = wheels_ok ? in->wheel_speed.v[i] / p->speed_gain : 0.0f;
-            out->wheel_voltage_V[i] = adcs_clampf(u, -umax, umax);
-        }
-        out->status = ADCS_E_STATE;
-        return out->status;
+        return update_idle(p, in, wheels_ok, out);
     }
     out->faults = s->faults;
-    if (in->t_us < s->t_prev_us || (in->t_us == s->t_prev_us && s->n_cycles > 0u)) {
-        /* Time went back or did not advance: repeat the last command. */
-        s->n_rejected++;
-        s->faults |= SLEW_FAULT_STALE;
-        for (int i = 0; i < 3; i++) {
-            out->wheel_voltage_V[i] = s->u_prev_V[i];
-        }
-        out->done = s->done;
-        out->faults = s->faults;
-        out->status = ADCS_E_STALE;
-        return out->status;
+    if (sample_stale(s, in)) {
+        return update_stale(s, out);
     }
     s->t_prev_us = in->t_us;
     s->n_cycles++;
-    const SlewPlan *pl = &s->plan;
     float t = (float)(in->t_us - s->t0_us) * 1.0e-6f;
     out->t_s = t;
 
+    /* The reference now and one cycle ahead (the feedforward's target). */
     SlewRef r0, r1;
-    slew_reference(pl, t, &r0);
-    slew_reference(pl, t + p->cycle_dt_s, &r1);
+    slew_reference(&s->plan, t, &r0);
+    slew_reference(&s->plan, t + p->cycle_dt_s, &r1);
     out->phi_ref = r0.phi;
 
     AdcsStatus st = ADCS_OK;
-    Vec3f h_meas;
-    if (wheels_ok) {
-        h_meas = v3_scale(in->wheel_speed, p->wheel_inertia);
-    } else {
-        /* No tachometers: assume the wheels followed the plan (feedforward only). */
-        h_meas = r0.h_B;
-        s->n_degraded++;
-        s->faults |= SLEW_FAULT_WHEEL_INV;
-        st = in->wheel_valid ? ADCS_E_NONFINITE : ADCS_E_INVALID;
-        if (in->wheel_valid) { /* flagged valid but not finite: a rejected sample */
-            s->n_rejected++;
-            s->faults |= SLEW_FAULT_NONFINITE;
-        }
-    }
-
+    Vec3f h_meas = measured_momentum(s, p, in, wheels_ok, &r0, &st);
     Vec3f dh_fb = v3_zero();
-    Quatf q_est;
-    bool att_ok = in->att_valid && v3_is_finite(in->omega_BR_B) &&
-                  q_normalize(in->q_BR, &q_est) == ADCS_OK;
-    if (att_ok) {
-        Quatf q_ref = q_mul(s->q_start_BR, q_from_axis_angle(pl->e_B, r0.phi));
-        /* q_BR = q_B'R (x) q_BB'  ->  q_BB' = conj(q_B'R) (x) q_BR (body relative to ref). */
-        Quatf qe = q_mul(q_conj(q_ref), q_est);
-        float sg = (qe.q[0] < 0.0f) ? -2.0f : 2.0f;
-        Vec3f th = v3_make(sg * qe.q[1], sg * qe.q[2], sg * qe.q[3]);
-        float thn = v3_norm(th);
-        out->att_err_B = th;
-        if (thn > p->att_err_max) {
-            th = v3_scale(th, p->att_err_max / thn);
-        }
-        /* An integrating gyro's rate is the mean over the last cycle.  Against the
-         * instantaneous reference the loop saw the body half a cycle of acceleration late,
-         * drove it on and overshot phi'_m by 10 % after the acceleration; compared with the
-         * reference's mean over the same cycle, both lag alike. */
-        Vec3f w_ref = r0.omega_B;
-        if (p->rate_mean != 0u) { /* before the start the reference is at rest */
-            float phi_prev = reference_phi(pl, t - p->cycle_dt_s);
-            w_ref = v3_scale(pl->e_B, (r0.phi - phi_prev) / p->cycle_dt_s);
-        }
-        out->rate_err_B = v3_sub(in->omega_BR_B, w_ref);
-        /* The loop tracks the rate command w_c = w_ref - k_att th, held within the slew rate
-         * limit so that catching up an attitude lag never drives the body past phi'_m.
-         * Body momentum is K - H: raising H by I (w - w_c) removes that much body rate;
-         * k_rate < 1 spreads it over cycles (gyro noise, model error). */
-        Vec3f w_c = v3_sub(w_ref, v3_scale(th, p->k_att));
-        float wcn = v3_norm(w_c);
-        if (wcn > p->rate_max) {
-            w_c = v3_scale(w_c, p->rate_max / wcn);
-        }
-        dh_fb = v3_scale(v3_hadamard(pl->inertia_B, v3_sub(in->omega_BR_B, w_c)), p->k_rate);
-        out->feedback = true;
-        if (t >= pl->T && v3_norm(out->att_err_B) <= p->done_att_rad &&
-            v3_norm(out->rate_err_B) <= p->done_rate) {
-            s->done = true;
-        }
-    } else {
-        s->n_degraded++;
-        s->faults |= SLEW_FAULT_ATT_INV;
-        if (in->att_valid) {
-            s->n_rejected++;
-            s->faults |= SLEW_FAULT_NONFINITE;
-            if (st == ADCS_OK) {
-                st = ADCS_E_NONFINITE;
-            }
-        } else if (st == ADCS_OK) {
-            st = ADCS_E_INVALID;
-        }
+    if (!attitude_feedback(s, p, in, &r0, t, out, &dh_fb)) {
+        attitude_lost(s, in, &st);
     }
-
-    /* Zero-order-hold exact inverse of (2.3): constant U over dt takes H to
-     * a H + (1 - a) mu I_M U, a = exp(-dt/T_g); aim at H_meas + dH_ref + dH_fb. */
-    float g = -pl->mu_im * expm1f(-p->cycle_dt_s / pl->tau);
-    /* With rotor coupling the motor must also carry the rotor along with the body. */
-    float kc = (pl->rotor_coupling != 0u) ? pl->wheel_inertia : 0.0f;
-    bool sat = false;
-    for (int i = 0; i < 3; i++) {
-        float u = h_meas.v[i] / pl->mu_im +
-                  (r1.h_B.v[i] - r0.h_B.v[i] + kc * (r1.omega_B.v[i] - r0.omega_B.v[i]) +
-                   dh_fb.v[i]) / g;
-        out->wheel_voltage_V[i] = clamp_sat(u, umax, &sat);
-        s->u_prev_V[i] = out->wheel_voltage_V[i];
-    }
-    if (sat) {
-        s->n_saturated++;
-        s->faults |= SLEW_FAULT_SATURATED;
-    }
+    motor_voltages(s, p, h_meas, &r0, &r1, dh_fb, out);
     out->done = s->done;
     out->faults = s->faults;
     out->status = st;
