@@ -612,6 +612,163 @@ START_TEST(test_update_bad_input)
 }
 END_TEST
 
+/* A slew about the z principal axis with H0 = 0 is single-axis: D = I_z, w_inf = mu I_M U /
+ * I_z, and both profiles' times follow by hand from phi' = w_inf (1 - e^-t/Tg) (accel) and
+ * the brake's own first-order solution; the planner gets them from its float helpers. */
+START_TEST(test_single_axis_profile_times_by_hand)
+{
+    for (int brake = 0; brake < 2; brake++) {
+        SlewParams p = params();
+        p.brake = (uint8_t)brake;
+        p.rotor_coupling = 0; /* (2.3) literally: the accel voltage is exactly U_ms */
+        p.u_margin = 0.0f;
+        const double phi0 = 100.0 * DEG, tg = 3.33, wm = 0.08;
+        SlewPlan pl;
+        ck_assert_int_eq(slew_plan(&p, (float)phi0, v3_make(0, 0, 1), v3_zero(),
+                                   v3_make(50.0f, 70.0f, 90.0f), &pl), ADCS_OK);
+        ck_assert(pl.flags & SLEW_PLAN_COAST);
+        ck_assert(!(pl.flags & (SLEW_PLAN_REDUCED_ACC | SLEW_PLAN_REDUCED_RATE)));
+        ck_assert_int_eq(pl.major_axis, 2);
+        double mu = 6000.0 * 2.0 * 3.14159265358979 / 60.0 / 24.0;
+        double winf = mu * 0.15 * 24.0 / 90.0; /* 1.047 rad/s */
+        double x = wm / winf;
+        double t1 = -tg * log(1.0 - x);                    /* w_inf (1 - e^-t1/Tg) = w_m */
+        double phi_acc = winf * (t1 - tg * x);             /* integral of the rise */
+        double t_brake, phi_brake;
+        if (brake == SLEW_BRAKE_MIRRORED) {
+            t_brake = t1;
+            phi_brake = phi_acc;
+        } else { /* phi' = -w_inf + (w_m + w_inf) e^-s/Tg reaches 0 at s = Tg ln(1 + x) */
+            t_brake = tg * log(1.0 + x);
+            phi_brake = -winf * t_brake + (wm + winf) * tg * (1.0 - exp(-t_brake / tg));
+        }
+        double t2 = t1 + (phi0 - phi_acc - phi_brake) / wm;
+        ck_near(pl.w_inf, winf, 1e-5 * winf);
+        ck_near(pl.t1, t1, 1e-4 * t1);
+        ck_near(pl.t2, t2, 1e-4 * t2);
+        ck_near(pl.T, t2 + t_brake, 1e-4 * t2);
+        /* The reference on each segment: rise, coast line, end at phi0 at rest. */
+        SlewRef r;
+        slew_reference(&pl, (float)(0.5 * t1), &r);
+        ck_assert_int_eq(r.segment, 0);
+        ck_near(r.phi_dot, winf * (1.0 - exp(-0.5 * t1 / tg)), 1e-5 * wm);
+        ck_near(r.u_ff_V.v[2], -24.0, 1e-4); /* (2.2): the major wheel at -sign(I e) U_ms */
+        double tc = 0.5 * (t1 + t2);
+        slew_reference(&pl, (float)tc, &r);
+        ck_assert_int_eq(r.segment, 1);
+        ck_near(r.phi, phi_acc + wm * (tc - t1), 1e-5 * phi0);
+        ck_near(r.phi_dot, wm, 1e-6);
+        slew_reference(&pl, (float)(t2 + t_brake), &r);
+        ck_near(r.phi, phi0, 1e-5 * phi0);
+        ck_near(r.phi_dot, 0.0, 1e-6);
+    }
+}
+END_TEST
+
+/* Holding H0 before any turn: per wheel |H0_s| / (mu I_M) <= U_ms (1 - margin) and
+ * |H0_s| / I_M <= wheel_speed_max, limits worked out by hand from the parameters.  A zero
+ * angle isolates the check: the plan is the hold itself. */
+START_TEST(test_plan_h0_hold_limits)
+{
+    SlewParams p = params();
+    Vec3f I = v3_make(50.0f, 70.0f, 90.0f), e = v3_make(1, 0, 0);
+    double mu_im = 6000.0 * 2.0 * 3.14159265358979 / 60.0 / 24.0 * 0.15; /* 3.927 N m s/V */
+    double h_u = 24.0 * (1.0 - 0.05) * mu_im;                             /* 89.5 N m s */
+    SlewPlan pl;
+    ck_assert_int_eq(slew_plan(&p, 0.0f, e, v3_make(0, (float)(0.99 * h_u), 0), I, &pl),
+                     ADCS_OK);
+    ck_near(pl.T, 0.0, 0.0);
+    ck_near(pl.u_peak_V, 0.99 * h_u / mu_im, 1e-4); /* 22.57 V */
+    ck_assert_int_eq(slew_plan(&p, 0.0f, e, v3_make(0, 0, (float)(-1.01 * h_u)), I, &pl),
+                     ADCS_E_RANGE);
+    ck_assert_int_eq(pl.status, ADCS_E_RANGE);
+    /* A slower wheel: 100 rad/s * 0.15 kg m^2 = 15 N m s, below the voltage's 89.5. */
+    p.wheel_speed_max = 100.0f;
+    ck_assert_int_eq(slew_plan(&p, 0.0f, e, v3_make(14.9f, 0, 0), I, &pl), ADCS_OK);
+    ck_assert_int_eq(slew_plan(&p, 0.0f, e, v3_make(15.1f, 0, 0), I, &pl), ADCS_E_RANGE);
+}
+END_TEST
+
+/* Feedforward only (attitude invalid): the voltage held over one cycle must take the
+ * measured wheel momentum to the reference's one cycle ahead under the exact solution of
+ * (2.3), H(t + dt) = a H(t) + (1 - a) mu I_M U, a = exp(-dt/Tg), computed here in double. */
+START_TEST(test_update_zoh_voltage_lands_on_reference)
+{
+    SlewParams p = params();
+    p.rotor_coupling = 0;
+    SlewPlan pl = plan_example(&p, v3_make(20.0f, 0.0f, 0.0f));
+    ck_assert_int_eq(pl.status, ADCS_OK);
+    SlewState st;
+    ck_assert_int_eq(slew_start(&st, &p, &pl, q_identity(), 0u), ADCS_OK);
+    const double mu_im = (double)p.speed_gain * 0.15, a = exp(-0.1 / 3.33);
+    const float ts[3] = {0.5f * pl.t1, 0.5f * (pl.t1 + pl.t2), pl.t2 + 0.3f * (pl.T - pl.t2)};
+    for (int k = 0; k < 3; k++) {
+        float t = (float)(int)(ts[k] * 10.0f) * 0.1f; /* on the 10 Hz grid */
+        SlewRef r0, r1;
+        slew_reference(&pl, t, &r0);
+        slew_reference(&pl, t + 0.1f, &r1);
+        SlewInput in;
+        memset(&in, 0, sizeof in);
+        in.t_us = (uint64_t)(t * 10.0f + 0.5f) * 100000u;
+        in.q_BR = q_identity();
+        in.wheel_valid = true; /* att_valid false: no feedback */
+        in.wheel_speed = v3_scale(r0.h_B, 1.0f / p.wheel_inertia);
+        SlewOutput out;
+        ck_assert_int_eq(slew_update(&st, &p, &in, &out), ADCS_E_INVALID);
+        ck_assert(!out.feedback);
+        for (int i = 0; i < 3; i++) {
+            double u = out.wheel_voltage_V[i];
+            ck_assert(fabs(u) < 24.0);
+            double h_next = a * (double)r0.h_B.v[i] + (1.0 - a) * mu_im * u;
+            ck_near(h_next, r1.h_B.v[i], 2e-4);
+        }
+    }
+}
+END_TEST
+
+/* After T the reference rests at phi0: with the body turned by theta about z from it, at
+ * rest, and the wheels at rest (H0 = 0), the command is only the momentum-level PD step
+ * dH = k_rate I (0 - (0 - k_att th)) over the ZOH gain g = mu I_M (1 - e^-dt/Tg), with
+ * th = 2 sin(theta/2) z; done only within done_att_rad and done_rate. */
+START_TEST(test_update_feedback_and_done_by_hand)
+{
+    SlewParams p = params();
+    SlewPlan pl = plan_example(&p, v3_zero());
+    ck_assert_int_eq(pl.status, ADCS_OK);
+    Quatf q0 = q_identity();
+    const double g = (double)p.speed_gain * 0.15 * (1.0 - exp(-0.1 / 3.33));
+    const double theta[3] = {0.01, 0.001, 0.0};     /* 0.57 deg, 0.057 deg, 0 */
+    const double rate[3] = {0.0, 0.0, 1.0e-3};      /* 0.057 deg/s on the third */
+    const bool done[3] = {false, true, false};
+    for (int k = 0; k < 3; k++) {
+        SlewState st;
+        ck_assert_int_eq(slew_start(&st, &p, &pl, q0, 0u), ADCS_OK);
+        float t = (float)(int)(pl.T + 5.0f);
+        Quatf q_ref = slew_reference_attitude(&pl, q0, t);
+        SlewInput in;
+        memset(&in, 0, sizeof in);
+        in.t_us = (uint64_t)t * 1000000u;
+        in.q_BR = q_mul(q_ref, q_from_axis_angle(v3_make(0, 0, 1), (float)theta[k]));
+        in.omega_BR_B = v3_make(0.0f, 0.0f, (float)rate[k]);
+        in.att_valid = in.wheel_valid = true;
+        SlewRef rt;
+        slew_reference(&pl, t, &rt);
+        in.wheel_speed = v3_scale(rt.h_B, 1.0f / p.wheel_inertia); /* 0: H0 = 0, at rest */
+        SlewOutput out;
+        ck_assert_int_eq(slew_update(&st, &p, &in, &out), ADCS_OK);
+        ck_assert(out.feedback);
+        double th = 2.0 * sin(0.5 * theta[k]);
+        ck_near(out.att_err_B.v[2], th, 1e-6);
+        ck_near(out.rate_err_B.v[2], rate[k], 1e-7);
+        ck_near(out.wheel_voltage_V[0], 0.0, 1e-4);
+        ck_near(out.wheel_voltage_V[1], 0.0, 1e-4);
+        double u_z = 0.5 * 90.0 * (rate[k] + 1.0 * th) / g;
+        ck_near(out.wheel_voltage_V[2], u_z, 1e-4 + 1e-4 * fabs(u_z));
+        ck_assert(out.done == done[k]);
+    }
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("slew");
@@ -631,6 +788,10 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_closed_loop_instantaneous_gyro_lands_too);
     tcase_add_test(tc, test_closed_loop_keeps_the_rate_limit);
     tcase_add_test(tc, test_update_bad_input);
+    tcase_add_test(tc, test_single_axis_profile_times_by_hand);
+    tcase_add_test(tc, test_plan_h0_hold_limits);
+    tcase_add_test(tc, test_update_zoh_voltage_lands_on_reference);
+    tcase_add_test(tc, test_update_feedback_and_done_by_hand);
     suite_add_tcase(s, tc);
     return s;
 }
