@@ -73,20 +73,29 @@ static bool dwell(AdcsModeState *s, bool cond, uint64_t t_us, float dwell_s)
     return secs(t_us, s->t_cond_us) >= dwell_s;
 }
 
-/* What each mode needs and drives: the preconditions, the fallbacks and the app's actuator
- * choice all read this row instead of comparing mode numbers.
- *                        mag   gyro  att   wheels | coils wheels */
+/* What each mode needs and drives, and how it leaves by itself: the preconditions, the
+ * fallbacks, the autonomous rules and the app's actuator choice all read this row instead
+ * of comparing mode numbers.
+ *                        mag   gyro  att   wheels | coils wheels | rule                  next */
 static const AdcsModeSpec k_mode_spec[ADCS_MODE_COUNT] = {
-    [ADCS_MODE_SAFE]      = {false, false, false, false, false, false},
-    [ADCS_MODE_DETUMBLE]  = {true,  false, false, false, true,  false},
-    [ADCS_MODE_STABILIZE] = {true,  true,  true,  false, true,  false},
-    [ADCS_MODE_SLEW]      = {true,  true,  true,  true,  true,  true},
-    [ADCS_MODE_POINT]     = {true,  true,  true,  true,  true,  true},
+    [ADCS_MODE_SAFE]      = {false, false, false, false, false, false,
+                             ADCS_MODE_RULE_SAFE_HOLD, ADCS_MODE_DETUMBLE},
+    [ADCS_MODE_DETUMBLE]  = {true,  false, false, false, true,  false,
+                             ADCS_MODE_RULE_RATE_LOW,  ADCS_MODE_STABILIZE},
+    [ADCS_MODE_STABILIZE] = {true,  true,  true,  false, true,  false,
+                             ADCS_MODE_RULE_RATE_HIGH, ADCS_MODE_DETUMBLE},
+    [ADCS_MODE_SLEW]      = {true,  true,  true,  true,  true,  true,
+                             ADCS_MODE_RULE_SLEW_END,  ADCS_MODE_POINT},
+    [ADCS_MODE_POINT]     = {true,  true,  true,  true,  true,  true,
+                             ADCS_MODE_RULE_RATE_HIGH, ADCS_MODE_DETUMBLE},
 };
+/* Not a mode (never entered: a command for it is refused): SAFE's needs, no way out. */
+static const AdcsModeSpec k_unknown_spec = {false, false, false, false, false, false,
+                                            ADCS_MODE_RULE_NONE, ADCS_MODE_SAFE};
 
 const AdcsModeSpec *adcs_mode_spec(uint8_t mode)
 {
-    return mode < (uint8_t)ADCS_MODE_COUNT ? &k_mode_spec[mode] : &k_mode_spec[ADCS_MODE_SAFE];
+    return mode < (uint8_t)ADCS_MODE_COUNT ? &k_mode_spec[mode] : &k_unknown_spec;
 }
 
 static bool drives_actuators(const AdcsModeSpec *sp) { return sp->coils || sp->wheels; }
@@ -102,94 +111,126 @@ static bool preconditions(uint8_t mode, const AdcsModeInputs *in)
            (!drives_actuators(sp) || !in->act_fault);
 }
 
-uint8_t adcs_modes_update(AdcsModeState *s, const AdcsModeParams *p, const AdcsModeInputs *in)
+/* Start of a cycle: nothing entered yet; the first call's time is the boot mode's entry. */
+static void begin_cycle(AdcsModeState *s, uint64_t t)
 {
-    uint64_t t = in->t_us;
     s->entered = false;
     if (!s->primed) {
         s->primed = true;
         s->t_enter_us = t;
     }
-    uint8_t m = s->mode;
-    const AdcsModeSpec *sp = adcs_mode_spec(m);
+}
 
-    /* Attitude-invalid run length (for the estimator-loss fallback). */
+/* Attitude-invalid run length (for the estimator-loss fallback). */
+static void track_attitude_loss(AdcsModeState *s, const AdcsModeInputs *in, uint64_t t)
+{
     if (in->att_valid && !in->est_diverged) {
         s->att_bad_active = false;
     } else if (!s->att_bad_active) {
         s->att_bad_active = true;
         s->t_att_bad_us = t;
     }
+}
 
-    /* 1. Faults first, always. */
+/* The estimate is lost: diverged, or the attitude invalid for est_loss_s. */
+static bool estimate_lost(const AdcsModeState *s, const AdcsModeParams *p,
+                          const AdcsModeInputs *in, uint64_t t)
+{
+    return in->est_diverged || (s->att_bad_active && secs(t, s->t_att_bad_us) >= p->est_loss_s);
+}
+
+/* 1. Faults first, always: the first of the mode's needs that is lost picks the fallback.
+ * True if one was taken. */
+static bool fault_fallback(AdcsModeState *s, const AdcsModeParams *p, const AdcsModeInputs *in,
+                           const AdcsModeSpec *sp, uint64_t t)
+{
+    uint8_t to, reason;
     if (drives_actuators(sp) && in->act_fault) {
-        go(s, t, ADCS_MODE_SAFE, ADCS_REASON_ACT_FAULT);
-        return s->mode;
+        to = ADCS_MODE_SAFE;
+        reason = ADCS_REASON_ACT_FAULT;
+    } else if (sp->needs_mag && !in->mag_ok) {
+        to = ADCS_MODE_SAFE;
+        reason = ADCS_REASON_MAG_LOST;
+    } else if (sp->needs_gyro && !in->gyro_ok) {
+        to = ADCS_MODE_DETUMBLE;
+        reason = ADCS_REASON_GYRO_LOST;
+    } else if (sp->needs_att && estimate_lost(s, p, in, t)) {
+        to = ADCS_MODE_DETUMBLE;
+        reason = ADCS_REASON_EST_INVALID;
+    } else if (sp->needs_wheels && !in->wheels_ok) {
+        to = in->att_valid ? ADCS_MODE_STABILIZE : ADCS_MODE_DETUMBLE;
+        reason = ADCS_REASON_WHEELS_LOST;
+    } else {
+        return false;
     }
-    if (sp->needs_mag && !in->mag_ok) {
-        go(s, t, ADCS_MODE_SAFE, ADCS_REASON_MAG_LOST);
-        return s->mode;
-    }
-    if (sp->needs_gyro && !in->gyro_ok) {
-        go(s, t, ADCS_MODE_DETUMBLE, ADCS_REASON_GYRO_LOST);
-        return s->mode;
-    }
-    if (sp->needs_att && (in->est_diverged || (s->att_bad_active && secs(t, s->t_att_bad_us) >= p->est_loss_s))) {
-        go(s, t, ADCS_MODE_DETUMBLE, ADCS_REASON_EST_INVALID);
-        return s->mode;
-    }
-    if (sp->needs_wheels && !in->wheels_ok) {
-        go(s, t, in->att_valid ? ADCS_MODE_STABILIZE : ADCS_MODE_DETUMBLE, ADCS_REASON_WHEELS_LOST);
-        return s->mode;
-    }
+    go(s, t, to, reason);
+    return true;
+}
 
-    /* 2. Ground command. */
-    if (in->cmd_mode != ADCS_MODE_NONE) {
-        if (preconditions(in->cmd_mode, in)) {
-            go(s, t, in->cmd_mode, ADCS_REASON_GROUND_CMD);
-        } else {
-            push(s, t, m, m, ADCS_REASON_CMD_REFUSED);
-        }
-        return s->mode;
+/* 2. Ground command: accepted if the commanded mode's preconditions hold, else refused and
+ * logged (mode unchanged).  True if there was one. */
+static bool ground_command(AdcsModeState *s, const AdcsModeInputs *in, uint64_t t)
+{
+    if (in->cmd_mode == ADCS_MODE_NONE) {
+        return false;
     }
+    if (preconditions(in->cmd_mode, in)) {
+        go(s, t, in->cmd_mode, ADCS_REASON_GROUND_CMD);
+    } else {
+        push(s, t, s->mode, s->mode, ADCS_REASON_CMD_REFUSED);
+    }
+    return true;
+}
 
-    /* 3. Slew outcome (not gated by auto: it is the end of a commanded manoeuvre). */
-    if (m == ADCS_MODE_SLEW && in->slew_done) {
-        go(s, t, ADCS_MODE_POINT, ADCS_REASON_SLEW_DONE);
-        return s->mode;
+/* 3. Slew outcome (not gated by auto: it is the end of a commanded manoeuvre). */
+static bool slew_outcome(AdcsModeState *s, const AdcsModeInputs *in, const AdcsModeSpec *sp,
+                         uint64_t t)
+{
+    if (sp->rule != (uint8_t)ADCS_MODE_RULE_SLEW_END || !(in->slew_done || in->slew_failed)) {
+        return false;
     }
-    if (m == ADCS_MODE_SLEW && in->slew_failed) {
-        go(s, t, ADCS_MODE_POINT, ADCS_REASON_SLEW_FAILED);
-        return s->mode;
-    }
+    go(s, t, sp->next, in->slew_done ? ADCS_REASON_SLEW_DONE : ADCS_REASON_SLEW_FAILED);
+    return true;
+}
 
-    if (!p->autonomous) {
-        return s->mode;
-    }
-    /* 4. Autonomous rate-driven transitions with hysteresis (two thresholds) and dwell. */
-    switch (m) {
-    case ADCS_MODE_SAFE:
-        if (secs(t, s->t_enter_us) >= p->safe_hold_s && preconditions(ADCS_MODE_DETUMBLE, in)) {
-            go(s, t, ADCS_MODE_DETUMBLE, ADCS_REASON_SAFE_HOLD_DONE);
+/* 4. Autonomous rate-driven transitions with hysteresis (two thresholds) and dwell. */
+static void auto_transition(AdcsModeState *s, const AdcsModeParams *p, const AdcsModeInputs *in,
+                            const AdcsModeSpec *sp, uint64_t t)
+{
+    switch (sp->rule) {
+    case ADCS_MODE_RULE_SAFE_HOLD:
+        if (secs(t, s->t_enter_us) >= p->safe_hold_s && preconditions(sp->next, in)) {
+            go(s, t, sp->next, ADCS_REASON_SAFE_HOLD_DONE);
         }
         break;
-    case ADCS_MODE_DETUMBLE: {
+    case ADCS_MODE_RULE_RATE_LOW: {
         bool low = in->gyro_ok && in->rate >= 0.0f && in->rate < p->rate_low;
-        if (dwell(s, low, t, p->dwell_s) && preconditions(ADCS_MODE_STABILIZE, in)) {
-            go(s, t, ADCS_MODE_STABILIZE, ADCS_REASON_RATE_LOW);
+        if (dwell(s, low, t, p->dwell_s) && preconditions(sp->next, in)) {
+            go(s, t, sp->next, ADCS_REASON_RATE_LOW);
         }
         break;
     }
-    case ADCS_MODE_STABILIZE:
-    case ADCS_MODE_POINT: {
+    case ADCS_MODE_RULE_RATE_HIGH: {
         bool high = in->rate > p->rate_high;
         if (dwell(s, high, t, p->dwell_s)) {
-            go(s, t, ADCS_MODE_DETUMBLE, ADCS_REASON_RATE_HIGH);
+            go(s, t, sp->next, ADCS_REASON_RATE_HIGH);
         }
         break;
     }
     default:
         break;
+    }
+}
+
+uint8_t adcs_modes_update(AdcsModeState *s, const AdcsModeParams *p, const AdcsModeInputs *in)
+{
+    uint64_t t = in->t_us;
+    begin_cycle(s, t);
+    const AdcsModeSpec *sp = adcs_mode_spec(s->mode);
+    track_attitude_loss(s, in, t);
+    if (!fault_fallback(s, p, in, sp, t) && !ground_command(s, in, t) &&
+        !slew_outcome(s, in, sp, t) && p->autonomous) {
+        auto_transition(s, p, in, sp, t);
     }
     return s->mode;
 }

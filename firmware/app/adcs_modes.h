@@ -82,14 +82,28 @@ typedef struct {
     uint8_t  last_reason;
 } AdcsModeState;
 
-/** One row per AdcsMode: what it needs (preconditions; losing one is a fallback) and which
- *  actuators it drives. */
+/** AdcsModeSpec.rule: how a mode leaves by itself (the rules at the top, SAFE..SLEW). */
+typedef enum {
+    ADCS_MODE_RULE_NONE = 0,
+    ADCS_MODE_RULE_SAFE_HOLD = 1, /**< after safe_hold_s in the mode, if next's preconditions
+                                       hold (auto) */
+    ADCS_MODE_RULE_RATE_LOW = 2,  /**< gyro healthy and 0 <= |omega| < rate_low for dwell_s,
+                                       if next's preconditions hold (auto) */
+    ADCS_MODE_RULE_RATE_HIGH = 3, /**< |omega| > rate_high for dwell_s (auto) */
+    ADCS_MODE_RULE_SLEW_END = 4   /**< the slew reports done or failed (not gated by auto:
+                                       it ends a commanded manoeuvre) */
+} AdcsModeRule;
+
+/** One row per AdcsMode: what it needs (preconditions; losing one is a fallback), which
+ *  actuators it drives, and its own way out. */
 typedef struct {
     bool needs_mag, needs_gyro, needs_att, needs_wheels;
     bool coils, wheels;
+    uint8_t rule;  /**< AdcsModeRule */
+    uint8_t next;  /**< AdcsMode the rule leads to */
 } AdcsModeSpec;
 
-/** The row of mode (SAFE's for an unknown mode). */
+/** The row of mode (for an unknown mode SAFE's needs and actuators, and no rule). */
 const AdcsModeSpec *adcs_mode_spec(uint8_t mode);
 
 void adcs_modes_reset(AdcsModeState *s);
