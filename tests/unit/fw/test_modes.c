@@ -209,6 +209,138 @@ START_TEST(test_event_ring_wraps)
 }
 END_TEST
 
+/* The table's rows, written out from the header's rule list by hand. */
+START_TEST(test_spec_rows_follow_the_header_rules)
+{
+    static const struct {
+        uint8_t mode;
+        bool mag, gyro, att, wheels;
+        uint8_t rule, next;
+    } want[] = {
+        {ADCS_MODE_SAFE, false, false, false, false, ADCS_MODE_RULE_SAFE_HOLD, ADCS_MODE_DETUMBLE},
+        {ADCS_MODE_DETUMBLE, true, false, false, false, ADCS_MODE_RULE_RATE_LOW,
+         ADCS_MODE_STABILIZE},
+        {ADCS_MODE_STABILIZE, true, true, true, false, ADCS_MODE_RULE_RATE_HIGH,
+         ADCS_MODE_DETUMBLE},
+        {ADCS_MODE_SLEW, true, true, true, true, ADCS_MODE_RULE_SLEW_END, ADCS_MODE_POINT},
+        {ADCS_MODE_POINT, true, true, true, true, ADCS_MODE_RULE_RATE_HIGH, ADCS_MODE_DETUMBLE},
+    };
+    ck_assert_uint_eq(sizeof want / sizeof want[0], ADCS_MODE_COUNT);
+    for (unsigned k = 0; k < sizeof want / sizeof want[0]; k++) {
+        const AdcsModeSpec *sp = adcs_mode_spec(want[k].mode);
+        ck_assert(sp->needs_mag == want[k].mag && sp->needs_gyro == want[k].gyro);
+        ck_assert(sp->needs_att == want[k].att && sp->needs_wheels == want[k].wheels);
+        ck_assert_uint_eq(sp->rule, want[k].rule);
+        ck_assert_uint_eq(sp->next, want[k].next);
+    }
+    /* not a mode: needs nothing, drives nothing, never leaves by itself */
+    const AdcsModeSpec *u = adcs_mode_spec(77);
+    ck_assert(!u->needs_mag && !u->coils && !u->wheels);
+    ck_assert_uint_eq(u->rule, ADCS_MODE_RULE_NONE);
+}
+END_TEST
+
+/* Fallbacks in the header's order, and before a ground command of the same cycle. */
+START_TEST(test_fallback_priority)
+{
+    AdcsModeParams p = params();
+    AdcsModeState s;
+    AdcsModeEvent e;
+    static const struct {
+        bool act, mag, gyro, wheels;
+        uint8_t to, reason;
+    } cases[] = {
+        {true, false, false, false, ADCS_MODE_SAFE, ADCS_REASON_ACT_FAULT},
+        {false, false, false, false, ADCS_MODE_SAFE, ADCS_REASON_MAG_LOST},
+        {false, true, false, false, ADCS_MODE_DETUMBLE, ADCS_REASON_GYRO_LOST},
+        {false, true, true, false, ADCS_MODE_STABILIZE, ADCS_REASON_WHEELS_LOST},
+    };
+    for (unsigned k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        adcs_modes_reset(&s);
+        AdcsModeInputs in = healthy(1, 0.1f);
+        in.cmd_mode = ADCS_MODE_POINT;
+        ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_POINT);
+        in = healthy(2, 0.1f);
+        in.act_fault = cases[k].act;
+        in.mag_ok = cases[k].mag;   /* each case keeps the earlier rules' inputs healthy */
+        in.gyro_ok = cases[k].gyro; /* and loses everything after */
+        in.wheels_ok = cases[k].wheels;
+        in.cmd_mode = ADCS_MODE_SLEW;
+        ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), cases[k].to);
+        ck_assert(adcs_modes_event(&s, 0, &e));
+        ck_assert_uint_eq(e.reason, cases[k].reason);
+        ck_assert_uint_eq(e.from, ADCS_MODE_POINT);
+    }
+    /* wheels lost without an attitude (not yet est_loss_s long): DETUMBLE */
+    adcs_modes_reset(&s);
+    AdcsModeInputs in = healthy(1, 0.1f);
+    in.cmd_mode = ADCS_MODE_SLEW;
+    ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_SLEW);
+    in = healthy(2, 0.1f);
+    in.wheels_ok = false;
+    in.att_valid = false;
+    ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_DETUMBLE);
+    adcs_modes_event(&s, 0, &e);
+    ck_assert_uint_eq(e.reason, ADCS_REASON_WHEELS_LOST);
+    /* SAFE needs and drives nothing: a fault there is no transition */
+    adcs_modes_reset(&s);
+    in = healthy(1, 0.1f);
+    in.act_fault = true;
+    in.mag_ok = false;
+    ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_SAFE);
+    ck_assert_uint_eq(s.n_events, 1); /* boot only */
+}
+END_TEST
+
+/* SLEW's own way out (done, or a refused plan: hold with wheels in POINT) belongs to SLEW
+ * alone; the rate rule is STABILIZE's and POINT's, not SLEW's; the SAFE hold waits for the
+ * magnetometer. */
+START_TEST(test_rules_belong_to_their_modes)
+{
+    AdcsModeParams p = params();
+    AdcsModeState s;
+    AdcsModeEvent e;
+    adcs_modes_reset(&s);
+    AdcsModeInputs in = healthy(1, 0.1f);
+    in.cmd_mode = ADCS_MODE_SLEW;
+    adcs_modes_update(&s, &p, &in);
+    /* 2 deg/s, above rate_high, far longer than dwell_s: SLEW stays */
+    for (uint64_t t = 2; t < 200; t++) {
+        in = healthy(t, 2.0f);
+        ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_SLEW);
+    }
+    in = healthy(200, 0.1f);
+    in.slew_failed = true;
+    ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_POINT);
+    adcs_modes_event(&s, 0, &e);
+    ck_assert_uint_eq(e.reason, ADCS_REASON_SLEW_FAILED);
+    /* done and failed at once: done */
+    in = healthy(201, 0.1f);
+    in.cmd_mode = ADCS_MODE_SLEW;
+    adcs_modes_update(&s, &p, &in);
+    in = healthy(202, 0.1f);
+    in.slew_done = in.slew_failed = true;
+    ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_POINT);
+    adcs_modes_event(&s, 0, &e);
+    ck_assert_uint_eq(e.reason, ADCS_REASON_SLEW_DONE);
+    /* a slew report in POINT is not a transition */
+    uint32_t n = s.n_events;
+    in = healthy(203, 0.1f);
+    in.slew_done = true;
+    ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_POINT);
+    ck_assert_uint_eq(s.n_events, n);
+    /* SAFE hold over (10 s) but no magnetometer: DETUMBLE's precondition holds SAFE */
+    adcs_modes_reset(&s);
+    for (uint64_t t = 0; t < 100; t++) {
+        in = healthy(t, 2.0f);
+        in.mag_ok = false;
+        ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_SAFE);
+    }
+    in = healthy(100, 2.0f);
+    ck_assert_uint_eq(adcs_modes_update(&s, &p, &in), ADCS_MODE_DETUMBLE);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("modes");
@@ -219,6 +351,9 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_fallbacks);
     tcase_add_test(tc, test_ground_commands_and_refusal);
     tcase_add_test(tc, test_event_ring_wraps);
+    tcase_add_test(tc, test_spec_rows_follow_the_header_rules);
+    tcase_add_test(tc, test_fallback_priority);
+    tcase_add_test(tc, test_rules_belong_to_their_modes);
     suite_add_tcase(s, tc);
     return s;
 }
