@@ -7,11 +7,10 @@ BENCH_PLANT  := $(BUILD)/host/bench/bench_plant
 BENCH_GEOMAG := $(BUILD)/host/bench/bench_geomag
 BENCH_SLEW   := $(BUILD)/host/bench/bench_slew
 BENCH_GEOMAG_OBJS := $(addprefix $(BUILD)/host/obj/sim/plant/,orbit.o geomag.o sun.o)
-BENCH_SLEW_OBJS   := $(addprefix $(BUILD)/host/obj/firmware/core/,slew/slew.o math/adcs_math.o)
 
 $(BENCH_PLANT): $(BUILD)/host/obj/tools/bench/bench_plant.o $(BUILD)/host/lib/libplant.a
 $(BENCH_GEOMAG): $(BUILD)/host/obj/tools/bench/bench_geomag.o $(BENCH_GEOMAG_OBJS)
-$(BENCH_SLEW): $(BUILD)/host/obj/tools/bench/bench_slew.o $(BENCH_SLEW_OBJS)
+$(BENCH_SLEW): $(BUILD)/host/obj/tools/bench/bench_slew.o $(BUILD)/host/lib/libadcs_fw.a
 $(BENCH_PLANT) $(BENCH_GEOMAG) $(BENCH_SLEW):
 	@mkdir -p $(@D)
 	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm

@@ -55,7 +55,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->htP = (HtrackParams){p->wheel_k_h, p->wheel_h_err_max, p->cycle_period_s};
     d->modeP = (AdcsModeParams){p->mode_rate_low_deg_s * DEG, p->mode_rate_high_deg_s * DEG, p->mode_dwell_s,
                                 p->mode_safe_hold_s, p->mode_est_loss_s, adcs_param_flag(p->mode_auto)};
-    slew_params_default(&d->slewP);
+    memset(&d->slewP, 0, sizeof d->slewP);
     d->slewP.wheel_inertia = p->wheel_i_m;
     d->slewP.speed_gain = p->wheel_mu;
     d->slewP.motor_tau_s = p->wheel_t_g;
@@ -70,6 +70,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->slewP.k_rate = p->slew_k_rate;
     d->slewP.k_att = p->slew_k_att;
     d->slewP.rate_mean = (uint8_t)adcs_param_flag(p->slew_rate_mean);
+    d->slewP.rotor_coupling = (uint8_t)adcs_param_flag(p->slew_rotor_coupling);
     d->slewP.att_err_max = p->slew_att_err_max;
     d->slewP.done_att_rad = p->slew_done_deg * DEG;
     d->slewP.done_rate = p->slew_done_rate;

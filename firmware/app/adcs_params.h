@@ -23,6 +23,13 @@
 /* X(field, "name", "units", kind, min, max, default, "what it is").  kind: REAL; INT (a whole
  * number: a count or an enumeration's value); BOOL (0 or 1).  Every value is stored and sent
  * as a float; validation enforces the kind. */
+/* The wheel rows are paper 001's example motor: I_M = 0.15 kg m^2, T_g = 3.33 s, U_ms = 24 V,
+ * phi'_m = 0.08 1/s.  The paper omits mu.  I_M = 0.15 kg m^2 is a 100 N m s, 6000 rpm-class
+ * wheel (Honeywell HR16-100 class: I_M = 0.16 kg m^2); taking its no-load speed at U_ms,
+ * mu = 6000 rpm / 24 V = 26.18 rad/s/V, so mu U_ms = 628 rad/s is the speed limit and holding
+ * the example's H0 = 20 N m s costs 20 / (mu I_M) = 5.1 V.  The first-order model (2.3) has no
+ * torque limit (mu I_M U_ms / T_g = 28 N m at stall, a real wheel gives 0.2-1 N m):
+ * slew.hdot_max bounds it (0 keeps the paper's model). */
 #define ADCS_PARAM_TABLE(X) \
     X(cycle_period_s,    "cycle.period_s",      "s",           REAL, 0.01f, 60.0f, 0.1f, "control cycle period") \
     X(sens_max_gap_s,    "sens.max_gap_s",      "s",           REAL, 0.01f, 600.0f, 3.0f, "gap between accepted samples that re-primes filters and derivatives") \

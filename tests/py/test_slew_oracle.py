@@ -27,7 +27,13 @@ static SlewParams P;
 static SlewPlan PL;
 int shim_plan(const double *in, double *out)
 {
-    slew_params_default(&P);
+    /* Paper 001's example motor and the flown tracking gains, set here: the oracle checks the
+     * planner on the paper's model (t1 at the optimum: accel_min_s = 0), whatever the table
+     * flies. */
+    P.wheel_inertia = 0.15f; P.motor_tau_s = 3.33f; P.u_max_V = 24.0f;
+    P.wheel_speed_max = 628.3185f; P.cycle_dt_s = 0.1f; P.accel_min_s = 0.0f;
+    P.k_rate = 0.5f; P.k_att = 1.0f; P.rate_mean = 1u; P.att_err_max = 0.2f;
+    P.done_att_rad = 0.2f * 0.017453293f; P.done_rate = 3.49e-4f;
     P.speed_gain = (float)in[0]; P.u_margin = (float)in[1]; P.brake = (uint8_t)in[2];
     P.rate_max = (float)in[3]; P.hdot_max = (float)in[4]; P.rotor_coupling = (uint8_t)in[15];
     AdcsStatus st = slew_plan(&P, (float)in[5],

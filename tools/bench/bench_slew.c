@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "app/adcs_app.h"
 #include "core/slew/slew.h"
 
 static volatile float sink;
@@ -71,8 +72,12 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_slew: repetitions must be >= 1\n");
         return 2;
     }
-    SlewParams p;
-    slew_params_default(&p);
+    /* The flown slew parameters (the table, derived as the application does). */
+    static AdcsDerived d;
+    AdcsParams ap;
+    adcs_params_default(&ap);
+    adcs_app_derive(&ap, &d);
+    SlewParams p = d.slewP;
     SlewPlan pl;
     if (slew_plan(&p, 1.745f, v3_make(-0.8f, 0.33f, 0.47f), v3_make(20, 0, 0),
                   v3_make(50, 70, 90), &pl) != ADCS_OK) {

@@ -50,37 +50,6 @@ static Vec3f v3_hadamard(Vec3f a, Vec3f b)
     return v3_make(a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2]);
 }
 
-void slew_params_default(SlewParams *p)
-{
-    /* The paper's example motor: I_M = 0.15 kg m^2, T_g = 3.33 s, U_ms = 24 V,
-     * phi'_m = 0.08 1/s. */
-    p->wheel_inertia = 0.15f;
-    p->motor_tau_s = 3.33f;
-    p->u_max_V = 24.0f;
-    p->rate_max = 0.08f;
-    /* The paper omits mu.  I_M = 0.15 kg m^2 is a 100 N m s, 6000 rpm-class wheel
-     * (Honeywell HR16-100 class: 100 N m s at 6000 rpm -> I_M = 0.16 kg m^2).  Taking its
-     * no-load speed at U_ms: mu = 6000 rpm / 24 V = 628.3/24 = 26.18 rad/s/V, so
-     * mu U_ms = 628 rad/s is exactly the speed limit, mu I_M U_ms = 94 N m s.  Holding the
-     * example's H0 = 20 N m s then costs 20/(mu I_M) = 5.1 V.  The first-order model (2.3)
-     * has no torque limit: mu I_M U_ms / T_g = 28 N m at stall, far above a real wheel's
-     * ~0.2-1 N m; set hdot_max to bound it (0 keeps the paper's model). */
-    p->speed_gain = 6000.0f * (2.0f * ADCS_PI_F / 60.0f) / 24.0f;
-    p->wheel_speed_max = 6000.0f * (2.0f * ADCS_PI_F / 60.0f);
-    p->hdot_max = 0.0f;
-    p->u_margin = 0.05f;
-    p->brake = (uint8_t)SLEW_BRAKE_MIRRORED;
-    p->rotor_coupling = 1u;
-    p->cycle_dt_s = 0.1f;
-    p->accel_min_s = 0.0f;
-    p->k_rate = 0.5f;
-    p->k_att = 1.0f;
-    p->rate_mean = 1u;
-    p->att_err_max = 0.2f;
-    p->done_att_rad = 0.2f * ADCS_PI_F / 180.0f;
-    p->done_rate = 0.02f * ADCS_PI_F / 180.0f;
-}
-
 static bool pos_finite(float x) { return adcs_isfinitef(x) && x > 0.0f; }
 
 AdcsStatus slew_params_check(const SlewParams *p)

@@ -194,7 +194,6 @@ typedef struct {
 } SlewOutput;
 
 /** Defaults: the paper's example motor, plus the speed gain it omits (see slew.c). */
-void       slew_params_default(SlewParams *p);
 AdcsStatus slew_params_check(const SlewParams *p);
 
 /** Plan a rest-to-rest slew by phi0 [rad] about e_B (normalized here; phi0 < 0 flips it),

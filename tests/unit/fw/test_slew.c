@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "core/slew/slew.h"
+#include "fw_flown.h"
 #include "test_util.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
@@ -24,8 +25,10 @@ static SlewPlan plan_example(const SlewParams *p, Vec3f h0)
 
 static SlewParams params(void)
 {
-    SlewParams p;
-    slew_params_default(&p);
+    SlewParams p = fw_flown_slew_params();
+    /* The paper's time-optimal t1: the flown slew.accel_min_s (0.4 s) lengthens a short
+     * acceleration segment, which test_slew_accel checks on its own. */
+    p.accel_min_s = 0.0f;
     return p;
 }
 

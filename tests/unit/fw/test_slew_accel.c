@@ -6,14 +6,14 @@
 #include <math.h>
 
 #include "core/slew/slew.h"
+#include "fw_flown.h"
 #include "test_util.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 
 static SlewPlan plan(float accel_min_s)
 {
-    SlewParams p;
-    slew_params_default(&p);
+    SlewParams p = fw_flown_slew_params();
     p.accel_min_s = accel_min_s;
     ck_assert_int_eq(slew_params_check(&p), ADCS_OK);
     SlewPlan pl;
@@ -53,8 +53,7 @@ END_TEST
 
 START_TEST(test_negative_accel_min_rejected)
 {
-    SlewParams p;
-    slew_params_default(&p);
+    SlewParams p = fw_flown_slew_params();
     p.accel_min_s = -1.0f;
     ck_assert_int_ne(slew_params_check(&p), ADCS_OK);
     p.accel_min_s = NAN;
