@@ -10,11 +10,10 @@
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 #include <time.h>
 
 #include "bsp/host/can_backend.h"
+#include "bsp/host/can_tcu_opts.h"
 #include "proto/tcu_link.h"
 
 static volatile sig_atomic_t g_stop = 0;
@@ -51,175 +50,115 @@ static void usage(FILE *o)
             "Prints one JSON object on stdout at the end; exit 0 unless the backend failed.\n");
 }
 
-static int parse3(const char *s, float v[3])
+/* The link manager's parameters from the command line: the heartbeat timeout follows the
+ * telemetry timeout, and the on-time limit is raised to what is commanded. */
+static int link_setup(const CanTcuOpts *o, TcuLinkParams *p)
 {
-    char *end;
-    for (int k = 0; k < 3; k++) {
-        v[k] = strtof(s, &end);
-        if (end == s) return -1;
-        if (k < 2) {
-            if (*end != ',') return -1;
-            s = end + 1;
-        } else if (*end != '\0') {
-            return -1;
-        }
+    tcu_link_params_default(p);
+    p->tlm_timeout_us = (uint32_t)o->tlm_timeout_ms * 1000u;
+    p->hb_timeout_us = 5u * p->tlm_timeout_us;
+    p->max_on_time_s = o->on_time_s > p->max_on_time_s ? o->on_time_s : p->max_on_time_s;
+    if (tcu_link_params_check(p) != ADCS_OK) {
+        fprintf(stderr, "can_tcu_driver: link parameters out of range\n");
+        return -1;
     }
     return 0;
 }
 
-int main(int argc, char **argv)
-{
-    const char *spec = NULL;
-    long cycles = 50, period_ms = 20, tlm_timeout_ms = 100, min_healthy = 0, max_cycles = 0;
-    float duty[3] = {0, 0, 0}, wv[3] = {0, 0, 0}, on_time = 0.01f;
-    int req_cmd = 0;
-    long req_at = -1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            usage(stdout);
-            return 0;
-        }
-        if (v == NULL) {
-            fprintf(stderr, "can_tcu_driver: %s needs a value (or unknown option)\n", a);
-            usage(stderr);
-            return 2;
-        }
-        char *end = NULL;
-        if (strcmp(a, "--can") == 0) {
-            spec = v;
-        } else if (strcmp(a, "--cycles") == 0) {
-            cycles = strtol(v, &end, 10);
-        } else if (strcmp(a, "--min-healthy") == 0) {
-            min_healthy = strtol(v, &end, 10);
-        } else if (strcmp(a, "--max-cycles") == 0) {
-            max_cycles = strtol(v, &end, 10);
-        } else if (strcmp(a, "--period-ms") == 0) {
-            period_ms = strtol(v, &end, 10);
-        } else if (strcmp(a, "--tlm-timeout-ms") == 0) {
-            tlm_timeout_ms = strtol(v, &end, 10);
-        } else if (strcmp(a, "--on-time") == 0) {
-            on_time = strtof(v, &end);
-        } else if (strcmp(a, "--duty") == 0) {
-            if (parse3(v, duty) != 0) {
-                fprintf(stderr, "can_tcu_driver: --duty wants X,Y,Z, got '%s'\n", v);
-                return 2;
-            }
-        } else if (strcmp(a, "--wheel-volt") == 0) {
-            if (parse3(v, wv) != 0) {
-                fprintf(stderr, "can_tcu_driver: --wheel-volt wants X,Y,Z, got '%s'\n", v);
-                return 2;
-            }
-        } else if (strcmp(a, "--request") == 0) {
-            const char *at = strchr(v, '@');
-            if (at == NULL) {
-                fprintf(stderr, "can_tcu_driver: --request wants CMD@CYCLE\n");
-                return 2;
-            }
-            size_t n = (size_t)(at - v);
-            req_cmd = (n == 9 && strncmp(v, "self-test", 9) == 0) ? TCU_CTL_SELF_TEST
-                      : (n == 5 && strncmp(v, "reset", 5) == 0)   ? TCU_CTL_RESET
-                      : (n == 5 && strncmp(v, "clear", 5) == 0)   ? TCU_CTL_CLEAR_FAULTS
-                                                                  : 0;
-            req_at = strtol(at + 1, &end, 10);
-            if (req_cmd == 0) {
-                fprintf(stderr, "can_tcu_driver: unknown request '%.*s'\n", (int)n, v);
-                return 2;
-            }
-        } else {
-            fprintf(stderr, "can_tcu_driver: unknown option %s\n", a);
-            usage(stderr);
-            return 2;
-        }
-        if (end != NULL && *end != '\0') {
-            fprintf(stderr, "can_tcu_driver: bad number '%s' for %s\n", v, a);
-            return 2;
-        }
-        i++;
-    }
-    if (spec == NULL || cycles <= 0 || period_ms <= 0 || tlm_timeout_ms <= 0 || min_healthy < 0 ||
-        max_cycles < 0) {
-        fprintf(stderr, "can_tcu_driver: need --can SPEC and positive --cycles/--period-ms\n");
-        usage(stderr);
-        return 2;
-    }
-    char err[256];
-    CanBackend *be = can_backend_open(spec, err, sizeof(err));
-    if (be == NULL) {
-        fprintf(stderr, "can_tcu_driver: %s\n", err);
-        return 3;
-    }
-    signal(SIGTERM, on_signal);
-    signal(SIGINT, on_signal);
+/* What the cycle loop counted, for the final report. */
+typedef struct {
+    long cycles;
+    long healthy_cycles;
+    long first_healthy;
+    long rx_io_errors;
+    int rc;
+} DriverRun;
 
-    TcuLinkParams p;
-    tcu_link_params_default(&p);
-    p.tlm_timeout_us = (uint32_t)tlm_timeout_ms * 1000u;
-    p.hb_timeout_us = 5u * p.tlm_timeout_us;
-    p.max_on_time_s = on_time > p.max_on_time_s ? on_time : p.max_on_time_s;
-    if (tcu_link_params_check(&p) != ADCS_OK) {
-        fprintf(stderr, "can_tcu_driver: link parameters out of range\n");
-        be->close(be);
-        return 2;
+/* After N cycles, go on (up to M) until H cycles had a healthy link; a signal stops it. */
+static int keep_cycling(const CanTcuOpts *o, const DriverRun *run, long k)
+{
+    return (k < o->cycles || (run->healthy_cycles < o->min_healthy && k < o->max_cycles)) &&
+           !g_stop;
+}
+
+static void send_frames(CanBackend *be, const CanFrame *out, size_t n, DriverRun *run)
+{
+    for (size_t i = 0; i < n; i++) {
+        int src = be->send(be, &out[i]);
+        if (src == CAN_BE_EIO) {
+            fprintf(stderr, "can_tcu_driver: send failed (device gone)\n");
+            run->rc = 4;
+            g_stop = 1;
+        }
     }
-    TcuLinkState s;
-    tcu_link_reset(&s);
-    TcuCoilCmdMsg cmd = {{duty[0], duty[1], duty[2]}, {true, true, true}, on_time};
-    TcuWheelCmdMsg wcmd = {{wv[0], wv[1], wv[2]}, {true, true, true}};
-    long healthy_cycles = 0, first_healthy = -1, rx_io_errors = 0;
-    int rc = 0;
-    uint64_t t0 = now_us();
+}
+
+static void count_health(const TcuLinkState *s, long k, DriverRun *run)
+{
+    if ((s->faults & (TCU_LINK_F_NOT_ALIVE | TCU_LINK_F_TLM_TIMEOUT | TCU_LINK_F_UNIT_FAULT)) ==
+        0u) {
+        run->healthy_cycles++;
+        if (run->first_healthy < 0) run->first_healthy = k;
+    }
+}
+
+/* Receive until the next cycle starts, stamping each frame with its arrival time. */
+static void receive_until(CanBackend *be, TcuLinkState *s, const TcuLinkParams *p, uint64_t t0,
+                          uint64_t deadline, DriverRun *run)
+{
+    for (;;) {
+        CanFrame f;
+        int r;
+        while ((r = be->recv(be, &f)) == CAN_BE_FRAME) {
+            (void)tcu_link_rx(s, p, &f, now_us() - t0);
+        }
+        if (r < 0) {
+            run->rx_io_errors++;
+        }
+        uint64_t tn = now_us();
+        if (tn >= deadline || g_stop) break;
+        struct pollfd pfd = {be->fd(be), POLLIN, 0};
+        int wait_ms = (int)((deadline - tn + 999u) / 1000u);
+        if (pfd.fd >= 0) {
+            (void)poll(&pfd, 1, wait_ms);
+        } else {
+            struct timespec ts = {0, 1000000};
+            nanosleep(&ts, NULL);
+        }
+    }
+}
+
+/* The fixed wall-clock cycle: request (at its cycle), link cycle, send, receive. */
+static void run_cycles(CanBackend *be, const CanTcuOpts *o, const TcuLinkParams *p,
+                       TcuLinkState *s, uint64_t t0, DriverRun *run)
+{
+    TcuCoilCmdMsg cmd = {{o->duty[0], o->duty[1], o->duty[2]}, {true, true, true}, o->on_time_s};
+    TcuWheelCmdMsg wcmd = {{o->wheel_volt[0], o->wheel_volt[1], o->wheel_volt[2]},
+                           {true, true, true}};
     long k;
-    for (k = 0; (k < cycles || (healthy_cycles < min_healthy && k < max_cycles)) && !g_stop; k++) {
-        uint64_t deadline = t0 + (uint64_t)(k + 1) * (uint64_t)period_ms * 1000u;
+    for (k = 0; keep_cycling(o, run, k); k++) {
+        uint64_t deadline = t0 + (uint64_t)(k + 1) * (uint64_t)o->period_ms * 1000u;
         uint64_t t = now_us();
-        if (k == req_at) {
-            (void)tcu_link_request(&s, (uint8_t)req_cmd);
+        if (k == o->req_at) {
+            (void)tcu_link_request(s, (uint8_t)o->req_cmd);
         }
         CanFrame out[TCU_LINK_MAX_TX];
         be->set_time(be, t - t0);
-        size_t n = tcu_link_cycle(&s, &p, t - t0, &cmd, &wcmd, 1u, out, TCU_LINK_MAX_TX);
-        for (size_t i = 0; i < n; i++) {
-            int src = be->send(be, &out[i]);
-            if (src == CAN_BE_EIO) {
-                fprintf(stderr, "can_tcu_driver: send failed (device gone)\n");
-                rc = 4;
-                g_stop = 1;
-            }
-        }
-        if ((s.faults & (TCU_LINK_F_NOT_ALIVE | TCU_LINK_F_TLM_TIMEOUT | TCU_LINK_F_UNIT_FAULT)) ==
-            0u) {
-            healthy_cycles++;
-            if (first_healthy < 0) first_healthy = k;
-        }
-        /* Receive until the next cycle starts, stamping each frame with its arrival time. */
-        for (;;) {
-            CanFrame f;
-            int r;
-            while ((r = be->recv(be, &f)) == CAN_BE_FRAME) {
-                (void)tcu_link_rx(&s, &p, &f, now_us() - t0);
-            }
-            if (r < 0) {
-                rx_io_errors++;
-            }
-            uint64_t tn = now_us();
-            if (tn >= deadline || g_stop) break;
-            struct pollfd pfd = {be->fd(be), POLLIN, 0};
-            int wait_ms = (int)((deadline - tn + 999u) / 1000u);
-            if (pfd.fd >= 0) {
-                (void)poll(&pfd, 1, wait_ms);
-            } else {
-                struct timespec ts = {0, 1000000};
-                nanosleep(&ts, NULL);
-            }
-        }
+        size_t n = tcu_link_cycle(s, p, t - t0, &cmd, &wcmd, 1u, out, TCU_LINK_MAX_TX);
+        send_frames(be, out, n, run);
+        count_health(s, k, run);
+        receive_until(be, s, p, t0, deadline, run);
     }
-    TcuLinkTelemetry tm;
-    tcu_link_telemetry(&s, &p, now_us() - t0, &tm);
-    const TcuLinkCounters *c = &s.cnt;
-    printf("{\"cycles\": %ld, \"healthy_cycles\": %ld, \"first_healthy_cycle\": %ld,\n", k,
-           healthy_cycles, first_healthy);
+    run->cycles = k;
+}
+
+/* The JSON summary on stdout. */
+static void print_report(const CanBackend *be, const TcuLinkState *s, const TcuLinkTelemetry *tm,
+                         const DriverRun *run)
+{
+    const TcuLinkCounters *c = &s->cnt;
+    printf("{\"cycles\": %ld, \"healthy_cycles\": %ld, \"first_healthy_cycle\": %ld,\n",
+           run->cycles, run->healthy_cycles, run->first_healthy);
     printf(" \"counters\": {\"rx_ok\": %u, \"rx_bad_id\": %u, \"rx_bad_flags\": %u, "
            "\"rx_bad_dlc\": %u, \"rx_bad_crc\": %u, \"rx_bad_range\": %u, \"rx_repeated\": %u, "
            "\"rx_stale\": %u, \"tlm_timeouts\": %u, \"unit_faults\": %u, \"bad_cmd\": %u, "
@@ -229,24 +168,62 @@ int main(int argc, char **argv)
            c->bad_cmd, c->safe_cycles, c->tx_frames);
     printf(" \"backend\": {\"kind\": \"%s\", \"rx_frames\": %u, \"tx_frames\": %u, "
            "\"rx_errors\": %u, \"tx_errors\": %u, \"io_errors\": %ld},\n",
-           be->kind, be->rx_frames, be->tx_frames, be->rx_errors, be->tx_errors, rx_io_errors);
-    printf(" \"link_faults\": %u, \"link_faults_latched\": %u, \"healthy\": %s,\n", s.faults,
-           s.faults_latched, tm.healthy ? "true" : "false");
+           be->kind, be->rx_frames, be->tx_frames, be->rx_errors, be->tx_errors,
+           run->rx_io_errors);
+    printf(" \"link_faults\": %u, \"link_faults_latched\": %u, \"healthy\": %s,\n", s->faults,
+           s->faults_latched, tm->healthy ? "true" : "false");
     printf(" \"telemetry\": {\"current_A\": [%.5f, %.5f, %.5f], \"temp_C\": [%.2f, %.2f, %.2f], "
            "\"supply_V\": %.3f, \"wheel_speed\": [%.3f, %.3f, %.3f], \"tcu_faults\": %u, "
            "\"tcu_state\": %u, \"current_fresh\": %s},\n",
-           (double)s.current.current_A[0], (double)s.current.current_A[1],
-           (double)s.current.current_A[2], (double)s.thermal.temp_C[0],
-           (double)s.thermal.temp_C[1], (double)s.thermal.temp_C[2], (double)s.thermal.supply_V,
-           (double)s.speed.speed_rad_s[0], (double)s.speed.speed_rad_s[1],
-           (double)s.speed.speed_rad_s[2], tm.tcu_faults, tm.tcu_state,
-           tm.current_fresh ? "true" : "false");
+           (double)s->current.current_A[0], (double)s->current.current_A[1],
+           (double)s->current.current_A[2], (double)s->thermal.temp_C[0],
+           (double)s->thermal.temp_C[1], (double)s->thermal.temp_C[2],
+           (double)s->thermal.supply_V, (double)s->speed.speed_rad_s[0],
+           (double)s->speed.speed_rad_s[1], (double)s->speed.speed_rad_s[2], tm->tcu_faults,
+           tm->tcu_state, tm->current_fresh ? "true" : "false");
     printf(" \"last_sent\": {\"duty\": [%.5f, %.5f, %.5f], \"enable\": [%d, %d, %d], "
            "\"on_time_s\": %.4f}}\n",
-           (double)s.last_sent.duty[0], (double)s.last_sent.duty[1], (double)s.last_sent.duty[2],
-           s.last_sent.enable[0], s.last_sent.enable[1], s.last_sent.enable[2],
-           (double)s.last_sent.on_time_s);
+           (double)s->last_sent.duty[0], (double)s->last_sent.duty[1],
+           (double)s->last_sent.duty[2], s->last_sent.enable[0], s->last_sent.enable[1],
+           s->last_sent.enable[2], (double)s->last_sent.on_time_s);
     fflush(stdout);
+}
+
+int main(int argc, char **argv)
+{
+    CanTcuOpts o;
+    char err[256];
+    CanTcuOptsStatus st = can_tcu_opts_parse(&o, argc, argv, err, sizeof err);
+    if (st == CAN_TCU_OPTS_HELP) {
+        usage(stdout);
+        return 0;
+    }
+    if (st != CAN_TCU_OPTS_RUN) {
+        fprintf(stderr, "%s\n", err);
+        if (st == CAN_TCU_OPTS_BAD_USAGE) usage(stderr);
+        return 2;
+    }
+    CanBackend *be = can_backend_open(o.spec, err, sizeof(err));
+    if (be == NULL) {
+        fprintf(stderr, "can_tcu_driver: %s\n", err);
+        return 3;
+    }
+    signal(SIGTERM, on_signal);
+    signal(SIGINT, on_signal);
+
+    TcuLinkParams p;
+    if (link_setup(&o, &p) != 0) {
+        be->close(be);
+        return 2;
+    }
+    TcuLinkState s;
+    tcu_link_reset(&s);
+    DriverRun run = {0, 0, -1, 0, 0};
+    uint64_t t0 = now_us();
+    run_cycles(be, &o, &p, &s, t0, &run);
+    TcuLinkTelemetry tm;
+    tcu_link_telemetry(&s, &p, now_us() - t0, &tm);
+    print_report(be, &s, &tm, &run);
     be->close(be);
-    return rc;
+    return run.rc;
 }
