@@ -66,6 +66,7 @@ $(BUILD)/$(1)/sil-standin/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil-standin/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
+        $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_opts.o \
         $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/tests/e2e/standin_fw.o \
         $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
@@ -85,6 +86,7 @@ $(BUILD)/$(1)/sil/adcs_plant: $(BUILD)/$(1)/obj/sim/sil/sil_plant_main.o \
 	@mkdir -p $$(@D)
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 $(BUILD)/$(1)/sil/adcs_fw: $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_main.o \
+        $(BUILD)/$(1)/obj/firmware/bsp/host/fw_host_opts.o \
         $$(SIL_FW_OBJS_$(1)) $(BUILD)/$(1)/obj/firmware/bsp/host/fw_backend_app.o $(BUILD)/$(1)/obj/firmware/bsp/host/fw_scenario_params.o \
         $$(SIL_CANFW_$(1)) $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libscenario.a $$(SIL_LIBS_$(1))
 	@mkdir -p $$(@D)
@@ -133,3 +135,5 @@ _bench: bench-sil
 # object each tests.
 $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/sim/test_sil_fmt: $(BUILD)/$(v)/obj/sim/sil/sil_fmt.o))
 $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/sim/test_sil_cycle: $(BUILD)/$(v)/obj/sim/sil/sil_cycle.o))
+# adcs_fw's option parser (its main, and LCM, stay out of the suite).
+$(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/fw/test_fw_host_opts: $(BUILD)/$(v)/obj/firmware/bsp/host/fw_host_opts.o))

@@ -3,11 +3,10 @@
  * with an error if the plant falls silent (so an orphaned firmware never lingers). */
 #include <signal.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 #include <time.h>
 
 #include "bsp/host/fw_backend.h"
+#include "bsp/host/fw_host_opts.h"
 #include "bsp/host/host_can.h"
 #include "bsp/host/host_link.h"
 
@@ -40,134 +39,128 @@ static void usage(FILE *f)
             "  --dup-every N    fault injection: send every Nth answer twice\n");
 }
 
-int main(int argc, char **argv)
+/* The runs that end before the lockstep: --check and --print-param.  Returns the exit code,
+ * or -1 to go on with the backend open. */
+static int open_backend(const FwHostOpts *o)
 {
-    const char *url = NULL, *scenario = NULL, *print_param = NULL;
-    int check = 0, can = 0;
-    long tlm_every = 10, drop_every = 0, dup_every = 0;
-    double silence_s = 10.0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        char *end = NULL;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--lcm-url") && v) {
-            url = v;
-            i++;
-        } else if (!strcmp(a, "--can")) {
-            can = 1;
-        } else if (!strcmp(a, "--check")) {
-            check = 1;
-        } else if (!strcmp(a, "--print-param") && v) {
-            print_param = v;
-            i++;
-        } else if (!strcmp(a, "--scenario") && v) {
-            scenario = v;
-            i++;
-        } else if (!strcmp(a, "--tlm-every") && v) {
-            tlm_every = strtol(v, &end, 10);
-            if (*end || tlm_every < 0 || tlm_every > 1000000) {
-                fprintf(stderr, "adcs_fw: --tlm-every wants an integer 0..1000000, got '%s'\n", v);
-                return 2;
-            }
-            i++;
-        } else if ((!strcmp(a, "--drop-every") || !strcmp(a, "--dup-every")) && v) {
-            long n = strtol(v, &end, 10);
-            if (*end || n < 0 || n > 1000000000L) {
-                fprintf(stderr, "adcs_fw: %s wants an integer >= 0, got '%s'\n", a, v);
-                return 2;
-            }
-            if (a[2] == 'd' && a[3] == 'r') drop_every = n;
-            else dup_every = n;
-            i++;
-        } else if (!strcmp(a, "--silence-s") && v) {
-            silence_s = strtod(v, &end);
-            if (*end || !(silence_s > 0.0)) {
-                fprintf(stderr, "adcs_fw: --silence-s wants a positive number, got '%s'\n", v);
-                return 2;
-            }
-            i++;
-        } else {
-            fprintf(stderr, "adcs_fw: unknown or incomplete option '%s'\n", a);
-            usage(stderr);
-            return 2;
-        }
-    }
-
     char err[512];
-    if (fwb_open(scenario, err, sizeof err) != 0) {
+    if (fwb_open(o->scenario, err, sizeof err) != 0) {
         fprintf(stderr, "adcs_fw: %s\n", err);
         return 2;
     }
-    if (check) {
+    if (o->check) {
         fwb_close();
         return 0;
     }
-    if (print_param) {
+    if (o->print_param) {
         float value = 0.0f;
-        int known = fwb_param(print_param, &value) == 0;
+        int known = fwb_param(o->print_param, &value) == 0;
         if (known) printf("%.9g\n", (double)value);
-        else fprintf(stderr, "adcs_fw: unknown parameter '%s'\n", print_param);
+        else fprintf(stderr, "adcs_fw: unknown parameter '%s'\n", o->print_param);
         fwb_close();
         return known ? 0 : 2;
     }
-    lcm_t *lcm = lcm_create(url);
+    return -1;
+}
+
+/* LCM, the lockstep link, the CAN path if asked for, fault injection, signals.  A failure
+ * exits 1 (as it always did, without tearing down what was set up before it). */
+static int link_setup(const FwHostOpts *o, HostLink *hl, lcm_t **lcm_out)
+{
+    char err[512];
+    lcm_t *lcm = lcm_create(o->lcm_url);
     if (!lcm) {
         fprintf(stderr, "adcs_fw: cannot create LCM (url %s); is multicast routed on lo?\n",
-                url ? url : "default");
-        return 1;
+                o->lcm_url ? o->lcm_url : "default");
+        return -1;
     }
-    static HostLink hl;
-    if (host_link_init(&hl, lcm, (int32_t)tlm_every) != 0) {
+    if (host_link_init(hl, lcm, (int32_t)o->tlm_every) != 0) {
         fprintf(stderr, "adcs_fw: cannot subscribe to %s\n", HOST_CH_SENSORS);
-        return 1;
+        return -1;
     }
-    if (can && host_can_attach(&hl, err, sizeof err) != 0) {
+    if (o->can && host_can_attach(hl, err, sizeof err) != 0) {
         fprintf(stderr, "adcs_fw: CAN: %s\n", err);
-        return 1;
+        return -1;
     }
-    hl.drop_every = (int32_t)drop_every;
-    hl.dup_every = (int32_t)dup_every;
+    hl->drop_every = (int32_t)o->drop_every;
+    hl->dup_every = (int32_t)o->dup_every;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
+    *lcm_out = lcm;
+    return 0;
+}
 
-    int rc = 0;
+/* An idle 200 ms: a cycle since the last look restarts the silence clock, else a silence
+ * longer than silence_s means the plant is gone (1). */
+static int plant_gone(HostLink *hl, double *t_last, double silence_s)
+{
+    double now = wall_s();
+    if (hl->cycles_since_poll > 0) {
+        hl->cycles_since_poll = 0;
+        *t_last = now;
+    } else if (now - *t_last > silence_s) {
+        fprintf(stderr,
+                "adcs_fw: no sensor sample from the plant for %.1f s (last seq %d); "
+                "the plant stopped, exiting\n",
+                silence_s, (int)hl->last_seq);
+        return 1;
+    }
+    return 0;
+}
+
+/* One cycle per sample until the plant's end-of-run sample; the exit code. */
+static int serve_lockstep(lcm_t *lcm, HostLink *hl, double silence_s)
+{
     double t_last = wall_s();
-    while (!hl.ended && !g_stop) {
+    while (!hl->ended && !g_stop) {
         int r = lcm_handle_timeout(lcm, 200);
         if (r < 0) {
             fprintf(stderr, "adcs_fw: LCM receive failed\n");
-            rc = 1;
-            break;
+            return 1;
         }
         if (r > 0) {
             /* Reading the clock only every few hundred messages keeps it off the hot path. */
-            if (hl.cycles_since_poll < 256) continue;
-            hl.cycles_since_poll = 0;
+            if (hl->cycles_since_poll < 256) continue;
+            hl->cycles_since_poll = 0;
             t_last = wall_s();
             continue;
         }
-        double now = wall_s();
-        if (hl.cycles_since_poll > 0) {
-            hl.cycles_since_poll = 0;
-            t_last = now;
-        } else if (now - t_last > silence_s) {
-            fprintf(stderr,
-                    "adcs_fw: no sensor sample from the plant for %.1f s (last seq %d); "
-                    "the plant stopped, exiting\n",
-                    silence_s, (int)hl.last_seq);
-            rc = 3;
-            break;
-        }
+        if (plant_gone(hl, &t_last, silence_s)) return 3;
     }
-    if (g_stop) rc = 5;
+    return 0;
+}
+
+static void print_report(const HostLink *hl)
+{
     fprintf(stderr,
             "adcs_fw[%s]: %d cycles, %d repeated samples, %d stale, %d gaps, %d bad, "
             "%d answers withheld\n",
-            fwb_name(), (int)hl.n_cycles, (int)hl.n_repeat, (int)hl.n_stale, (int)hl.n_gap,
-            (int)hl.n_bad, (int)hl.n_dropped);
+            fwb_name(), (int)hl->n_cycles, (int)hl->n_repeat, (int)hl->n_stale, (int)hl->n_gap,
+            (int)hl->n_bad, (int)hl->n_dropped);
+}
+
+int main(int argc, char **argv)
+{
+    FwHostOpts o;
+    char err[512];
+    FwHostOptsStatus st = fw_host_opts_parse(&o, argc, argv, err, sizeof err);
+    if (st == FW_HOST_OPTS_HELP) {
+        usage(stdout);
+        return 0;
+    }
+    if (st != FW_HOST_OPTS_RUN) {
+        fprintf(stderr, "%s\n", err);
+        if (st == FW_HOST_OPTS_BAD_USAGE) usage(stderr);
+        return 2;
+    }
+    int rc = open_backend(&o);
+    if (rc >= 0) return rc;
+    static HostLink hl;
+    lcm_t *lcm = NULL;
+    if (link_setup(&o, &hl, &lcm) != 0) return 1;
+    rc = serve_lockstep(lcm, &hl, o.silence_s);
+    if (g_stop) rc = 5;
+    print_report(&hl);
     host_can_detach(&hl);
     host_link_fini(&hl);
     lcm_destroy(lcm);
