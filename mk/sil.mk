@@ -135,5 +135,15 @@ _bench: bench-sil
 # object each tests.
 $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/sim/test_sil_fmt: $(BUILD)/$(v)/obj/sim/sil/sil_fmt.o))
 $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/sim/test_sil_cycle: $(BUILD)/$(v)/obj/sim/sil/sil_cycle.o))
+# The plant's and the single-process runner's command line (sil_args.o; sil_lockstep.o for
+# the lockstep defaults, which brings LCM and the generated types).
+define SIL_ARGS_TEST_RULES
+$(BUILD)/$(1)/tests/sim/test_sil_args: $(BUILD)/$(1)/obj/sim/sil/sil_args.o \
+        $(BUILD)/$(1)/obj/sim/sil/sil_lockstep.o $(BUILD)/$(1)/lib/libsil_lcmtypes.a
+$(BUILD)/$(1)/tests/sim/test_sil_args: CHECK_LIBS += $$(LCM_LIBS)
+$(BUILD)/$(1)/obj/tests/unit/sim/test_sil_args.o: $(SIL_GEN_STAMP)
+$(BUILD)/$(1)/obj/tests/unit/sim/test_sil_args.o: TEST_CFLAGS += $$(SIL_LCM_INC)
+endef
+$(foreach v,$(VARIANTS),$(eval $(call SIL_ARGS_TEST_RULES,$(v))))
 # adcs_fw's option parser (its main, and LCM, stay out of the suite).
 $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/tests/fw/test_fw_host_opts: $(BUILD)/$(v)/obj/firmware/bsp/host/fw_host_opts.o))

@@ -1,6 +1,7 @@
 /* Command line of the plant process and the single-process runner. */
 #include "sil/sil_args.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,7 +60,74 @@ static int num(const char *prog, const char *opt, const char *v, double lo, doub
     return 0;
 }
 
-int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int single)
+/* ---- option table: who takes the option, what it does, where it goes ---- */
+typedef enum { FOR_ALL, FOR_SINGLE, FOR_PLANT } OptFor;
+
+typedef enum {
+    A_SET1,       /* flag: int field = 1 */
+    A_SET0,       /* flag: int field = 0 */
+    A_NO_HELPERS, /* flag: no helper processes, so no offloaded records either */
+    A_STR,        /* the value itself */
+    A_GROUND_CMD, /* appended to ground_cmd[] */
+    A_SEED,       /* non-negative integer: the seed override */
+    A_DOUBLE,     /* number in [lo, hi] into a double field */
+    A_INT         /* number in [lo, hi] into an int field (truncated) */
+} OptAction;
+
+typedef struct {
+    const char *name;
+    OptFor who;
+    OptAction act;
+    size_t off; /* of the field in SilArgs */
+    double lo, hi;
+} OptDef;
+
+#define F(field) offsetof(SilArgs, field)
+static const OptDef OPTS[] = {
+    /* flags */
+    {"--progress", FOR_ALL, A_SET1, F(opt.progress), 0, 0},
+    {"--truth-attitude", FOR_ALL, A_SET1, F(opt.truth_att), 0, 0},
+    {"--can", FOR_ALL, A_SET1, F(opt.can), 0, 0},
+    {"--check", FOR_ALL, A_SET1, F(check), 0, 0},
+    {"--no-sim-log", FOR_ALL, A_SET0, F(opt.sim_log), 0, 0},
+    {"--through-end", FOR_SINGLE, A_SET1, F(through_end), 0, 0},
+    {"--no-helpers", FOR_SINGLE, A_NO_HELPERS, 0, 0, 0},
+    /* options with a value */
+    {"--scenario", FOR_ALL, A_STR, F(scenario_path), 0, 0},
+    {"--out", FOR_ALL, A_STR, F(opt.out_dir), 0, 0},
+    {"--name", FOR_ALL, A_STR, F(opt.scenario), 0, 0},
+    {"--lcm-url", FOR_PLANT, A_STR, F(lcm_url), 0, 0},
+    {"--plan", FOR_SINGLE, A_STR, F(plan_path), 0, 0},
+    {"--fw-stats", FOR_SINGLE, A_STR, F(fw_stats_path), 0, 0},
+    {"--command-mode", FOR_SINGLE, A_GROUND_CMD, 0, 0, 0},
+    {"--seed", FOR_ALL, A_SEED, 0, 0, 0},
+    {"--duration-s", FOR_ALL, A_DOUBLE, F(ov.duration_s), 1e-3, 1e9},
+    {"--csv-every", FOR_ALL, A_INT, F(opt.csv_every), 1, 1e9},
+    {"--tlm-every", FOR_SINGLE, A_INT, F(tlm_every), 0, 1e9},
+    {"--retry-ms", FOR_ALL, A_INT, F(lp.retry_ms), 1, 60000},
+    {"--timeout-s", FOR_ALL, A_DOUBLE, F(lp.timeout_s), 1e-3, 3600},
+    {"--first-timeout-s", FOR_ALL, A_DOUBLE, F(lp.first_timeout_s), 1e-3, 3600},
+};
+#undef F
+#define N_OPTS (sizeof OPTS / sizeof OPTS[0])
+
+static int is_flag(const OptDef *d)
+{
+    return d->act == A_SET1 || d->act == A_SET0 || d->act == A_NO_HELPERS;
+}
+
+/* The option of that name this program takes (the other program's are unknown here). */
+static const OptDef *find_opt(const char *name, int single)
+{
+    for (size_t i = 0; i < N_OPTS; i++) {
+        const OptDef *d = &OPTS[i];
+        int taken = d->who == FOR_ALL || (d->who == FOR_SINGLE) == (single != 0);
+        if (taken && strcmp(d->name, name) == 0) return d;
+    }
+    return NULL;
+}
+
+static void set_defaults(SilArgs *a, int single)
 {
     memset(a, 0, sizeof *a);
     a->ov.duration_s = -1.0;
@@ -71,85 +139,99 @@ int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int sing
     a->lp.memq = single;
     a->opt.offload_records = single;
     a->helpers = single;
+}
+
+static void set_int(SilArgs *a, size_t off, int x)
+{
+    memcpy((char *)a + off, &x, sizeof x);
+}
+
+static int parse_seed(SilArgs *a, const char *prog, const char *v)
+{
+    char *end = NULL;
+    unsigned long long s = strtoull(v, &end, 10);
+    if (*end || v[0] == '-' || !v[0]) {
+        fprintf(stderr, "%s: --seed wants a non-negative integer, got '%s'\n", prog, v);
+        return -1;
+    }
+    a->ov.has_seed = 1;
+    a->ov.seed = s;
+    return 0;
+}
+
+static int add_ground_cmd(SilArgs *a, const char *prog, const char *v)
+{
+    if (a->n_ground_cmd >= SIL_MAX_GROUND_CMDS) {
+        fprintf(stderr, "%s: --command-mode: at most %d commands\n", prog, SIL_MAX_GROUND_CMDS);
+        return -1;
+    }
+    a->ground_cmd[a->n_ground_cmd++] = v;
+    return 0;
+}
+
+/* What one option does to the arguments (v: its value; NULL for a flag).  -1 after a
+ * message on stderr. */
+static int apply_opt(SilArgs *a, const OptDef *d, const char *v, const char *prog)
+{
+    double x = 0.0;
+    switch (d->act) {
+    case A_SET1:
+        set_int(a, d->off, 1);
+        return 0;
+    case A_SET0:
+        set_int(a, d->off, 0);
+        return 0;
+    case A_NO_HELPERS:
+        a->helpers = 0;
+        a->opt.offload_records = 0;
+        return 0;
+    case A_STR:
+        memcpy((char *)a + d->off, &v, sizeof v);
+        return 0;
+    case A_GROUND_CMD:
+        return add_ground_cmd(a, prog, v);
+    case A_SEED:
+        return parse_seed(a, prog, v);
+    case A_DOUBLE:
+        if (num(prog, d->name, v, d->lo, d->hi, &x)) return -1;
+        memcpy((char *)a + d->off, &x, sizeof x);
+        return 0;
+    case A_INT:
+        if (num(prog, d->name, v, d->lo, d->hi, &x)) return -1;
+        set_int(a, d->off, (int)x);
+        return 0;
+    }
+    return -1;
+}
+
+int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int single)
+{
+    set_defaults(a, single);
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        double x = 0.0;
         if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
             usage(stdout, prog, single);
             return 0;
-        } else if (!strcmp(o, "--progress")) {
-            a->opt.progress = 1;
-            continue;
-        } else if (!strcmp(o, "--truth-attitude")) {
-            a->opt.truth_att = 1;
-            continue;
-        } else if (!strcmp(o, "--can")) {
-            a->opt.can = 1;
-            continue;
-        } else if (!strcmp(o, "--check")) {
-            a->check = 1;
-            continue;
-        } else if (!strcmp(o, "--no-sim-log")) {
-            a->opt.sim_log = 0;
-            continue;
-        } else if (single && !strcmp(o, "--through-end")) {
-            a->through_end = 1;
-            continue;
-        } else if (single && !strcmp(o, "--no-helpers")) {
-            a->helpers = 0;
-            a->opt.offload_records = 0;
+        }
+        const OptDef *d = find_opt(o, single);
+        if (d != NULL && is_flag(d)) {
+            (void)apply_opt(a, d, NULL, prog);
             continue;
         }
+        /* anything else takes a value, even an option unknown here */
         if (!v) {
             fprintf(stderr, "%s: unknown option or missing value: '%s'\n", prog, o);
             usage(stderr, prog, single);
             return SIL_EXIT_USAGE;
         }
         i++;
-        if (!strcmp(o, "--scenario")) a->scenario_path = v;
-        else if (!strcmp(o, "--out")) a->opt.out_dir = v;
-        else if (!strcmp(o, "--name")) a->opt.scenario = v;
-        else if (!single && !strcmp(o, "--lcm-url")) a->lcm_url = v;
-        else if (single && !strcmp(o, "--plan")) a->plan_path = v;
-        else if (single && !strcmp(o, "--fw-stats")) a->fw_stats_path = v;
-        else if (single && !strcmp(o, "--command-mode")) {
-            if (a->n_ground_cmd >= SIL_MAX_GROUND_CMDS) {
-                fprintf(stderr, "%s: --command-mode: at most %d commands\n", prog,
-                        SIL_MAX_GROUND_CMDS);
-                return SIL_EXIT_USAGE;
-            }
-            a->ground_cmd[a->n_ground_cmd++] = v;
-        }
-        else if (!strcmp(o, "--seed")) {
-            char *end = NULL;
-            unsigned long long s = strtoull(v, &end, 10);
-            if (*end || v[0] == '-' || !v[0]) {
-                fprintf(stderr, "%s: --seed wants a non-negative integer, got '%s'\n", prog, v);
-                return SIL_EXIT_USAGE;
-            }
-            a->ov.has_seed = 1;
-            a->ov.seed = s;
-        } else if (!strcmp(o, "--duration-s")) {
-            if (num(prog, o, v, 1e-3, 1e9, &a->ov.duration_s)) return SIL_EXIT_USAGE;
-        } else if (!strcmp(o, "--csv-every")) {
-            if (num(prog, o, v, 1, 1e9, &x)) return SIL_EXIT_USAGE;
-            a->opt.csv_every = (int)x;
-        } else if (single && !strcmp(o, "--tlm-every")) {
-            if (num(prog, o, v, 0, 1e9, &x)) return SIL_EXIT_USAGE;
-            a->tlm_every = (int)x;
-        } else if (!strcmp(o, "--retry-ms")) {
-            if (num(prog, o, v, 1, 60000, &x)) return SIL_EXIT_USAGE;
-            a->lp.retry_ms = (int)x;
-        } else if (!strcmp(o, "--timeout-s")) {
-            if (num(prog, o, v, 1e-3, 3600, &a->lp.timeout_s)) return SIL_EXIT_USAGE;
-        } else if (!strcmp(o, "--first-timeout-s")) {
-            if (num(prog, o, v, 1e-3, 3600, &a->lp.first_timeout_s)) return SIL_EXIT_USAGE;
-        } else {
+        if (d == NULL) {
             fprintf(stderr, "%s: unknown option '%s'\n", prog, o);
             usage(stderr, prog, single);
             return SIL_EXIT_USAGE;
         }
+        if (apply_opt(a, d, v, prog) != 0) return SIL_EXIT_USAGE;
     }
     if (!a->scenario_path) {
         fprintf(stderr, "%s: --scenario FILE is required\n", prog);
