@@ -516,117 +516,154 @@ static int note_seen(Ctx *c, const Where *w, const char *name)
 }
 
 /* ---------------------------------------------------------------- apply one key */
-static int apply_key(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int ntok)
+/* The choices of a T_WORD key. */
+static const char *const *words_of(const KeyDef *k)
 {
-    if (note_seen(c, w, k->group ? k->group : k->key) != 0) {
+    return k->sp == SP_FIELD_MODEL ? W_FIELD : (k->sp == SP_STAND_MODEL ? W_STAND : W_HOLD);
+}
+
+/* Numbers stored as something derived from them (1), or not (0: stored as given). */
+static int store_derived(Ctx *c, const KeyDef *k, const double si[], const Unit *u)
+{
+    switch (k->sp) {
+    case SP_ALTITUDE:
+        c->pc.orbit.a_m = EARTH_R_MEAN_M + si[0];
+        return 1;
+    case SP_DURATION: /* in orbits: resolved with the orbit's period in finish() */
+        c->duration_in_orbits = strcmp(u->name, "orbit") == 0;
+        c->duration_orbits = si[0];
+        c->rc.duration_s = si[0];
+        return 1;
+    case SP_INERTIA_DIAG:
+        for (int i = 0; i < 3; i++) {
+            c->pc.physics.inertia_B[i][i] = si[i];
+        }
+        return 1;
+    case SP_INERTIA_PROD: /* J_xy, J_xz, J_yz: the tensor holds minus them */
+        c->pc.physics.inertia_B[0][1] = c->pc.physics.inertia_B[1][0] = -si[0];
+        c->pc.physics.inertia_B[0][2] = c->pc.physics.inertia_B[2][0] = -si[1];
+        c->pc.physics.inertia_B[1][2] = c->pc.physics.inertia_B[2][1] = -si[2];
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+/* The keys of the init.attitude and init.rate groups also say which form was given. */
+static int note_init_form(Ctx *c, const Where *w, const KeyDef *k, const double si[])
+{
+    switch (k->sp) {
+    case SP_EULER:
+        c->pc.att_init = PLANT_ATT_EULER_YZX;
+        return 0;
+    case SP_QBO: {
+        double n = sqrt(si[0] * si[0] + si[1] * si[1] + si[2] * si[2] + si[3] * si[3]);
+        if (fabs(n - 1.0) > 1e-6) {
+            return fail(c, w, "quaternion norm %.9g is not 1 (within 1e-6)", n);
+        }
+        c->pc.att_init = PLANT_ATT_QUAT_BO;
+        return 0;
+    }
+    case SP_OMEGA_BO:
+        c->pc.rate_frame = PLANT_RATE_REL_ORBIT;
+        return 0;
+    case SP_OMEGA_BN:
+        c->pc.rate_frame = PLANT_RATE_INERTIAL;
+        return 0;
+    default:
+        return 0;
+    }
+}
+
+static int apply_num(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int ntok)
+{
+    double si[9];
+    const Unit *u = NULL;
+    if (parse_numbers(c, w, k, tok, ntok, si, &u) != 0) {
         return -1;
     }
-    if (k->type == T_NUM) {
-        double si[9];
-        const Unit *u = NULL;
-        if (parse_numbers(c, w, k, tok, ntok, si, &u) != 0) {
-            return -1;
-        }
-        switch (k->sp) {
-        case SP_ALTITUDE:
-            c->pc.orbit.a_m = EARTH_R_MEAN_M + si[0];
-            return 0;
-        case SP_DURATION:
-            c->duration_in_orbits = strcmp(u->name, "orbit") == 0;
-            c->duration_orbits = si[0];
-            c->rc.duration_s = si[0];
-            return 0;
-        case SP_EULER:
-            c->pc.att_init = PLANT_ATT_EULER_YZX;
-            break;
-        case SP_QBO: {
-            double n = sqrt(si[0] * si[0] + si[1] * si[1] + si[2] * si[2] + si[3] * si[3]);
-            if (fabs(n - 1.0) > 1e-6) {
-                return fail(c, w, "quaternion norm %.9g is not 1 (within 1e-6)", n);
-            }
-            c->pc.att_init = PLANT_ATT_QUAT_BO;
-            break;
-        }
-        case SP_OMEGA_BO:
-            c->pc.rate_frame = PLANT_RATE_REL_ORBIT;
-            break;
-        case SP_OMEGA_BN:
-            c->pc.rate_frame = PLANT_RATE_INERTIAL;
-            break;
-        case SP_INERTIA_DIAG:
-            for (int i = 0; i < 3; i++) {
-                c->pc.physics.inertia_B[i][i] = si[i];
-            }
-            return 0;
-        case SP_INERTIA_PROD: /* J_xy, J_xz, J_yz: the tensor holds minus them */
-            c->pc.physics.inertia_B[0][1] = c->pc.physics.inertia_B[1][0] = -si[0];
-            c->pc.physics.inertia_B[0][2] = c->pc.physics.inertia_B[2][0] = -si[1];
-            c->pc.physics.inertia_B[1][2] = c->pc.physics.inertia_B[2][1] = -si[2];
-            return 0;
-        default:
-            break;
-        }
-        for (int i = 0; i < k->count; i++) {
-            set_double(c, k, i, si[i]);
-        }
+    if (store_derived(c, k, si, u)) {
         return 0;
     }
-    if (k->type == T_INT) {
-        if (ntok != 2) {
-            return fail(c, w, ntok == 1 ? "missing unit (expected: -)"
-                                        : "expected one integer and the unit '-'");
-        }
-        if (strcmp(tok[1], "-") != 0) {
-            return fail(c, w, "unit '%s' not allowed here (expected one of: -)", tok[1]);
-        }
-        const char *s = tok[0];
-        for (const char *p = s; *p; p++) {
-            if (!isdigit((unsigned char)*p)) {
-                return fail(c, w, "malformed integer '%s'", s);
-            }
-        }
-        errno = 0;
-        unsigned long long v = strtoull(s, NULL, 10);
-        if (errno != 0 || (double)v < k->min || (double)v > k->max) {
-            return fail(c, w, "%s out of range [%.0f, %.0f]", s, k->min, k->max);
-        }
-        if (k->sp == SP_SEED) {
-            c->rc.seed = (uint64_t)v;
-        } else if (k->sp == SP_NMAX) {
-            c->pc.igrf_nmax = (int)v;
-        }
-        return 0;
+    if (note_init_form(c, w, k, si) != 0) {
+        return -1;
     }
-    /* words: exactly one token, no unit */
-    if (ntok != 1) {
-        return fail(c, w, "expected one word (no unit), got %d tokens", ntok);
+    for (int i = 0; i < k->count; i++) {
+        set_double(c, k, i, si[i]);
     }
-    if (k->type == T_BOOL) {
-        bool b;
-        if (strcmp(tok[0], "true") == 0) {
-            b = true;
-        } else if (strcmp(tok[0], "false") == 0) {
-            b = false;
-        } else {
-            return fail(c, w, "expected true or false, got '%s'", tok[0]);
+    return 0;
+}
+
+/* One non-negative decimal integer and the unit '-', within the key's range. */
+static int parse_uint(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int ntok,
+                      unsigned long long *out)
+{
+    if (ntok != 2) {
+        return fail(c, w, ntok == 1 ? "missing unit (expected: -)"
+                                    : "expected one integer and the unit '-'");
+    }
+    if (strcmp(tok[1], "-") != 0) {
+        return fail(c, w, "unit '%s' not allowed here (expected one of: -)", tok[1]);
+    }
+    const char *s = tok[0];
+    for (const char *p = s; *p; p++) {
+        if (!isdigit((unsigned char)*p)) {
+            return fail(c, w, "malformed integer '%s'", s);
         }
-        memcpy(dest_ptr(c, k), &b, sizeof b);
-        return 0;
     }
-    if (k->type == T_PATH) {
-        if (resolve_path(w->file, tok[0], (char *)dest_ptr(c, k), PLANT_PATH_MAX) != 0) {
-            return fail(c, w, "path too long");
-        }
-        return 0;
+    errno = 0;
+    unsigned long long v = strtoull(s, NULL, 10);
+    if (errno != 0 || (double)v < k->min || (double)v > k->max) {
+        return fail(c, w, "%s out of range [%.0f, %.0f]", s, k->min, k->max);
     }
-    /* T_WORD */
-    const char *const *words =
-        k->sp == SP_FIELD_MODEL ? W_FIELD : (k->sp == SP_STAND_MODEL ? W_STAND : W_HOLD);
-    int idx = word_index(words, tok[0]);
+    *out = v;
+    return 0;
+}
+
+static int apply_int(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int ntok)
+{
+    unsigned long long v = 0;
+    if (parse_uint(c, w, k, tok, ntok, &v) != 0) {
+        return -1;
+    }
+    if (k->sp == SP_SEED) {
+        c->rc.seed = (uint64_t)v;
+    } else if (k->sp == SP_NMAX) {
+        c->pc.igrf_nmax = (int)v;
+    }
+    return 0;
+}
+
+static int apply_bool(Ctx *c, const Where *w, const KeyDef *k, const char *word)
+{
+    bool b;
+    if (strcmp(word, "true") == 0) {
+        b = true;
+    } else if (strcmp(word, "false") == 0) {
+        b = false;
+    } else {
+        return fail(c, w, "expected true or false, got '%s'", word);
+    }
+    memcpy(dest_ptr(c, k), &b, sizeof b);
+    return 0;
+}
+
+static int apply_path(Ctx *c, const Where *w, const KeyDef *k, const char *word)
+{
+    if (resolve_path(w->file, word, (char *)dest_ptr(c, k), PLANT_PATH_MAX) != 0) {
+        return fail(c, w, "path too long");
+    }
+    return 0;
+}
+
+static int apply_word(Ctx *c, const Where *w, const KeyDef *k, const char *word)
+{
+    const char *const *words = words_of(k);
+    int idx = word_index(words, word);
     if (idx < 0) {
         char wl[128];
         word_list(words, wl, sizeof wl);
-        return fail(c, w, "'%s' is not one of: %s", tok[0], wl);
+        return fail(c, w, "'%s' is not one of: %s", word, wl);
     }
     if (k->sp == SP_FIELD_MODEL) {
         c->pc.field_model = idx == 0 ? GEOMAG_PAPER_DIPOLE
@@ -637,6 +674,31 @@ static int apply_key(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int n
         c->pc.field_hold = idx == 0 ? PLANT_HOLD_MIDPOINT : PLANT_HOLD_START;
     }
     return 0;
+}
+
+/* One line's value into the setting of its key (the duplicate check first). */
+static int apply_key(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int ntok)
+{
+    if (note_seen(c, w, k->group ? k->group : k->key) != 0) {
+        return -1;
+    }
+    if (k->type == T_NUM) {
+        return apply_num(c, w, k, tok, ntok);
+    }
+    if (k->type == T_INT) {
+        return apply_int(c, w, k, tok, ntok);
+    }
+    /* words: exactly one token, no unit */
+    if (ntok != 1) {
+        return fail(c, w, "expected one word (no unit), got %d tokens", ntok);
+    }
+    if (k->type == T_BOOL) {
+        return apply_bool(c, w, k, tok[0]);
+    }
+    if (k->type == T_PATH) {
+        return apply_path(c, w, k, tok[0]);
+    }
+    return apply_word(c, w, k, tok[0]);
 }
 
 static int apply_fault_key(Ctx *c, const Where *w, const char *key, char *tok[], int ntok)
@@ -1025,9 +1087,7 @@ void scenario_list_keys(FILE *f)
         } else {
             const char *what = k->type == T_BOOL ? "true | false" : (k->type == T_PATH ? "path" : "");
             if (k->type == T_WORD) {
-                word_list(k->sp == SP_FIELD_MODEL ? W_FIELD
-                                                  : (k->sp == SP_STAND_MODEL ? W_STAND : W_HOLD),
-                          ul, sizeof ul);
+                word_list(words_of(k), ul, sizeof ul);
                 what = ul;
             }
             fprintf(f, "%-28s %-5d %-40s\n", k->key, 1, what);
@@ -1057,84 +1117,111 @@ static void write_nums(FILE *f, const char *key, const double *v, int n, UClass 
     fprintf(f, " %s\n", UNITS[uc][0].name);
 }
 
-int scenario_write(const char *path, const PlantConfig *pc, const RunConfig *rc)
+/* Of the keys of one group (init.attitude, init.rate), only the form in use is written. */
+static bool not_the_form_in_use(const PlantConfig *pc, const KeyDef *k)
 {
-    FILE *f = fopen(path, "w");
-    if (f == NULL) {
-        return -1;
+    switch (k->sp) {
+    case SP_EULER:
+    case SP_QBO:
+        return (k->sp == SP_QBO) != (pc->att_init == PLANT_ATT_QUAT_BO);
+    case SP_OMEGA_BO:
+    case SP_OMEGA_BN:
+        return (k->sp == SP_OMEGA_BN) != (pc->rate_frame == PLANT_RATE_INERTIAL);
+    default:
+        return false;
     }
-    fprintf(f, "# Written by scenario_write (scenario '%s'); SI units.\n", rc->name);
-    for (int i = 0; i < N_KEYS; i++) {
-        const KeyDef *k = &KEYS[i];
+}
+
+/* The numbers of the keys stored as something derived from them, back as written (1), or
+ * 0 for any other key. */
+static int write_derived_nums(FILE *f, const PlantConfig *pc, const RunConfig *rc,
+                              const KeyDef *k)
+{
+    double v[3];
+    switch (k->sp) {
+    case SP_ALTITUDE:
+        v[0] = pc->orbit.a_m - EARTH_R_MEAN_M;
+        write_nums(f, k->key, v, 1, k->uc);
+        return 1;
+    case SP_DURATION:
+        write_nums(f, k->key, &rc->duration_s, 1, k->uc);
+        return 1;
+    case SP_INERTIA_DIAG:
+        for (int j = 0; j < 3; j++) {
+            v[j] = pc->physics.inertia_B[j][j];
+        }
+        write_nums(f, k->key, v, 3, k->uc);
+        return 1;
+    case SP_INERTIA_PROD:
+        v[0] = -pc->physics.inertia_B[0][1];
+        v[1] = -pc->physics.inertia_B[0][2];
+        v[2] = -pc->physics.inertia_B[1][2];
+        write_nums(f, k->key, v, 3, k->uc);
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+/* The word choices and the integers (1), or 0 for any other key. */
+static int write_words_and_ints(FILE *f, const PlantConfig *pc, const RunConfig *rc,
+                                const KeyDef *k)
+{
+    switch (k->sp) {
+    case SP_FIELD_MODEL:
+        fprintf(f, "%s = %s\n", k->key,
+                W_FIELD[pc->field_model == GEOMAG_PAPER_DIPOLE
+                            ? 0
+                            : (pc->field_model == GEOMAG_TILTED_DIPOLE ? 1 : 2)]);
+        return 1;
+    case SP_FIELD_HOLD:
+        fprintf(f, "%s = %s\n", k->key, W_HOLD[pc->field_hold == PLANT_HOLD_START ? 1 : 0]);
+        return 1;
+    case SP_STAND_MODEL:
+        fprintf(f, "%s = %s\n", k->key, W_STAND[pc->stand.model == STAND_PAPER ? 1 : 0]);
+        return 1;
+    case SP_SEED:
+        fprintf(f, "%s = %llu -\n", k->key, (unsigned long long)rc->seed);
+        return 1;
+    case SP_NMAX:
+        fprintf(f, "%s = %d -\n", k->key, pc->igrf_nmax);
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+/* A key stored as given: a bool, a path or its numbers. */
+static void write_plain(FILE *f, const PlantConfig *pc, const RunConfig *rc, const KeyDef *k)
+{
+    const void *d = cdest(pc, rc, k);
+    if (k->type == T_BOOL) {
+        bool b;
+        memcpy(&b, d, sizeof b);
+        fprintf(f, "%s = %s\n", k->key, b ? "true" : "false");
+    } else if (k->type == T_PATH) {
+        fprintf(f, "%s = %s\n", k->key, (const char *)d);
+    } else if (k->type == T_NUM) {
         double v[9];
-        const void *d = cdest(pc, rc, k);
         size_t stride = k->stride ? k->stride : sizeof(double);
-        switch (k->sp) {
-        case SP_ALTITUDE:
-            v[0] = pc->orbit.a_m - EARTH_R_MEAN_M;
-            write_nums(f, k->key, v, 1, k->uc);
-            continue;
-        case SP_DURATION:
-            write_nums(f, k->key, &rc->duration_s, 1, k->uc);
-            continue;
-        case SP_EULER:
-        case SP_QBO:
-            if ((k->sp == SP_QBO) != (pc->att_init == PLANT_ATT_QUAT_BO)) {
-                continue;
-            }
-            break;
-        case SP_OMEGA_BO:
-        case SP_OMEGA_BN:
-            if ((k->sp == SP_OMEGA_BN) != (pc->rate_frame == PLANT_RATE_INERTIAL)) {
-                continue;
-            }
-            break;
-        case SP_INERTIA_DIAG:
-            for (int j = 0; j < 3; j++) {
-                v[j] = pc->physics.inertia_B[j][j];
-            }
-            write_nums(f, k->key, v, 3, k->uc);
-            continue;
-        case SP_INERTIA_PROD:
-            v[0] = -pc->physics.inertia_B[0][1];
-            v[1] = -pc->physics.inertia_B[0][2];
-            v[2] = -pc->physics.inertia_B[1][2];
-            write_nums(f, k->key, v, 3, k->uc);
-            continue;
-        case SP_FIELD_MODEL:
-            fprintf(f, "%s = %s\n", k->key,
-                    W_FIELD[pc->field_model == GEOMAG_PAPER_DIPOLE
-                                ? 0
-                                : (pc->field_model == GEOMAG_TILTED_DIPOLE ? 1 : 2)]);
-            continue;
-        case SP_FIELD_HOLD:
-            fprintf(f, "%s = %s\n", k->key, W_HOLD[pc->field_hold == PLANT_HOLD_START ? 1 : 0]);
-            continue;
-        case SP_STAND_MODEL:
-            fprintf(f, "%s = %s\n", k->key, W_STAND[pc->stand.model == STAND_PAPER ? 1 : 0]);
-            continue;
-        case SP_SEED:
-            fprintf(f, "%s = %llu -\n", k->key, (unsigned long long)rc->seed);
-            continue;
-        case SP_NMAX:
-            fprintf(f, "%s = %d -\n", k->key, pc->igrf_nmax);
-            continue;
-        default:
-            break;
+        for (int j = 0; j < k->count; j++) {
+            memcpy(&v[j], (const char *)d + (size_t)j * stride, sizeof(double));
         }
-        if (k->type == T_BOOL) {
-            bool b;
-            memcpy(&b, d, sizeof b);
-            fprintf(f, "%s = %s\n", k->key, b ? "true" : "false");
-        } else if (k->type == T_PATH) {
-            fprintf(f, "%s = %s\n", k->key, (const char *)d);
-        } else if (k->type == T_NUM) {
-            for (int j = 0; j < k->count; j++) {
-                memcpy(&v[j], (const char *)d + (size_t)j * stride, sizeof(double));
-            }
-            write_nums(f, k->key, v, k->count, k->uc);
-        }
+        write_nums(f, k->key, v, k->count, k->uc);
     }
+}
+
+static void write_key(FILE *f, const PlantConfig *pc, const RunConfig *rc, const KeyDef *k)
+{
+    if (not_the_form_in_use(pc, k) || write_derived_nums(f, pc, rc, k) ||
+        write_words_and_ints(f, pc, rc, k)) {
+        return;
+    }
+    write_plain(f, pc, rc, k);
+}
+
+static void write_faults(FILE *f, const PlantConfig *pc)
+{
     for (int s = 0; s < N_FAULT_SENSORS; s++) {
         const SensorFaultList *fl =
             (const SensorFaultList *)((const char *)pc + FAULT_SENSORS[s].off);
@@ -1150,6 +1237,20 @@ int scenario_write(const char *path, const PlantConfig *pc, const RunConfig *rc)
             write_nums(f, key, x->value, 3, FAULT_SENSORS[s].value_uc);
         }
     }
+}
+
+/* Every key of the table, then the faults, then the firmware parameters verbatim. */
+int scenario_write(const char *path, const PlantConfig *pc, const RunConfig *rc)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        return -1;
+    }
+    fprintf(f, "# Written by scenario_write (scenario '%s'); SI units.\n", rc->name);
+    for (int i = 0; i < N_KEYS; i++) {
+        write_key(f, pc, rc, &KEYS[i]);
+    }
+    write_faults(f, pc);
     for (int i = 0; i < rc->n_fw; i++) {
         fprintf(f, "fw.%s = %s\n", rc->fw[i].name, rc->fw[i].value);
     }
