@@ -318,6 +318,91 @@ START_TEST(test_shipped_round_trip)
 }
 END_TEST
 
+/* scenario_write, line by line: each value as the text gave it (in SI, %.17g), of the
+ * init.attitude and init.rate groups only the form given, words and integers as words and
+ * integers, a fault with its default duration, the fw.* lines last and verbatim. */
+static void expect_written(const char *text, const char *const *want, const char *const *absent,
+                           const char *last)
+{
+    expect_ok(text);
+    char path[] = "/tmp/scn_w_XXXXXX";
+    int fd = mkstemp(path);
+    ck_assert(fd >= 0);
+    close(fd);
+    ck_assert_int_eq(scenario_write(path, &pc, &rc), 0);
+    char *t = slurp(path);
+    unlink(path);
+    for (int i = 0; want[i] != NULL; i++) {
+        char line[256];
+        snprintf(line, sizeof line, "\n%s\n", want[i]);
+        ck_assert_msg(strstr(t, line) != NULL, "'%s' not written", want[i]);
+    }
+    for (int i = 0; absent[i] != NULL; i++) {
+        char start[128];
+        snprintf(start, sizeof start, "\n%s =", absent[i]);
+        ck_assert_msg(strstr(t, start) == NULL, "'%s' written", absent[i]);
+    }
+    if (last != NULL) {
+        size_t n = strlen(t), m = strlen(last);
+        ck_assert_msg(n > m && strcmp(t + n - m, last) == 0, "does not end with '%s'", last);
+    }
+    free(t);
+}
+
+START_TEST(test_write_lines)
+{
+    static const char *const want1[] = {
+        "init.q_BO = 0.5 -0.5 0.5 0.5 -",
+        "init.omega_BO = 0 0 0.25 rad/s",
+        "body.inertia = 2 3 4 kg*m^2",
+        "body.products_of_inertia = 0.5 -0.25 0.125 kg*m^2",
+        "run.duration = 7200 s",
+        "run.seed = 42 -",
+        "field.model = tilted_dipole",
+        "field.hold = start",
+        "stand.model = paper",
+        "mag.enabled = false",
+        "coil.resistance = 10 20 40 ohm",
+        "fault.gyro.0.kind = spike",
+        "fault.gyro.0.start = 2 s",
+        "fault.gyro.0.duration = 1000000000000 s",
+        "fault.gyro.0.value = 0.5 0 0 rad/s",
+        "fw.some_gain = 1.5 2.5",
+        NULL};
+    static const char *const absent1[] = {"init.euler_yzx", "init.omega_BN", NULL};
+    expect_written("init.q_BO = 0.5 -0.5 0.5 0.5 -\n"
+                   "init.omega_BO = 0 0 0.25 rad/s\n"
+                   "body.inertia = 2 3 4 kg*m^2\n"
+                   "body.products_of_inertia = 0.5 -0.25 0.125 kg*m^2\n"
+                   "run.duration = 2 h\n"
+                   "run.seed = 42 -\n"
+                   "field.model = tilted_dipole\n"
+                   "field.hold = start\n"
+                   "stand.model = paper\n"
+                   "mag.enabled = false\n"
+                   "coil.resistance = 10 20 40 ohm\n"
+                   "fault.gyro.0.kind = spike\n"
+                   "fault.gyro.0.start = 2 s\n"
+                   "fault.gyro.0.value = 0.5 0 0 rad/s\n"
+                   "fw.some_gain = 1.5 2.5\n",
+                   want1, absent1, "\nfw.some_gain = 1.5 2.5\n");
+
+    static const char *const want2[] = {"init.euler_yzx = 0.5 0 -0.25 rad",
+                                        "init.omega_BN = 0.125 0 0 rad/s",
+                                        "field.model = igrf", "field.igrf_degree = 5 -",
+                                        "field.hold = midpoint", "stand.model = exact", NULL};
+    static const char *const absent2[] = {"init.q_BO", "init.omega_BO", "fault.mag.0.kind",
+                                          NULL};
+    expect_written("init.euler_yzx = 0.5 0 -0.25 rad\n"
+                   "init.omega_BN = 0.125 0 0 rad/s\n"
+                   "field.model = igrf\n"
+                   "field.igrf_degree = 5 -\n"
+                   "field.hold = midpoint\n"
+                   "stand.model = exact\n",
+                   want2, absent2, NULL);
+}
+END_TEST
+
 START_TEST(test_shipped_values)
 {
     const double w0 = sqrt(EARTH_MU_M3_S2 / pow(EARTH_R_MEAN_M + 550e3, 3));
@@ -377,6 +462,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_include_and_override);
     tcase_add_test(tc, test_shipped_round_trip);
     tcase_add_test(tc, test_shipped_values);
+    tcase_add_test(tc, test_write_lines);
     suite_add_tcase(s, tc);
     return s;
 }
