@@ -586,13 +586,14 @@ typedef struct {
     AdcsStatus (*law)(AdcsApp *a, const LawInput *li, LawOutput *lo);
 } ModeActions;
 
-static const ModeActions k_mode_actions[ADCS_MODE_COUNT] = {
+static const ModeActions k_mode_actions[] = {
     [ADCS_MODE_SAFE] = {NULL, NULL},
     [ADCS_MODE_DETUMBLE] = {NULL, law_detumble},
     [ADCS_MODE_STABILIZE] = {NULL, law_stabilize},
     [ADCS_MODE_SLEW] = {enter_slew, law_slew},
     [ADCS_MODE_POINT] = {enter_point, law_point},
 };
+ADCS_MODE_ROWS_CHECK(actions, k_mode_actions);
 
 /* Entering a mode: a fresh derivative and no slew left over, then the mode's own action. */
 static void enter_mode(AdcsApp *a, uint8_t mode, const LawInput *li)

@@ -77,7 +77,7 @@ static bool dwell(AdcsModeState *s, bool cond, uint64_t t_us, float dwell_s)
  * fallbacks, the autonomous rules and the app's actuator choice all read this row instead
  * of comparing mode numbers.
  *                        mag   gyro  att   wheels | coils wheels | rule                  next */
-static const AdcsModeSpec k_mode_spec[ADCS_MODE_COUNT] = {
+static const AdcsModeSpec k_mode_spec[] = {
     [ADCS_MODE_SAFE]      = {false, false, false, false, false, false,
                              ADCS_MODE_RULE_SAFE_HOLD, ADCS_MODE_DETUMBLE},
     [ADCS_MODE_DETUMBLE]  = {true,  false, false, false, true,  false,
@@ -89,6 +89,7 @@ static const AdcsModeSpec k_mode_spec[ADCS_MODE_COUNT] = {
     [ADCS_MODE_POINT]     = {true,  true,  true,  true,  true,  true,
                              ADCS_MODE_RULE_RATE_HIGH, ADCS_MODE_DETUMBLE},
 };
+ADCS_MODE_ROWS_CHECK(spec, k_mode_spec);
 /* Not a mode (never entered: a command for it is refused): SAFE's needs, no way out. */
 static const AdcsModeSpec k_unknown_spec = {false, false, false, false, false, false,
                                             ADCS_MODE_RULE_NONE, ADCS_MODE_SAFE};

@@ -22,6 +22,7 @@
 #ifndef ADCS_IO_H
 #define ADCS_IO_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "core/math/adcs_math.h"
@@ -114,6 +115,11 @@ enum {
     ADCS_MODE_COUNT = 0 ADCS_MODE_TABLE(ADCS_MODE_ONE) /**< number of modes */
 #undef ADCS_MODE_ONE
 };
+/** A per-mode table (declared unsized, rows designated) must have a row for the last mode:
+ *  a mode added to ADCS_MODE_TABLE without its row in such a table does not compile. */
+#define ADCS_MODE_ROWS_CHECK(tag, array) \
+    typedef char adcs_mode_rows_check_##tag[(sizeof(array) / sizeof((array)[0]) == (size_t)ADCS_MODE_COUNT) ? 1 : -1]
+
 /* The values must be 0..ADCS_MODE_COUNT-1 in table order (they index name tables). */
 enum {
 #define ADCS_MODE_IDX(name, value, doc) ADCS_MODE_IDX_##name,

@@ -7,7 +7,6 @@
 #include <string.h>
 
 /* AdcsMode values 0..4 (ADCS_MODE_SAFE .. ADCS_MODE_POINT); names: the firmware's own */
-#define N_MODES ((int)ADCS_MODE_COUNT)
 
 void fw_ground_init(FwGround *g) { memset(g, 0, sizeof *g); }
 
@@ -36,17 +35,17 @@ int fw_ground_add_command(FwGround *g, const char *spec, char *err, size_t errle
     }
     const char *m = colon + 1;
     int mode = -1;
-    for (int i = 0; i < N_MODES; i++)
+    for (int i = 0; i < (int)ADCS_MODE_COUNT; i++)
         if (strcmp(m, adcs_mode_name((uint8_t)i)) == 0 || (m[0] == (char)('0' + i) && m[1] == '\0'))
             mode = i;
     if (mode < 0) {
         char names[128] = "";
-        for (int i = 0; i < N_MODES; i++) {
+        for (int i = 0; i < (int)ADCS_MODE_COUNT; i++) {
             size_t k = strlen(names);
             snprintf(names + k, sizeof names - k, "%s%s", i ? ", " : "", adcs_mode_name((uint8_t)i));
         }
         snprintf(err, errlen, "--command-mode '%s': the mode wants 0..%d or %s", spec,
-                 N_MODES - 1, names);
+                 (int)ADCS_MODE_COUNT - 1, names);
         return -1;
     }
     if (g->n_cmd >= FW_GROUND_MAX_CMDS) {
@@ -113,7 +112,7 @@ void fw_ground_after(FwGround *g, const AdcsApp *app, const AdcsSensorInput *in,
                      uint8_t mode_before, const AdcsCycleOutput *out)
 {
     g->cycles++;
-    if (out->mode < N_MODES) g->mode_cycles[out->mode]++;
+    if (out->mode < (int)ADCS_MODE_COUNT) g->mode_cycles[out->mode]++;
     if (out->mode == ADCS_MODE_STABILIZE) {
         const float m_max = app->active.coil_m_max;
         int sat = 0;
@@ -153,7 +152,7 @@ int fw_ground_write_stats(const FwGround *g, const AdcsApp *app, const char *pat
         return -1;
     }
     fprintf(f, "{\n  \"cycles\": %llu,\n  \"mode_cycles\": {", (unsigned long long)g->cycles);
-    for (int i = 0; i < N_MODES; i++)
+    for (int i = 0; i < (int)ADCS_MODE_COUNT; i++)
         fprintf(f, "%s\"%s\": %llu", i ? ", " : "", adcs_mode_name((uint8_t)i),
                 (unsigned long long)g->mode_cycles[i]);
     fprintf(f,
