@@ -5,13 +5,15 @@
  * as the structs, so it cannot disagree with them.
  *   adcs_io_dump [OUT.json]        (stdout without an argument)
  *   adcs_io_dump --pattern DIR     writes DIR/sensor_input.bin and DIR/cycle_output.bin: one
- *                                  PIL record each of a known pattern (element k of field i:
- *                                  float i + 1 + (k + 1)/8; integer byte b = 8i + 2k + b + 1),
- *                                  for the test that the Python reader decodes every field */
+ *                                  PIL record each of the known pattern (bsp/host/adcs_io_pattern.h:
+ *                                  element k of field i: float i + 1 + (k + 1)/8; integer byte
+ *                                  b = 8i + 2k + b + 1), for the test that the Python reader
+ *                                  decodes every field */
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "bsp/host/adcs_io_pattern.h"
 #include "hal/adcs_io.h"
 #include "pil/pil_record.h"
 
@@ -41,26 +43,6 @@ static void field(FILE *f, int *first, const char *name, const char *kind, int n
     fputc('}', f);
 }
 
-static void pattern_elems(void *dst, int field, int n, int esize, int is_float)
-{
-    unsigned char *d = dst;
-    for (int k = 0; k < n; k++) {
-        if (is_float) {
-            float x = (float)(field + 1) + (float)(k + 1) * 0.125f;
-            memcpy(d + 4 * k, &x, 4);
-            continue;
-        }
-        unsigned long long v = 0;
-        for (int b = 0; b < esize; b++) {
-            v |= (unsigned long long)((8 * field + 2 * k + b + 1) & 0xff) << (8 * b);
-        }
-        if (esize == 1) { unsigned char x = (unsigned char)v; memcpy(d + k, &x, 1); }
-        else if (esize == 2) { uint16_t x = (uint16_t)v; memcpy(d + 2 * k, &x, 2); }
-        else if (esize == 4) { uint32_t x = (uint32_t)v; memcpy(d + 4 * k, &x, 4); }
-        else { uint64_t x = (uint64_t)v; memcpy(d + 8 * k, &x, 8); }
-    }
-}
-
 static int write_file(const char *dir, const char *name, const uint8_t *rec, size_t n)
 {
     char path[4096];
@@ -78,20 +60,9 @@ static int write_patterns(const char *dir)
     AdcsSensorInput in;
     AdcsCycleOutput out;
     uint8_t rin[PIL_IN_RECORD_BYTES], rout[PIL_OUT_RECORD_BYTES];
-    int i = 0;
-    memset(&in, 0, sizeof in);
-    memset(&out, 0, sizeof out);
-#define PAT_IN(name, kind, units, doc) \
-    pattern_elems(&in.name, i++, ADCS_IO_N_##kind, ADCS_IO_ESIZE_##kind, ADCS_IO_ISF_##kind);
-    ADCS_SENSOR_INPUT_FIELDS(PAT_IN)
-#undef PAT_IN
-    i = 0;
-#define PAT_OUT(name, kind, units, doc) \
-    pattern_elems(&out.name, i++, ADCS_IO_N_##kind, ADCS_IO_ESIZE_##kind, ADCS_IO_ISF_##kind);
-    ADCS_CYCLE_OUTPUT_FIELDS(PAT_OUT)
-#undef PAT_OUT
-    uint32_t insns;
-    pattern_elems(&insns, i, 1, 4, 0); /* the trailer is the field after the last */
+    uint32_t insns; /* the trailer is the field after the last */
+    adcs_io_pattern_input(&in);
+    adcs_io_pattern_output(&out, &insns);
     pil_pack_input(&in, rin);
     pil_pack_output(&out, insns, rout);
     return write_file(dir, "sensor_input.bin", rin, sizeof rin) ||

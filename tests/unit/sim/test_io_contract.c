@@ -1,58 +1,21 @@
 /* The cycle's I/O contract (firmware/hal/adcs_io.h) round-trips through every transport the
  * harness has: LCM (the generated conversions, then LCM's own marshalling) and the PIL byte
- * records.  Every field gets a distinct value (filled by the table, so a new field is in),
- * and the record that comes back must equal the one that went out byte for byte. */
+ * records.  Every field gets a distinct value (the known pattern of bsp/host/adcs_io_pattern.h,
+ * filled by the table, so a new field is in), and the record that comes back must equal the
+ * one that went out byte for byte. */
 #include <check.h>
 #include <string.h>
 
 #include "bsp/host/adcs_io_lcm.h"
+#include "bsp/host/adcs_io_pattern.h"
 #include "pil/pil_record.h"
-
-/* Element k of field i: a float i + 1 + (k + 1)/8, or integer bytes 8i + 2k + b + 1. */
-static void fill(void *dst, int field, int n, int esize, int is_float)
-{
-    unsigned char *d = dst;
-    for (int k = 0; k < n; k++) {
-        if (is_float) {
-            float x = (float)(field + 1) + (float)(k + 1) * 0.125f;
-            memcpy(d + 4 * k, &x, 4);
-        } else {
-            uint64_t v = 0; /* the value is what matters, not how the host lays out bytes */
-            for (int b = 0; b < esize; b++) {
-                v |= (uint64_t)((8 * field + 2 * k + b + 1) & 0xff) << (8 * b);
-            }
-            if (esize == 1) { uint8_t x = (uint8_t)v; memcpy(d + k, &x, 1); }
-            else if (esize == 2) { uint16_t x = (uint16_t)v; memcpy(d + 2 * k, &x, 2); }
-            else if (esize == 4) { uint32_t x = (uint32_t)v; memcpy(d + 4 * k, &x, 4); }
-            else { memcpy(d + 8 * k, &v, 8); }
-        }
-    }
-}
-
-static void pattern_input(AdcsSensorInput *in)
-{
-    int i = 0;
-    memset(in, 0, sizeof *in);
-#define F(name, kind, units, doc) fill(&in->name, i++, ADCS_IO_N_##kind, ADCS_IO_ESIZE_##kind, ADCS_IO_ISF_##kind);
-    ADCS_SENSOR_INPUT_FIELDS(F)
-#undef F
-}
-
-static void pattern_output(AdcsCycleOutput *out)
-{
-    int i = 0;
-    memset(out, 0, sizeof *out);
-#define F(name, kind, units, doc) fill(&out->name, i++, ADCS_IO_N_##kind, ADCS_IO_ESIZE_##kind, ADCS_IO_ISF_##kind);
-    ADCS_CYCLE_OUTPUT_FIELDS(F)
-#undef F
-}
 
 START_TEST(test_input_through_lcm)
 {
     AdcsSensorInput in, back;
     adcs_sensor_sample_t s, d;
     uint8_t buf[1024];
-    pattern_input(&in);
+    adcs_io_pattern_input(&in);
     memset(&s, 0, sizeof s);
     adcs_io_input_to_lcm(&in, &s);
     ck_assert_int_eq(s.seq, (int32_t)in.seq); /* spot checks against the LCM type's own fields */
@@ -72,7 +35,7 @@ START_TEST(test_output_through_lcm)
     AdcsCycleOutput out, back;
     adcs_cycle_output_t m, d;
     uint8_t buf[1024];
-    pattern_output(&out);
+    adcs_io_pattern_output(&out, NULL);
     memset(&m, 0, sizeof m);
     adcs_io_output_to_lcm(&out, &m);
     ck_assert_int_eq((uint8_t)m.mode, out.mode);
@@ -93,8 +56,8 @@ START_TEST(test_through_pil_records)
     AdcsCycleOutput out, outb;
     uint8_t rin[PIL_IN_RECORD_BYTES], rout[PIL_OUT_RECORD_BYTES];
     uint32_t insns = 0;
-    pattern_input(&in);
-    pattern_output(&out);
+    adcs_io_pattern_input(&in);
+    adcs_io_pattern_output(&out, NULL);
     pil_pack_input(&in, rin);
     pil_unpack_input(rin, &inb);
     ck_assert_msg(memcmp(&in, &inb, sizeof in) == 0, "AdcsSensorInput changed through its record");
