@@ -24,3 +24,18 @@ $(BUILD)/$(1)/tests/sim/test_io_contract: $(BUILD)/$(1)/obj/firmware/pil/pil_rec
 $(BUILD)/$(1)/tests/sim/test_io_contract: CHECK_LIBS += $$(LCM_LIBS)
 endef
 $(foreach v,$(VARIANTS),$(eval $(call IO_TEST_RULES,$(v))))
+
+# The CAN-carried round trip (tests/py/test_io_contract_can.py): the firmware host process's
+# TCU port over an in-memory CAN backend, frames and records as JSON (tools/adcs_io_can.c).
+# libcan_host.a's backend table brings the LCM backend along, hence the LCM libraries.
+IO_CAN := $(BUILD)/host/tools/adcs_io_can
+define IO_CAN_RULES
+$(BUILD)/$(1)/tools/adcs_io_can: $(BUILD)/$(1)/obj/tools/adcs_io_can.o $(BUILD)/$(1)/lib/libcan_host.a \
+        $(BUILD)/$(1)/lib/libadcs_fw.a $(BUILD)/$(1)/lib/libsil_lcmtypes.a
+	@mkdir -p $$(@D)
+	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
+endef
+$(foreach v,$(VARIANTS),$(eval $(call IO_CAN_RULES,$(v))))
+
+ALL_TARGETS     += $(IO_CAN)
+EXTRA_TEST_DEPS += $(IO_CAN)

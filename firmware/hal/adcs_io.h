@@ -13,6 +13,10 @@
  *    - the Python view (record layouts, struct formats, bit and mode names): the host tool
  *      tools/adcs_io_dump.c prints the tables as JSON (build/gen/adcs_io.json), which
  *      tools/adcs_io.py reads for tools/pil.py, tools/sil_run.py and the plots.
+ *    - the CAN transport (the SIL's --can path, firmware/bsp/host/can_tcu_port.c over tcu.dbc):
+ *      tools/adcs_io_can.c measures which fields change the frames or are filled from TCU
+ *      telemetry, and tests/py/test_io_contract_can.py, which classifies every field (on
+ *      which signals, or why not on CAN), fails on a field it does not know.
  *  Why X-macros and not a description file with a generator: the flight build needs no
  *  generator and no Python, and the C compiler checks every derived use (a missing field is
  *  a compile error, not a stale generated file).
