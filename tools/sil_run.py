@@ -22,6 +22,7 @@ Exit status: 0 on success; non-zero with a message on a bad scenario, a failed o
 process (what was logged so far is kept).
 """
 import argparse
+import csv as csv_mod
 import json
 import math
 import os
@@ -29,6 +30,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -81,17 +83,30 @@ def resolve_scenario(arg):
                    f"(or give a path to a .scn file)", 2)
 
 
-def binaries(build, standin, standin_fw=False, single=False):
+def binaries(build, standin, standin_fw=False, single=False, pil=False):
     real = Path(build) / "host" / "sil"
     stand = Path(build) / "host" / "sil-standin"
     bins = {"plant": (stand if standin else real) / "adcs_plant",
             "fw": (stand if standin or standin_fw else real) / "adcs_fw",
-            "single": (stand if standin else real) / "adcs_sil1"}
-    need = ["single"] if single else ["plant", "fw"]
+            "single": real / "adcs_pil1" if pil else (stand if standin else real) / "adcs_sil1",
+            "elf": Path(build) / "arm-m4f" / PIL_ELF_NAME}
+    need = (["single", "elf"] if pil else ["single"]) if single else ["plant", "fw"]
     missing = [str(bins[k]) for k in need if not bins[k].exists()]
     if missing:
         raise SilError("not built: " + ", ".join(missing) + " (run make sil / make _sil-bins)")
     return bins
+
+
+PIL_ELF_NAME = "adcs_flight_stm32f4_pil.elf"  # mk/flight.mk: the flight image with the PIL link
+
+
+def pil_env(args, bins, out):
+    """The PIL backend's settings (firmware/bsp/host/fw_backend_pil.c)."""
+    env = dict(os.environ, ADCS_PIL_ELF=str(bins["elf"]), ADCS_PIL_LOG=str(out / "qemu.log"),
+               ADCS_PIL_STATS=str(out / "pil_stats.csv"), ADCS_PIL_TIMEOUT_S=str(args.timeout_s))
+    if args.pil_reset_at_s is not None:
+        env["ADCS_PIL_RESET_AT_S"] = str(args.pil_reset_at_s)
+    return env
 
 
 def in_namespace_cmd(argv):
@@ -174,7 +189,8 @@ def run_processes(args, name, scn, out, bins):
     check_scenario(args, bins, scn, ground)
     t0 = time.monotonic()
     if args.single_process:
-        rc = subprocess.call([str(bins["single"]), *common])
+        env = pil_env(args, bins, out) if args.pil else None
+        rc = subprocess.call([str(bins["single"]), *common], env=env)
         return rc, rc, time.monotonic() - t0
 
     logger = fw = plant = None
@@ -228,6 +244,24 @@ def run_processes(args, name, scn, out, bins):
         stop_proc(logger, signal.SIGTERM)
 
 
+def pil_target_stats(path):
+    """What the flight image measured on itself (pil_stats.csv, one row per cycle)."""
+    import numpy as np
+    if not path.exists():
+        return None
+    rows = list(csv_mod.DictReader(path.open()))
+    if not rows:
+        return None
+    ins = np.array([float(r["insns"]) for r in rows])
+    last = rows[-1]
+    return {"cycles": len(rows),
+            "insns_per_cycle": {"mean": float(ins.mean()), "p99": float(np.percentile(ins, 99)),
+                                "max": float(ins.max())},
+            "stack_used_bytes": max(int(r["stack_used"]) for r in rows),
+            **{k: int(last[k]) for k in ("overruns", "frames_bad", "junk_bytes", "seq_gaps",
+                                          "slcan_errors", "can_wait_short", "boots")}}
+
+
 def check_scenario(args, bins, scn, ground=()):
     """Both sides load and validate the scenario (and the single-process runner its ground
     options) before anything starts, so a bad file is one clear message (file, line, key)
@@ -235,12 +269,14 @@ def check_scenario(args, bins, scn, ground=()):
     checks = [[str(bins["single"]), "--scenario", str(scn), "--check", *ground]] \
         if args.single_process else [[str(bins["plant"]), "--scenario", str(scn), "--check"],
                                      [str(bins["fw"]), "--scenario", str(scn), "--check"]]
-    for cmd in checks:
-        r = subprocess.run(cmd, capture_output=True, text=True)
-        if r.returncode != 0:
-            msg = r.stderr.strip() or f"exit {r.returncode}"
-            raise SilError(("scenario or options rejected: " if ground else
-                            "scenario rejected: ") + msg, 2)
+    with tempfile.TemporaryDirectory(prefix="adcs-pil-check-") as tmp:
+        env = pil_env(args, bins, Path(tmp)) if args.pil else None
+        for cmd in checks:
+            r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+            if r.returncode != 0:
+                msg = r.stderr.strip() or f"exit {r.returncode}"
+                raise SilError(("scenario or options rejected: " if ground else
+                                "scenario rejected: ") + msg, 2)
 
 
 def fw_param(bins, scn, name):
@@ -413,6 +449,13 @@ def main(argv=None):
                     help="TEST ONLY: the real plant with the stand-in firmware of tests/e2e")
     ap.add_argument("--fw-arg", action="append", default=[],
                     help="extra option for adcs_fw (repeatable), e.g. --fw-arg=--drop-every=7")
+    ap.add_argument("--pil", action="store_true",
+                    help="fly the flight image (QEMU netduinoplus2, build/arm-m4f/" + PIL_ELF_NAME +
+                         ") closed loop instead of the host build: single process, outputs in "
+                         "out/pil-<scenario>/, plus pil_stats.csv and qemu.log")
+    ap.add_argument("--pil-reset-at-s", type=float, metavar="T",
+                    help="with --pil: kill and restart the emulator once at simulated time T "
+                         "(a board reset in mid-run)")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     args = ap.parse_args(argv)
 
@@ -420,6 +463,16 @@ def main(argv=None):
         if args.csv_every < 1:
             raise SilError("--csv-every must be >= 1", 2)
         name, scn = resolve_scenario(args.scenario)
+        if args.pil_reset_at_s is not None and not args.pil:
+            raise SilError("--pil-reset-at-s needs --pil", 2)
+        if args.pil:
+            if args.standin or args.standin_fw or args.host_net:
+                raise SilError("--pil runs the flight image in one process: no --standin, "
+                               "--standin-fw or --host-net", 2)
+            if args.command_mode or args.slew_plan or args.fw_stats:
+                raise SilError("--command-mode, --slew-plan and --fw-stats command the host "
+                               "build's firmware in memory; not with --pil", 2)
+            args.single_process = True
         if args.standin_fw and args.single_process:
             raise SilError("--standin-fw works with two processes only", 2)
         if (args.command_mode or args.slew_plan or args.fw_stats or args.through_end) \
@@ -427,7 +480,7 @@ def main(argv=None):
             raise SilError("--command-mode, --slew-plan, --fw-stats and --through-end need "
                            "--single-process "
                            "(the firmware app runs inside the runner)", 2)
-        bins = binaries(args.build, args.standin, args.standin_fw, args.single_process)
+        bins = binaries(args.build, args.standin, args.standin_fw, args.single_process, args.pil)
         try:
             io = adcs_io.load(args.build)
         except adcs_io.IoContractError as e:
@@ -446,12 +499,13 @@ def main(argv=None):
                     "user namespaces); use --host-net or --single-process")
             return rc
 
-        out = Path(args.out) if args.out else ROOT / "out" / name
+        out = Path(args.out) if args.out else ROOT / "out" / (f"pil-{name}" if args.pil else name)
         out.mkdir(parents=True, exist_ok=True)
         for stale in ("summary.json", "run_stats.json", "sil.csv", "sil_sim.lcmlog",
-                      "sil_live.lcmlog", "slew_plan.json", "fw_stats.json"):
+                      "sil_live.lcmlog", "slew_plan.json", "fw_stats.json", "pil_stats.csv",
+                      "qemu.log"):
             (out / stale).unlink(missing_ok=True)
-        transport = "memq" if args.single_process else (
+        transport = "pil-netduinoplus2" if args.pil else "memq" if args.single_process else (
             "udpm-host-net" if args.host_net else "udpm-netns")
         if args.can:
             transport += "+can"
@@ -477,6 +531,8 @@ def main(argv=None):
         if stats:
             summary = summarize(csv, stats, name, transport, wall, io.modes)
             summary["live_log_coverage"] = live_log_coverage(out / "sil_live.lcmlog", stats, args.build)
+            if args.pil:
+                summary["target"] = pil_target_stats(out / "pil_stats.csv")
             (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
             if not args.no_plots and csv is not None:
                 try:

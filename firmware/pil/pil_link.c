@@ -1,6 +1,8 @@
 /* The closed-loop PIL link's payloads; see pil_link.h. */
 #include "pil/pil_link.h"
 
+#include <string.h>
+
 static void put32(uint8_t *p, uint32_t v)
 {
     for (int k = 0; k < 4; k++) {
@@ -21,7 +23,10 @@ static void put16(uint8_t *p, uint16_t v)
 
 static uint16_t get16(const uint8_t *p) { return (uint16_t)(p[0] | (uint16_t)((uint16_t)p[1] << 8)); }
 
-uint16_t pil_link_len_board_rx(uint8_t type) { return type == PIL_FRAME_SAMPLE ? PIL_LINK_SAMPLE_BYTES : 0u; }
+uint16_t pil_link_len_board_rx(uint8_t type)
+{
+    return type == PIL_FRAME_SAMPLE ? PIL_LINK_SAMPLE_BYTES : type == PIL_FRAME_PARAM ? PIL_LINK_PARAM_BYTES : 0u;
+}
 
 uint16_t pil_link_len_host_rx(uint8_t type)
 {
@@ -102,4 +107,19 @@ void pil_link_unpack_boot(const uint8_t p[PIL_LINK_BOOT_BYTES], PilBoot *b)
     b->reset_cause = p[11];
     b->param_index = get16(p + 12);
     b->reserved = get16(p + 14);
+}
+
+void pil_link_pack_param(uint16_t index, float value, uint8_t out[PIL_LINK_PARAM_BYTES])
+{
+    uint32_t bits;
+    memcpy(&bits, &value, sizeof bits);
+    put16(out, index);
+    put32(out + 2, bits);
+}
+
+void pil_link_unpack_param(const uint8_t p[PIL_LINK_PARAM_BYTES], uint16_t *index, float *value)
+{
+    uint32_t bits = get32(p + 2);
+    *index = get16(p);
+    memcpy(value, &bits, sizeof bits);
 }

@@ -11,6 +11,10 @@
  *                           board wrote to USART2 during this cycle, all before the ANSWER
  *    STATS   board -> host  right after each ANSWER, same seq: PilStats
  *    BOOT    board -> host  once after every reset, seq 0: PilBoot
+ *    PARAM   host -> board  u16 table index + f32 value: staged into the board's stored set
+ *                           (what flash holds on a real board); index PIL_LINK_PARAM_COMMIT
+ *                           re-initialises the application with the stored set, as at a
+ *                           boot with it, and is answered by a BOOT frame
  *  All little-endian, fixed sizes (the decoders refuse any other length). */
 #ifndef PIL_LINK_H
 #define PIL_LINK_H
@@ -25,6 +29,8 @@
 #define PIL_LINK_STATS_BYTES  ((uint16_t)(4u * 8u))
 #define PIL_LINK_BOOT_BYTES   ((uint16_t)16u)
 #define PIL_LINK_BOOT_MAGIC   0x53434441u /* "ADCS" */
+#define PIL_LINK_PARAM_BYTES  ((uint16_t)6u)
+#define PIL_LINK_PARAM_COMMIT 0xFFFFu
 
 /** Measured on the target, cumulative since boot unless said otherwise. */
 typedef struct {
@@ -53,7 +59,7 @@ typedef struct {
 typedef enum { PIL_RESET_POWER = 0, PIL_RESET_WATCHDOG = 1, PIL_RESET_SOFTWARE = 2, PIL_RESET_OTHER = 3 } PilResetCause;
 
 /** The length each frame type may carry, for the board's and the host's decoder. */
-uint16_t pil_link_len_board_rx(uint8_t type); /**< SAMPLE only */
+uint16_t pil_link_len_board_rx(uint8_t type); /**< SAMPLE, PARAM */
 uint16_t pil_link_len_host_rx(uint8_t type);  /**< ANSWER, STATS, BOOT */
 
 void pil_link_pack_sample(const AdcsSensorInput *in, uint16_t can_before, uint8_t out[PIL_LINK_SAMPLE_BYTES]);
@@ -64,6 +70,8 @@ void pil_link_unpack_answer(const uint8_t p[PIL_LINK_ANSWER_BYTES], AdcsCycleOut
                             uint16_t *can_sent);
 void pil_link_pack_stats(const PilStats *s, uint8_t out[PIL_LINK_STATS_BYTES]);
 void pil_link_unpack_stats(const uint8_t p[PIL_LINK_STATS_BYTES], PilStats *s);
+void pil_link_pack_param(uint16_t index, float value, uint8_t out[PIL_LINK_PARAM_BYTES]);
+void pil_link_unpack_param(const uint8_t p[PIL_LINK_PARAM_BYTES], uint16_t *index, float *value);
 void pil_link_pack_boot(const PilBoot *b, uint8_t out[PIL_LINK_BOOT_BYTES]);
 void pil_link_unpack_boot(const uint8_t p[PIL_LINK_BOOT_BYTES], PilBoot *b);
 

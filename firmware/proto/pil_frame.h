@@ -27,13 +27,15 @@
 #define PIL_FRAME_MAX_PAYLOAD 192u
 #define PIL_FRAME_MAX (PIL_FRAME_HEADER + PIL_FRAME_MAX_PAYLOAD + PIL_FRAME_TRAILER)
 
-/** Frame types.  Host -> board: SAMPLE.  Board -> host: ANSWER (one per SAMPLE, same seq),
- *  BOOT (after every reset, before the first answer), STATS (with every ANSWER). */
+/** Frame types.  Host -> board: SAMPLE, PARAM (the stored parameter set, before the first
+ *  SAMPLE).  Board -> host: ANSWER (one per SAMPLE, same seq), BOOT (after every reset and
+ *  after a PARAM commit, before the first answer), STATS (with every ANSWER). */
 typedef enum {
     PIL_FRAME_SAMPLE = 1,
     PIL_FRAME_ANSWER = 2,
     PIL_FRAME_BOOT = 3,
     PIL_FRAME_STATS = 4,
+    PIL_FRAME_PARAM = 5,
 } PilFrameType;
 
 /** CRC-16/CCITT-FALSE, continued from crc (start with 0xFFFF). */

@@ -31,7 +31,7 @@ int fwb_open(const char *scenario_path, char *err, size_t errlen)
     return 0;
 }
 
-void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
+int fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
 {
     if (g.hang_at >= 0 && (long)in->seq >= g.hang_at) {
         for (;;) pause(); /* a hung firmware: never answers */
@@ -60,6 +60,7 @@ void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
     g.t_prev_us = in->t_us;
     g.primed = 1;
     out->cmd_counter = (uint16_t)in->seq;
+    return 0;
 }
 
 void fwb_health(int32_t counters[FW_HEALTH_N], int32_t *reason)

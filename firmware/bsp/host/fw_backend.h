@@ -1,6 +1,7 @@
 /** @file fw_backend.h  @brief What the host firmware process runs each cycle.  One
- *  implementation is linked per executable: fw_backend_app.c (the real firmware/app) or a
- *  test-only stand-in (tests/e2e/standin_fw.c, never used by `make sil`).
+ *  implementation is linked per executable: fw_backend_app.c (the real firmware/app),
+ *  fw_backend_pil.c (the flight image on its board, over the PIL link) or a test-only
+ *  stand-in (tests/e2e/standin_fw.c, never used by `make sil`).
  */
 #ifndef FW_BACKEND_H
 #define FW_BACKEND_H
@@ -16,8 +17,10 @@
  *  scenario_path may be NULL (defaults only).  Returns 0, or -1 with a message naming the
  *  file, line and parameter in err. */
 int  fwb_open(const char *scenario_path, char *err, size_t errlen);
-/** Runs exactly one firmware cycle.  Time comes only from in->t_us. */
-void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out);
+/** Runs exactly one firmware cycle.  Time comes only from in->t_us.  0, or -1 when the
+ *  firmware gave no answer (a board that stopped answering; the backend said why on stderr):
+ *  the link then answers nothing and the plant's lockstep reports the cycle. */
+int  fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out);
 /** Health counters for telemetry (slot meaning: fwb_health_name) and the reason code of the
  *  last mode transition. */
 void fwb_health(int32_t counters[FW_HEALTH_N], int32_t *last_mode_reason);

@@ -91,7 +91,7 @@ int fwb_open(const char *scenario_path, char *err, size_t errlen)
     return 0;
 }
 
-void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
+int fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
 {
     g_in = in;
     g_out = out;
@@ -101,6 +101,7 @@ void fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
     if (g_ground) fw_ground_after(g_ground, &g_app, in, mode_before, out);
     g_in = NULL;
     g_out = NULL;
+    return 0;
 }
 
 static const char *const k_health[FW_HEALTH_N] = {

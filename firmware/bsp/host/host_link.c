@@ -67,7 +67,12 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
     const int timed = s->seq % HOST_TIMING_EVERY == 1;
     struct timespec w0, w1;
     if (timed) clock_gettime(CLOCK_MONOTONIC, &w0);
-    fwb_cycle(in, out);
+    if (fwb_cycle(in, out) != 0) {
+        /* no answer from the firmware: none goes to the plant, whose lockstep reports it */
+        hl->answer_len = 0;
+        hl->n_no_answer++;
+        return;
+    }
     if (timed) {
         clock_gettime(CLOCK_MONOTONIC, &w1);
         hl->fw_wall_s += HOST_TIMING_EVERY * ((double)(w1.tv_sec - w0.tv_sec) +

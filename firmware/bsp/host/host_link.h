@@ -52,6 +52,7 @@ typedef struct {
     int    (*hook_output)(void *ctx, const AdcsCycleOutput *out);
     /* counters */
     int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad, n_dropped;
+    int32_t  n_no_answer; /**< cycles the firmware backend could not answer (fwb_cycle -1) */
     uint32_t n_answers_published; /**< every publish on ADCS_CYCLE (the single-process
                                        lockstep reads it to know an answer is queued) */
     double   fw_wall_s;        /**< [s] wall time inside fwb_cycle (benchmark only; measured
