@@ -1,6 +1,6 @@
 /* Fuzz target for everything that reads bytes from the bus: the firmware codec and link
  * manager (firmware/proto), the TCU model's decoder (sim/tcu) and the SLCAN line parser
- * (firmware/bsp/host/can_slcan.c).  libFuzzer (clang -fsanitize=fuzzer,address,undefined).
+ * (firmware/proto/slcan.c).  libFuzzer (clang -fsanitize=fuzzer,address,undefined).
  *
  * Input = records of [id_hi, id_lo, dlc, data...]: id_hi bit 7 = extended, bit 6 = remote;
  * dlc 0..255 taken as is (wrong DLCs are the point), then min(dlc, 8) data bytes.  The same

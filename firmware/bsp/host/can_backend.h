@@ -14,6 +14,7 @@
 #include <stdint.h>
 
 #include "proto/can_frame.h"
+#include "proto/slcan.h"
 
 #define CAN_BE_OK      0
 #define CAN_BE_NONE    0  /**< recv: no frame pending */
@@ -49,14 +50,7 @@ CanBackend *can_lcm_open(const char *channel, const char *url, int sender, char 
 CanBackend *can_lcm_attach(void *lcm, const char *channel, int sender, char *err,
                            size_t errlen);
 
-/* SLCAN line codec, exposed for tests and the fuzzer. */
-#define SLCAN_MAX_LINE 32 /**< "T" + 8 id + 1 dlc + 16 data + "\r" + NUL fits */
-/** Writes the frame as an SLCAN line with its '\r'; returns the length or CAN_BE_EINVAL. */
-int slcan_format(const CanFrame *f, char *buf, size_t buflen);
-/** Parses one line without its terminator. 1 = frame, 0 = not a frame (a command or an
- *  acknowledge, ignored), CAN_BE_EINVAL = malformed frame line. */
-int slcan_parse(const char *line, size_t len, CanFrame *f);
-/** SLCAN "Sn" code of a bitrate, -1 if it has none. */
-int slcan_bitrate_code(uint32_t bitrate);
+/* SLCAN line codec (slcan_format, slcan_parse, slcan_bitrate_code, SLCAN_MAX_LINE): the
+ * portable proto/slcan.h, shared with the flight board. */
 
 #endif
