@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 FLASH_SECTIONS = (".isr_vector", ".text", ".ARM.exidx", ".data")
-RAM_SECTIONS = (".data", ".bss")
+RAM_SECTIONS = (".data", ".bss", ".noinit")
 HEAP_SYMBOLS = {"malloc", "free", "calloc", "realloc", "_malloc_r", "_free_r", "_sbrk", "sbrk"}
 SOFT_DOUBLE = re.compile(r"^__aeabi_(d\w+|[fil]2d|d2\w+)$|^__(add|sub|mul|div)df3$")
 

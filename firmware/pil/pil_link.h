@@ -44,13 +44,18 @@ typedef struct {
     uint32_t core_hz;         /**< [Hz] the core clock it runs on (HSI fallback: 16 MHz) */
     uint8_t  pll_locked;      /**< 0: clock_init fell back to HSI */
     uint8_t  can_hw;          /**< 0: bxCAN did not leave init (the SLCAN link is used) */
-    uint8_t  init_status;     /**< adcs_app_init's AdcsStatus (0 = ADCS_OK) */
+    uint8_t  init_status;     /**< adcs_app_init's AdcsStatus as a two's-complement byte (0 = ADCS_OK, 0xFC = ADCS_E_PARAM) */
     uint8_t  reset_cause;     /**< PilResetCause */
     uint16_t param_index;     /**< refused parameter's table index, 0xFFFF if none */
     uint16_t reserved;
 } PilBoot;
 
 typedef enum { PIL_RESET_POWER = 0, PIL_RESET_WATCHDOG = 1, PIL_RESET_SOFTWARE = 2, PIL_RESET_OTHER = 3 } PilResetCause;
+
+/** Test hook in a SAMPLE's valid bits (no ADCS_IN_* bit uses it; the board clears it before
+ *  the cycle): after answering this sample the board stops kicking its watchdogs, so the
+ *  supervisor must reset it and a new BOOT (reset_cause PIL_RESET_WATCHDOG) follows. */
+#define PIL_LINK_VALID_HANG 0x80000000u
 
 /** The length each frame type may carry, for the board's and the host's decoder. */
 uint16_t pil_link_len_board_rx(uint8_t type); /**< SAMPLE only */

@@ -14,6 +14,10 @@
 
 void cortexm_reset(void);
 void cortexm_default_handler(void);
+/** [B] stack high-water mark: the stack is painted at reset (crt.c) and scanned from its
+ *  bottom for the first overwritten word.  A frame that skipped words (a large local never
+ *  written) can hide below it: a lower bound of the true peak, exact in practice. */
+uint32_t cortexm_stack_used(void);
 
 static inline void cortexm_wfi(void) { __asm volatile("wfi"); }
 static inline void cortexm_irq_enable(void) { __asm volatile("cpsie i" ::: "memory"); }

@@ -33,6 +33,13 @@ SECTIONS
         _ebss = .;
     } > RAM
 
+    /* Kept across a system reset: neither loaded nor zeroed (the supervisor's reset mark). */
+    .noinit (NOLOAD) : {
+        . = ALIGN(4);
+        *(.noinit .noinit.*)
+        . = ALIGN(4);
+    } > RAM
+
     .stack (NOLOAD) : {
         . = ALIGN(8);
         _sstack = .;

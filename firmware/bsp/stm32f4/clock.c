@@ -7,6 +7,9 @@
 static uint32_t core_hz = 16000000u;
 static uint32_t apb1_tim_hz = 16000000u;
 static uint32_t apb2_tim_hz = 16000000u;
+static uint32_t apb1_hz = 16000000u;
+static uint32_t apb2_hz = 16000000u;
+static bool pll_locked;
 
 static bool wait_set(volatile uint32_t *reg, uint32_t mask)
 {
@@ -30,6 +33,7 @@ uint32_t clock_init(void)
     if (!wait_set(&RCC_CR, 1u << 25)) {
         return core_hz;
     }
+    pll_locked = true; /* locked; core_hz says whether the switch to it took */
     FLASH_ACR = (1u << 8) | (1u << 9) | (1u << 10) | 5u; /* prefetch, caches, 5 wait states */
     /* AHB /1, APB1 /4, APB2 /2, then switch to PLL. */
     RCC_CFGR = (RCC_CFGR & ~0xFCF3u) | (5u << 10) | (4u << 13) | 2u;
@@ -38,6 +42,8 @@ uint32_t clock_init(void)
             core_hz = 168000000u;
             apb1_tim_hz = 84000000u;
             apb2_tim_hz = 168000000u;
+            apb1_hz = 42000000u;
+            apb2_hz = 84000000u;
             break;
         }
     }
@@ -46,3 +52,6 @@ uint32_t clock_init(void)
 
 uint32_t clock_apb1_timer_hz(void) { return apb1_tim_hz; }
 uint32_t clock_apb2_timer_hz(void) { return apb2_tim_hz; }
+uint32_t clock_apb1_hz(void) { return apb1_hz; }
+uint32_t clock_apb2_hz(void) { return apb2_hz; }
+bool clock_pll_locked(void) { return pll_locked; }

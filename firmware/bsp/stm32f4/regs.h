@@ -17,6 +17,13 @@
 #define RCC_APB1ENR   REG32(RCC_BASE + 0x40u)
 #define RCC_APB2ENR   REG32(RCC_BASE + 0x44u)
 #define RCC_CSR       REG32(RCC_BASE + 0x74u)
+#define RCC_CSR_RMVF    (1u << 24)
+#define RCC_CSR_PINRSTF (1u << 26)
+#define RCC_CSR_PORRSTF (1u << 27)
+#define RCC_CSR_SFTRSTF (1u << 28)
+#define RCC_CSR_IWDGRSTF (1u << 29)
+#define RCC_CSR_WWDGRSTF (1u << 30)
+#define RCC_CSR_LPWRRSTF (1u << 31)
 #define FLASH_ACR     REG32(0x40023C00u)
 
 /* GPIO */
@@ -34,6 +41,8 @@
 /* General-purpose / advanced timers */
 #define TIM1_BASE 0x40010000u
 #define TIM2_BASE 0x40000000u
+#define TIM3_BASE 0x40000400u
+#define TIM4_BASE 0x40000800u
 #define TIM5_BASE 0x40000C00u
 #define TIM_CR1(b)   REG32((b) + 0x00u)
 #define TIM_DIER(b)  REG32((b) + 0x0Cu)
@@ -84,8 +93,28 @@
 #define SPI_SR(b)  REG32((b) + 0x08u)
 #define SPI_DR(b)  REG32((b) + 0x0Cu)
 
+/* USART1 (APB2) and USART2 (APB1) */
+#define USART1_BASE 0x40011000u
+#define USART2_BASE 0x40004400u
+#define USART_SR(b)  REG32((b) + 0x00u)
+#define USART_DR(b)  REG32((b) + 0x04u)
+#define USART_BRR(b) REG32((b) + 0x08u)
+#define USART_CR1(b) REG32((b) + 0x0Cu)
+#define USART_CR2(b) REG32((b) + 0x10u)
+#define USART_CR3(b) REG32((b) + 0x14u)
+#define USART_SR_ORE  (1u << 3)
+#define USART_SR_RXNE (1u << 5)
+#define USART_SR_TXE  (1u << 7)
+#define USART_CR1_RE     (1u << 2)
+#define USART_CR1_TE     (1u << 3)
+#define USART_CR1_RXNEIE (1u << 5)
+#define USART_CR1_UE     (1u << 13)
+
 /* IRQ numbers */
 #define IRQ_TIM2 28u
+#define IRQ_TIM3 29u
+#define IRQ_USART1 37u
+#define IRQ_USART2 38u
 #define IRQ_TIM5 50u
 
 #endif

@@ -1,5 +1,5 @@
-/** @file timers.c  @brief Time base (TIM5), fixed-rate cycle interrupt (TIM2), coil PWM (TIM1)
- *  and the independent watchdog. */
+/** @file timers.c  @brief Time base (TIM5), fixed-rate cycle interrupt (TIM2), cycle counter
+ *  (TIM4), coil PWM (TIM1) and the independent watchdog. */
 #include "bsp/cortexm/cortexm.h"
 #include "bsp/stm32f4/drivers.h"
 #include "bsp/stm32f4/regs.h"
@@ -31,6 +31,7 @@ uint64_t timebase_us(void)
 
 static volatile uint32_t cycle_pending;
 static volatile uint32_t cycle_overruns;
+static volatile uint32_t cycle_ticks;
 
 void cycle_timer_init(uint32_t rate_hz)
 {
@@ -52,7 +53,22 @@ void TIM2_IRQHandler(void)
         cycle_overruns++;
     }
     cycle_pending = 1u;
+    cycle_ticks++;
 }
+
+uint32_t cycle_timer_ticks(void) { return cycle_ticks; }
+
+void cycle_counter_init(void)
+{
+    RCC_APB1ENR |= (1u << 2); /* TIM4 */
+    TIM_PSC(TIM4_BASE) = 0u;
+    TIM_ARR(TIM4_BASE) = 0xFFFFu; /* silicon: 16-bit wrap; the QEMU model does not wrap */
+    TIM_EGR(TIM4_BASE) = 1u;
+    TIM_DIER(TIM4_BASE) = 0u;
+    TIM_CR1(TIM4_BASE) = 1u;
+}
+
+uint32_t cycle_counter_now(void) { return TIM_CNT(TIM4_BASE); }
 
 bool cycle_timer_take(void)
 {

@@ -1,5 +1,6 @@
 /** @file vectors.c  @brief STM32F405 vector table: core exceptions and 82 peripheral IRQs.
- *  Only TIM2 (the fixed-rate cycle) is used; every other vector traps to the default handler,
+ *  Used: TIM2 (the fixed-rate cycle), TIM3 (watchdog supervisor), TIM5 (coils-off window),
+ *  USART1 and USART2 (PIL link receive); every other vector traps to the default handler,
  *  which stops kicking the watchdog. */
 #include "bsp/cortexm/cortexm.h"
 #include "bsp/stm32f4/drivers.h"
@@ -22,8 +23,9 @@ __attribute__((section(".isr_vector"), used)) static const VectorTable vector_ta
     &_estack,
     {Reset_Handler, D, D, D, D, D, 0, 0, 0, 0, D, D, 0, D, D},
     {D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, /* 0..19 */
-     D, D, D, D, D, D, D, D, TIM2_IRQHandler, D,                 /* 20..29 */
-     D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, /* 30..49 */
+     D, D, D, D, D, D, D, D, TIM2_IRQHandler, TIM3_IRQHandler,   /* 20..29 */
+     D, D, D, D, D, D, D, USART1_IRQHandler, USART2_IRQHandler, D, /* 30..39 */
+     D, D, D, D, D, D, D, D, D, D,                               /* 40..49 */
      TIM5_IRQHandler, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, D, /* 50..69 */
      D, D, D, D, D, D, D, D, D, D, D, D}};                       /* 70..81 */
 #undef D
