@@ -76,4 +76,9 @@ _flight-board: $(FLIGHT_ELF) $(FLIGHT_PIL_ELF)
 	@echo "map file: $(FLIGHT_PIL_ELF:.elf=.map)"
 
 _flight: _flight-core _flight-board _flight-m0
+
+# make test: the PIL flight image on QEMU's netduinoplus2 (BOOT, 50 SAMPLE/ANSWER/STATS
+# cycles, a garbled frame, announced CAN frames, a supervisor reset); ~2 s, bounded waits.
+EXTRA_TEST_DEPS += $(FLIGHT_PIL_ELF) $(IO_JSON)
+EXTRA_TESTS += pil_stm32_smoke=$(VENV_PY)~tests/e2e/pil_stm32_smoke.py~--build~$(BUILD)
 ALL_TARGETS += $(FLIGHT_ELF) $(FLIGHT_PIL_ELF) $(PIL_ELF) $(PIL_HOST)
