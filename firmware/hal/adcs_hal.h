@@ -5,7 +5,8 @@
  *  target fills in (Paparazzi-style split, chosen at link time by the board layer):
  *    - host / SIL  (firmware/bsp/host):   LCM sensor samples and outputs, CAN over LCM/SLCAN
  *    - QEMU / PIL  (firmware/bsp/mps2_an386): recorded inputs over semihosting
- *    - STM32F4     (firmware/bsp/stm32f4): SPI sensors, timer PWM or CAN to the TCU, IWDG
+ *    - STM32F4     (firmware/bsp/stm32f4): SPI sensors, timer PWM or CAN to the TCU, IWDG;
+ *                  or (-DADCS_BOARD_LINK_PIL) closed-loop PIL frames on USART1, SLCAN on USART2
  *  A table of function pointers rather than extern functions: the portable library links
  *  on every target without stubs, and tests substitute a fake HAL.
  *  Every operation returns AdcsStatus (ADCS_OK or a failure the app counts); a NULL entry

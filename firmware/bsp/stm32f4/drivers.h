@@ -28,7 +28,12 @@ bool     clock_pll_locked(void); /**< false: clock_init stayed on HSI */
 void     timebase_init(void);
 uint64_t timebase_us(void);
 
-/** TIM2 update interrupt at rate_hz: sets a flag the main loop waits on. */
+/** TIM2 update interrupt at rate_hz: sets a flag the main loop waits on.  Under QEMU 7.2 the
+ *  timer model ignores RCC (1 GHz of virtual time, PSC + 1 divides it) and arms each next
+ *  update at "now + absolute time of the hit" (hw/timer/stm32f2xx_timer.c), so its period
+ *  there is about (virtual time when armed) + ARR (PSC + 1) ns: ~2.6 ms for TIM2 and ~1 ms
+ *  for TIM3 in this image (`-d int` counts 11387 TIM2 and 26941 TIM3 interrupts in the
+ *  same run), not the 100 ms / 1 ms they are set up for on silicon. */
 void cycle_timer_init(uint32_t rate_hz);
 bool cycle_timer_take(void);  /**< true once per elapsed period (and clears it) */
 uint32_t cycle_timer_overruns(void); /**< periods that elapsed while the cycle still ran */
@@ -42,7 +47,8 @@ void TIM2_IRQHandler(void);
  *  one instruction is one virtual nanosecond, so a difference of two readings is the number
  *  of instructions executed in between, resolution 1 instruction, wrap 2^32 (4.29 s).  On
  *  silicon TIM4 is a 16-bit timer at the APB1 timer clock: differences are timer ticks modulo
- *  2^16 (use DWT CYCCNT there). */
+ *  2^16 (use DWT CYCCNT there).  Checked under QEMU 7.2: a 1000-iteration subs/bne loop
+ *  (2001 instructions) reads 2006 ticks, the 5 extra being the counter reads themselves. */
 void     cycle_counter_init(void);
 uint32_t cycle_counter_now(void);
 
