@@ -189,16 +189,16 @@ static void print_frames(const CanFrame *f, size_t n)
 static void print_link(const CanTcuPort *port)
 {
     TcuLinkTelemetry tm;
-    tcu_link_telemetry(&port->s, &port->p, port->t_us, &tm);
+    tcu_link_telemetry(&port->tcu.s, &port->tcu.p, port->tcu.t_us, &tm);
     fputs("{", stdout);
-#define PC(name) printf("\"%s\": %lu, ", #name, (unsigned long)port->s.cnt.name);
+#define PC(name) printf("\"%s\": %lu, ", #name, (unsigned long)port->tcu.s.cnt.name);
     LINK_COUNTERS(PC)
 #undef PC
     printf("\"link_faults\": %u, \"tcu_faults\": %u, \"healthy\": %s, \"current_fresh\": %s, "
            "\"speed_fresh\": %s, \"send_errors\": %lu}",
            (unsigned)tm.link_faults, (unsigned)tm.tcu_faults, tm.healthy ? "true" : "false",
            tm.current_fresh ? "true" : "false", tm.speed_fresh ? "true" : "false",
-           (unsigned long)port->send_errors);
+           (unsigned long)port->tcu.cnt.send_errors);
 }
 
 /* ---- --output ---- */

@@ -196,12 +196,15 @@ AdcsStatus adcs_app_init(AdcsApp *app, const AdcsParams *params)
 {
     memset(app, 0, sizeof *app);
     AdcsStatus st = ADCS_OK;
-    if (params == NULL || (st = validate_set(params, &app->last_param_error)) != ADCS_OK) {
+    if (params == NULL || (st = validate_set(params, &app->boot_param_error)) != ADCS_OK) {
         if (params == NULL) {
             st = ADCS_E_PARAM;
+            app->boot_param_error = (AdcsParamError){ADCS_E_PARAM, NULL, 0.0f, "no parameter set"};
         }
+        app->last_param_error = app->boot_param_error;
         adcs_params_default(&app->active);
         app->faults |= ADCS_FAULT_PARAMS;
+        app->params_hold = true; /* the defaults are no one's choice: wait for the ground */
     } else {
         app->active = *params;
     }
@@ -215,8 +218,18 @@ AdcsStatus adcs_app_init(AdcsApp *app, const AdcsParams *params)
     adcs_modes_reset(&app->modes);
     (void)estimator_reset(&app->est, &app->d.estP);
     slew_reset(&app->slew);
+    adcs_tcu_init(&app->tcu);
     app->cmd_mode = ADCS_MODE_NONE;
     return st;
+}
+
+int adcs_app_refused_param(const AdcsApp *app)
+{
+    if (app->boot_param_error.code == ADCS_OK) {
+        return -1;
+    }
+    int k = adcs_params_index(app->boot_param_error.name);
+    return k >= 0 ? k : -2;
 }
 
 AdcsStatus adcs_app_load_params(AdcsApp *app, const AdcsParams *params, AdcsParamError *err)
@@ -275,6 +288,8 @@ static void swap_params(AdcsApp *a, uint64_t t_us)
         (void)estimator_reset(&a->est, &a->d.estP);
     }
     a->cnt.param_swaps++;
+    a->params_hold = false; /* a validated set is flying: the boot refusal is over */
+    a->faults &= ~(uint32_t)ADCS_FAULT_PARAMS;
     a->tt_done = false; /* a new set may carry a new time-tagged command */
     a->tt_tries = 0u;
     a->tt_next_us = 0u;
@@ -455,7 +470,7 @@ static bool time_tagged_command(AdcsApp *a, uint64_t t)
 {
     float tt_s = a->active.mode_tt_t_s;
     uint64_t tt_us = (uint64_t)(uint32_t)tt_s * 1000000u + (uint64_t)(uint32_t)((tt_s - floorf(tt_s)) * 1.0e6f);
-    if (a->tt_done || a->active.mode_tt_mode < 0.0f || a->cmd_mode != ADCS_MODE_NONE || t < tt_us ||
+    if (a->params_hold || a->tt_done || a->active.mode_tt_mode < 0.0f || a->cmd_mode != ADCS_MODE_NONE || t < tt_us ||
         t < a->tt_next_us) {
         return false;
     }
@@ -475,7 +490,18 @@ static uint8_t mode_step(AdcsApp *a, uint64_t t, const SensorHealth *h, bool att
                          h->mag_ok, h->gyro_ok, h->wheels_ok, att_valid, diverged, a->act_fault, slew_done,
                          a->slew_failed, a->cmd_mode};
     uint32_t nev = a->modes.n_events;
-    uint8_t mode = adcs_modes_update(&a->modes, &a->d.modeP, &mi);
+    const AdcsModeParams *mp = &a->d.modeP;
+    AdcsModeParams held;
+    if (a->params_hold) {
+        held = a->d.modeP; /* refused boot set: no autonomous transition */
+        held.autonomous = false;
+        mp = &held;
+    }
+    uint8_t mode = adcs_modes_update(&a->modes, mp, &mi);
+    if (a->params_hold && a->modes.entered && a->modes.last_reason == ADCS_REASON_GROUND_CMD &&
+        mode != (uint8_t)ADCS_MODE_SAFE) {
+        a->params_hold = false; /* the ground chose to fly the defaults */
+    }
     if (a->cmd_mode != ADCS_MODE_NONE && a->modes.n_events > nev && a->modes.last_reason == ADCS_REASON_CMD_REFUSED) {
         a->cnt.cmd_rejects++;
     }
@@ -746,9 +772,22 @@ AdcsStatus adcs_app_step_hal(AdcsApp *app, const AdcsHal *hal)
             }
         }
     }
+    const bool tcu = hal->can_send != NULL && hal->can_recv != NULL;
+    if (tcu) {
+        adcs_tcu_input(&app->tcu, hal->can_recv, hal->ctx, &in);
+    }
     AdcsCycleOutput out;
     adcs_app_cycle(app, &in, &out);
     AdcsStatus st = ADCS_OK;
+    if (tcu) {
+        if ((st = adcs_tcu_output(&app->tcu, hal->can_send, hal->ctx, &out)) != ADCS_OK && first == ADCS_OK) {
+            first = st;
+        }
+        if (!adcs_tcu_healthy(&app->tcu)) {
+            app->faults |= ADCS_FAULT_TCU; /* this cycle's commands did not reach the unit */
+            out.faults |= ADCS_FAULT_TCU;
+        }
+    }
     if (hal->write_coils != NULL && (st = hal->write_coils(hal->ctx, &app->coil)) != ADCS_OK && first == ADCS_OK) {
         first = st;
     }
@@ -767,7 +806,8 @@ AdcsStatus adcs_app_step_hal(AdcsApp *app, const AdcsHal *hal)
 static const char *const k_health_names[ADCS_HEALTH_N] = {
     "cycles", "time_stale", "mag_rejects", "gyro_rejects", "sensor_gaps", "param_swaps", "param_rejects",
     "cmd_rejects", "law_errors", "bdot_saturated", "magctrl_saturated", "coil_saturated", "wheel_saturated",
-    "mode_events", "est_valid_cycles", "faults"};
+    "mode_events", "est_valid_cycles", "faults", "tcu_cycles", "tcu_link_faults", "tcu_safe_cycles",
+    "tcu_tlm_timeouts", "tcu_rx_rejects", "tcu_send_errors"};
 
 static int32_t sat32(uint32_t v) { return v > 0x7FFFFFFFu ? 0x7FFFFFFF : (int32_t)v; }
 
@@ -794,6 +834,14 @@ void adcs_app_health(const AdcsApp *a, int32_t out[ADCS_HEALTH_N])
     out[13] = sat32(a->modes.n_events);
     out[14] = sat32(a->cnt.est_valid);
     out[15] = sat32(a->faults);
+    const TcuLinkCounters *lc = &a->tcu.s.cnt;
+    out[16] = sat32(a->tcu.cnt.cycles);
+    out[17] = sat32(a->tcu.s.faults);
+    out[18] = sat32(lc->safe_cycles);
+    out[19] = sat32(lc->tlm_timeouts);
+    out[20] = sat32(lc->rx_bad_id + lc->rx_bad_flags + lc->rx_bad_dlc + lc->rx_bad_crc + lc->rx_bad_range +
+                    lc->rx_repeated + lc->rx_stale);
+    out[21] = sat32(a->tcu.cnt.send_errors);
 }
 
 const char *adcs_app_health_name(int slot)

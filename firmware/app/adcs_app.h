@@ -29,6 +29,7 @@
 #include "hal/adcs_io.h"
 #include "app/adcs_modes.h"
 #include "app/adcs_params.h"
+#include "app/adcs_tcu.h"
 #include "core/control/actuators.h"
 #include "core/control/bdot.h"
 #include "core/control/htrack.h"
@@ -47,7 +48,10 @@
 #define ADCS_FAULT_EST         (1u << 4) /**< estimator diverged or not valid */
 #define ADCS_FAULT_TIME        (1u << 5) /**< this cycle's time stamp did not advance */
 #define ADCS_FAULT_LAW         (1u << 6) /**< the control law refused (|B| ~ 0, bad input) */
-#define ADCS_FAULT_PARAMS      (1u << 7) /**< active parameter set failed validation at init */
+#define ADCS_FAULT_PARAMS      (1u << 7) /**< the boot set was refused: flying the defaults, held in
+                                              SAFE (see adcs_app_init); cleared by a valid set */
+#define ADCS_FAULT_TCU         (1u << 8) /**< TCU link not healthy: the all-off command went out
+                                              (only when the HAL runs the TCU port) */
 
 typedef struct {
     uint32_t cycles;
@@ -90,6 +94,11 @@ typedef struct {
     AdcsParams staged;        /**< validated, waiting for the next cycle boundary */
     bool       staged_ready;
     AdcsParamError last_param_error;
+    AdcsParamError boot_param_error; /**< why the set given to adcs_app_init was refused
+                                          (code ADCS_OK: it was accepted) */
+    bool       params_hold;   /**< boot set refused: no autonomous transition (nor stored
+                                   command) until a valid set is swapped in or the ground
+                                   commands a mode other than SAFE */
 
     AdcsDerived d;            /**< module parameters derived from `active` */
 
@@ -136,19 +145,34 @@ typedef struct {
     Vec3f        torque_wheel_B; /**< [N*m] law (6) torque (POINT/SLEW) */
     HtrackState  ht;             /**< wheel momentum the POINT loop integrates and tracks */
     AdcsAppCounters cnt;
+
+    /* the TCU port: run by adcs_app_step_hal when the HAL has can_send and can_recv */
+    AdcsTcu      tcu;
 } AdcsApp;
 
 /** Full check of a set: the table (adcs_params_validate) and every module's own parameter
  *  check on the derived values; *err names the offending parameter. */
 AdcsStatus adcs_app_validate_params(const AdcsParams *params, AdcsParamError *err);
-/** Validates `params` and starts in SAFE.  An invalid set is refused: the defaults are
- *  used instead, ADCS_FAULT_PARAMS is raised and the status returned. */
+/** Validates `params` and starts in SAFE.  An invalid set (or NULL) is refused and the
+ *  status returned: the defaults are used instead, ADCS_FAULT_PARAMS is raised, the reason
+ *  is kept (boot_param_error, last_param_error, adcs_app_refused_param) and the app holds
+ *  in SAFE -- no autonomous transition, no stored command -- until a valid set is swapped
+ *  in (adcs_app_load_params / adcs_app_set_param; clears ADCS_FAULT_PARAMS) or the ground
+ *  commands a mode other than SAFE (the defaults then fly; the fault bit stays). */
 AdcsStatus adcs_app_init(AdcsApp *app, const AdcsParams *params);
+/** The refused boot set's parameter as its table index (adcs_params_info), for the BOOT
+ *  telemetry: -1 when the boot set was accepted, -2 when it was refused without naming a
+ *  table parameter (no set given). */
+int adcs_app_refused_param(const AdcsApp *app);
 /** One cycle (pure).  Always writes every field of *out. */
 void adcs_app_cycle(AdcsApp *app, const AdcsSensorInput *in, AdcsCycleOutput *out);
-/** One cycle through the HAL: read sensors, adcs_app_cycle, write coils, wheels and the
- *  output, kick the watchdog.  Returns the first HAL error (the cycle still runs with the
- *  sensor input marked invalid when reading failed). */
+/** One cycle through the HAL: read sensors, [TCU input: drain CAN, its telemetry into the
+ *  sample], adcs_app_cycle, [TCU output: the commands as frames, ADCS_FAULT_TCU while the
+ *  link is not healthy], write coils, wheels and the output, kick the watchdog.  The TCU
+ *  steps (app->tcu, adcs_tcu.h) run when the HAL has both can_send and can_recv; the CAN
+ *  frames are drained even when reading the sensors failed (the cycle then runs with the
+ *  sensor bits clear, the TCU's own telemetry still judged by the link).  Returns the
+ *  first HAL error. */
 AdcsStatus adcs_app_step_hal(AdcsApp *app, const AdcsHal *hal);
 
 /** Ground / scenario: set one parameter by name.  The change is applied to a copy of the
@@ -165,7 +189,7 @@ void adcs_app_clear_faults(AdcsApp *app);
 /** Housekeeping telemetry: ADCS_HEALTH_N counters in a fixed layout (slot names from
  *  adcs_app_health_name; values saturate at INT32_MAX).  The mode-event ring is read with
  *  adcs_modes_event(&app->modes, k, &ev). */
-#define ADCS_HEALTH_N 16
+#define ADCS_HEALTH_N 22
 void        adcs_app_health(const AdcsApp *app, int32_t out[ADCS_HEALTH_N]);
 const char *adcs_app_health_name(int slot); /**< NULL outside 0..ADCS_HEALTH_N-1 */
 

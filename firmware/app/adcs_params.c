@@ -35,17 +35,22 @@ const AdcsParamInfo *adcs_params_info(int index)
     return (index >= 0 && index < N_PARAMS) ? &k_table[index] : NULL;
 }
 
-const AdcsParamInfo *adcs_params_find(const char *name)
+int adcs_params_index(const char *name)
 {
     if (name == NULL) {
-        return NULL;
+        return -1;
     }
     for (int i = 0; i < N_PARAMS; i++) {
         if (strcmp(k_table[i].name, name) == 0) {
-            return &k_table[i];
+            return i;
         }
     }
-    return NULL;
+    return -1;
+}
+
+const AdcsParamInfo *adcs_params_find(const char *name)
+{
+    return adcs_params_info(adcs_params_index(name));
 }
 
 void adcs_params_default(AdcsParams *p)

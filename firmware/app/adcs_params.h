@@ -194,6 +194,9 @@ AdcsStatus adcs_params_get(const AdcsParams *p, const char *name, float *value);
 int                  adcs_params_count(void);
 const AdcsParamInfo *adcs_params_info(int index);        /**< NULL out of range */
 const AdcsParamInfo *adcs_params_find(const char *name); /**< NULL if unknown */
+/** Table index of a parameter (the row adcs_params_info returns; a stable number for
+ *  telemetry, e.g. which parameter a refused set named), -1 if unknown. */
+int                  adcs_params_index(const char *name);
 
 /** A validated BOOL value as a bool; a validated INT value as an unsigned count. */
 static inline bool     adcs_param_flag(float v) { return v > 0.5f; } /* validated: 0 or 1 */

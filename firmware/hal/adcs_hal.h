@@ -21,6 +21,12 @@
 #include "core/math/adcs_status.h"
 #include "proto/can_frame.h"
 
+/** CAN: send one frame / receive one frame (ADCS_E_STATE when none is waiting).  The pair
+ *  is also what the TCU port (firmware/app/adcs_tcu.h) works on, so a host backend can
+ *  serve it without a whole HAL. */
+typedef AdcsStatus (*AdcsCanSendFn)(void *ctx, const CanFrame *frame);
+typedef AdcsStatus (*AdcsCanRecvFn)(void *ctx, CanFrame *frame);
+
 typedef struct AdcsHal {
     void *ctx; /**< passed back to every operation (board or simulation state) */
 
@@ -35,16 +41,19 @@ typedef struct AdcsHal {
 
     /** Magnetorquers: signed PWM duty per coil, on for on_time_s from the period start,
      *  then off (the magnetometer window).  enable = 0 or valid = 0: all coils off.
-     *  A TCU target encodes this into CAN frames (firmware/proto). */
+     *  On a TCU target (can_send/can_recv present) the same command also leaves as CAN
+     *  frames through the TCU port; write_coils is then the board's own driver, or NULL. */
     AdcsStatus (*write_coils)(void *ctx, const CoilCommand *cmd);
 
     /** Reaction wheels: motor voltages [V], already within +-wheel.u_max.  enable = 0 or
      *  valid = 0: 0 V on every motor. */
     AdcsStatus (*write_wheels)(void *ctx, const WheelCommand *cmd);
 
-    /** CAN: send one frame / receive one frame (ADCS_E_STATE when none is waiting). */
-    AdcsStatus (*can_send)(void *ctx, const CanFrame *frame);
-    AdcsStatus (*can_recv)(void *ctx, CanFrame *frame);
+    /** CAN to the torquer control unit (coils and wheels), see AdcsCanSendFn.  When both
+     *  are present adcs_app_step_hal runs the TCU link every cycle (firmware/app/adcs_tcu.h):
+     *  its telemetry goes into the sample, the cycle's commands go out as frames. */
+    AdcsCanSendFn can_send;
+    AdcsCanRecvFn can_recv;
 
     /** Watchdog: kicked once per completed cycle. */
     void (*watchdog_kick)(void *ctx);

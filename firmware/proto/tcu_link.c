@@ -341,8 +341,7 @@ size_t tcu_link_cycle(TcuLinkState *s, const TcuLinkParams *p, uint64_t t_us,
     s->t_last_us = t_us;
 
     uint16_t f = link_health(s, p, t_us);
-    bool healthy =
-        (f & (TCU_LINK_F_NOT_ALIVE | TCU_LINK_F_TLM_TIMEOUT | TCU_LINK_F_UNIT_FAULT)) == 0u;
+    bool healthy = (f & TCU_LINK_F_UNHEALTHY) == 0u;
     TcuCoilCmdMsg cmd = coil_command(s, p, coil, healthy, &f);
     set_faults(s, f);
 
@@ -400,6 +399,5 @@ void tcu_link_telemetry(const TcuLinkState *s, const TcuLinkParams *p, uint64_t 
     out->tcu_faults = s->status.faults;
     out->tcu_state = s->status.state;
     out->link_faults = s->faults;
-    out->healthy = (s->faults & (TCU_LINK_F_NOT_ALIVE | TCU_LINK_F_TLM_TIMEOUT |
-                                 TCU_LINK_F_UNIT_FAULT)) == 0u;
+    out->healthy = (s->faults & TCU_LINK_F_UNHEALTHY) == 0u;
 }

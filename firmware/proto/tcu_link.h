@@ -30,6 +30,9 @@
 #define TCU_LINK_F_HB_TIMEOUT  (1u << 5) /**< no valid TCU_Heartbeat within hb_timeout_us */
 #define TCU_LINK_F_NOT_ALIVE   (1u << 6) /**< no valid TCU_Status yet since reset */
 
+/** Any of these: the link sends the all-off command instead of the application's. */
+#define TCU_LINK_F_UNHEALTHY (TCU_LINK_F_NOT_ALIVE | TCU_LINK_F_TLM_TIMEOUT | TCU_LINK_F_UNIT_FAULT)
+
 #define TCU_LINK_MAX_TX 5u  /**< frames tcu_link_cycle() can emit per cycle */
 #define TCU_LINK_ACK_DEPTH 4u
 

@@ -83,9 +83,9 @@ START_TEST(test_memq_round_trip)
     ck_assert(v[0] == 0.0 && v[2] == 0.0);
     ck_assert_uint_eq(ep.rx_bad, 0u);
     ck_assert_uint_eq(ep.rx_frames, 20u * 4u);       /* sync, coil, wheel, heartbeat */
-    ck_assert_uint_eq(port.s.cnt.rx_bad_id, 0u);     /* own frames filtered */
-    ck_assert_uint_eq(port.s.cnt.rx_bad_crc + port.s.cnt.rx_repeated + port.s.cnt.rx_stale, 0u);
-    ck_assert_uint_eq(port.send_errors, 0u);
+    ck_assert_uint_eq(port.tcu.s.cnt.rx_bad_id, 0u);     /* own frames filtered */
+    ck_assert_uint_eq(port.tcu.s.cnt.rx_bad_crc + port.tcu.s.cnt.rx_repeated + port.tcu.s.cnt.rx_stale, 0u);
+    ck_assert_uint_eq(port.tcu.cnt.send_errors, 0u);
     tcu_lcm_detach(&ep);
     can_tcu_port_close(&port);
     lcm_destroy(lcm);
