@@ -429,6 +429,96 @@ START_TEST(test_step_hal)
 }
 END_TEST
 
+/* Cycles of the spinning-body sample from sample number k0; returns the last output. */
+static AdcsCycleOutput run_cycles(AdcsApp *a, uint32_t k0, uint32_t n)
+{
+    AdcsCycleOutput out;
+    memset(&out, 0, sizeof out);
+    for (uint32_t k = k0; k < k0 + n; k++) {
+        AdcsSensorInput in = sample(k);
+        adcs_app_cycle(a, &in, &out);
+    }
+    return out;
+}
+
+/* A refused boot set: the defaults fly only in SAFE until the ground decides. */
+START_TEST(test_refused_params_hold_safe)
+{
+    AdcsParams bad;
+    adcs_params_default(&bad);
+    bad.coil_deadband = 2.0f; /* above the table's limit */
+    ck_assert_int_eq(adcs_app_init(&app, &bad), ADCS_E_RANGE);
+    ck_assert(app.params_hold);
+    int k = adcs_app_refused_param(&app);
+    ck_assert_int_eq(k, adcs_params_index("coil.deadband"));
+    ck_assert_int_ge(k, 0);
+    ck_assert_str_eq(adcs_params_info(k)->name, "coil.deadband");
+    ck_assert_ptr_eq(adcs_params_find("coil.deadband"), adcs_params_info(k));
+    ck_near(app.boot_param_error.value, 2.0, 0.0);
+    ck_assert_str_eq(app.last_param_error.name, "coil.deadband");
+    /* Three SAFE hold times with healthy sensors: still SAFE, nothing logged after boot. */
+    uint32_t n_hold = (uint32_t)(3.0f * app.active.mode_safe_hold_s / app.active.cycle_period_s);
+    AdcsCycleOutput out = run_cycles(&app, 0, n_hold);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    ck_assert_uint_eq(out.mode_events, 1);
+    AdcsModeEvent ev;
+    ck_assert(adcs_modes_event(&app.modes, 0, &ev));
+    ck_assert_uint_eq(ev.reason, ADCS_REASON_BOOT);
+    ck_assert(out.faults & ADCS_FAULT_PARAMS);
+    ck_assert_uint_eq(out.coil_enable, 0);
+    /* A later refused set-by-name does not lose the boot reason. */
+    AdcsParamError e;
+    ck_assert_int_ne(adcs_app_set_param(&app, "no.such", 1.0f, &e), ADCS_OK);
+    ck_assert_int_eq(adcs_app_refused_param(&app), k);
+    /* The ground confirming SAFE keeps the hold. */
+    adcs_app_command_mode(&app, ADCS_MODE_SAFE);
+    out = run_cycles(&app, n_hold, n_hold);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    ck_assert(app.params_hold);
+    /* A valid set swapped in: the fault clears, the SAFE hold (long over) lets it go. */
+    AdcsParams good;
+    adcs_params_default(&good);
+    ck_assert_int_eq(adcs_app_load_params(&app, &good, &e), ADCS_OK);
+    out = run_cycles(&app, 2u * n_hold, 1);
+    ck_assert(!app.params_hold);
+    ck_assert_uint_eq(out.faults & ADCS_FAULT_PARAMS, 0);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_SAFE_HOLD_DONE);
+    ck_assert_int_eq(adcs_app_refused_param(&app), k); /* the boot record stays */
+
+    /* Or the ground commands a mode: accepted, the defaults fly (the fault stays). */
+    ck_assert_int_ne(adcs_app_init(&app, &bad), ADCS_OK);
+    out = run_cycles(&app, 0, n_hold);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
+    adcs_app_command_mode(&app, ADCS_MODE_DETUMBLE);
+    out = run_cycles(&app, n_hold, 1);
+    ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
+    ck_assert_uint_eq(out.mode_reason, ADCS_REASON_GROUND_CMD);
+    ck_assert(!app.params_hold);
+    ck_assert(out.faults & ADCS_FAULT_PARAMS);
+
+    /* No set at all: refused without a parameter to name. */
+    ck_assert_int_eq(adcs_app_init(&app, NULL), ADCS_E_PARAM);
+    ck_assert_int_eq(adcs_app_refused_param(&app), -2);
+    ck_assert(app.params_hold);
+}
+END_TEST
+
+/* Negative control: the same run with the set accepted leaves SAFE after the hold time. */
+START_TEST(test_accepted_params_leave_safe)
+{
+    init(&app);
+    ck_assert_int_eq(adcs_app_refused_param(&app), -1);
+    ck_assert(!app.params_hold);
+    uint32_t n_hold = (uint32_t)(3.0f * app.active.mode_safe_hold_s / app.active.cycle_period_s);
+    AdcsCycleOutput out = run_cycles(&app, 0, n_hold);
+    ck_assert_uint_ne(out.mode, ADCS_MODE_SAFE);
+    ck_assert_uint_eq(out.faults & ADCS_FAULT_PARAMS, 0);
+    ck_assert_int_eq(adcs_params_index("no.such"), -1);
+    ck_assert_int_eq(adcs_params_index(NULL), -1);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("app");
@@ -444,6 +534,8 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_slew_and_point_commands);
     tcase_add_test(tc, test_time_tagged_mode_command);
     tcase_add_test(tc, test_step_hal);
+    tcase_add_test(tc, test_refused_params_hold_safe);
+    tcase_add_test(tc, test_accepted_params_leave_safe);
     suite_add_tcase(s, tc);
     return s;
 }
