@@ -1,6 +1,7 @@
 """The cycle's I/O contract (firmware/hal/adcs_io.h) through the CAN transport of the SIL's
---can path: the firmware host process's TCU port (firmware/bsp/host/can_tcu_port.c over the
-link manager and the tcu.dbc codec), run by tools/adcs_io_can.c over an in-memory CAN backend.
+--can path: the TCU port (firmware/app/adcs_tcu.c over the link manager and the tcu.dbc codec,
+the same code a board runs in adcs_app_step_hal) through the host adapter
+firmware/bsp/host/can_tcu_port.c, run by tools/adcs_io_can.c over an in-memory CAN backend.
 cantools on firmware/proto/tcu.dbc is the independent codec on this side (E2E counter and CRC
 from hil/tcu_protocol.py): it decodes the frames the port sends and encodes the telemetry the
 port reads.
@@ -28,7 +29,7 @@ AXES = "XYZ"
 
 # ---- the classification -------------------------------------------------------------------
 # AdcsCycleOutput fields on CAN: field -> (tcu.dbc message, signal or signal stem + X/Y/Z,
-# gate).  Gate (can_tcu_port.h): "live" = valid != 0 and mode != SAFE, else the all-off
+# gate).  Gate (firmware/app/adcs_tcu.h): "live" = valid != 0 and mode != SAFE, else the all-off
 # command; "coil" = live and coil_enable (the link zeroes a disabled coil's duty, the port
 # its on-time); None = always sent.  A one-element field over three signals sets all three.
 CAN_OUT = {
