@@ -32,7 +32,10 @@ def symbols(elf, tool_prefix):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("elf")
-    ap.add_argument("--flash-kib", type=float, default=64.0)
+    # 128 KiB: the STM32F405's sectors 0-4 (4 x 16 KiB + 64 KiB), so that the 128 KiB sectors
+    # stay free for a second image (A/B update) and the stored parameter set.  Was 64 KiB
+    # until the TCU link manager and its DBC codec (5.2 KB) joined the flight image.
+    ap.add_argument("--flash-kib", type=float, default=128.0)
     ap.add_argument("--ram-kib", type=float, default=16.0)
     ap.add_argument("--tool-prefix", default="arm-none-eabi-")
     ap.add_argument("--name", default="flight")

@@ -130,6 +130,12 @@ void board_started(const BoardBootInfo *boot) { (void)boot; }
 
 bool board_cycle_due(void) { return cycle_timer_take(); }
 
+bool board_take_stored_params(AdcsParams *params)
+{
+    (void)params;
+    return false;
+}
+
 void board_idle(void) { cortexm_wfi(); }
 
 #else
@@ -172,6 +178,11 @@ typedef struct {
     uint32_t        ticks0;       /* TIM2 periods at the cycle's start */
     uint16_t        can_sent;
     bool            hang;         /* PIL_LINK_VALID_HANG seen: stop kicking after this cycle */
+    /* the stored parameter set, as PARAM frames write it (raw values: validated as a whole
+     * when the application is initialised with it, like a set read from flash) */
+    AdcsParams      stored;
+    bool            stored_committed;
+    uint32_t        param_rejects; /* PARAM frames with an index outside the table */
     PilStats        st;
 } BoardCtx;
 
@@ -214,13 +225,36 @@ static void pump_can(BoardCtx *b)
     }
 }
 
+/* One PARAM frame: a value into the stored set by table index, or the commit. */
+static void store_param(BoardCtx *b, const uint8_t *payload)
+{
+    uint16_t index = 0u;
+    float value = 0.0f;
+    pil_link_unpack_param(payload, &index, &value);
+    if (index == PIL_LINK_PARAM_COMMIT) {
+        b->stored_committed = true;
+        return;
+    }
+    const AdcsParamInfo *in = adcs_params_info((int)index);
+    if (in == NULL) {
+        b->param_rejects++;
+        return;
+    }
+    memcpy((unsigned char *)&b->stored + in->offset, &value, sizeof value);
+}
+
 /* USART1: PIL frames; stops at a complete SAMPLE (kept until the cycle takes it). */
 static void pump_link(BoardCtx *b)
 {
     uint8_t c;
     while (!b->sample_ready && usart_getc(USART_PORT1, &c)) {
         PilFrame f;
-        if (pil_frame_feed(&b->rx, c, &f) && f.type == PIL_FRAME_SAMPLE) {
+        if (!pil_frame_feed(&b->rx, c, &f)) {
+            continue;
+        }
+        if (f.type == PIL_FRAME_PARAM) {
+            store_param(b, f.payload);
+        } else if (f.type == PIL_FRAME_SAMPLE) {
             memcpy(b->sample, f.payload, PIL_LINK_SAMPLE_BYTES);
             b->sample_seq = f.seq;
             if (b->have_seq && f.seq != b->last_seq + 1u) {
@@ -330,6 +364,7 @@ void board_init(AdcsHal *hal)
     memset(&board, 0, sizeof board);
     board.can_ok = can_hw_init(CAN_BITRATE);
     pil_frame_decoder_init(&board.rx, pil_link_len_board_rx);
+    adcs_params_default(&board.stored);
     slcan_decoder_init(&board.slcan);
     usart_init(USART_PORT1, PIL_BAUD);
     usart_init(USART_PORT2, PIL_BAUD);
@@ -361,6 +396,16 @@ void board_started(const BoardBootInfo *boot)
 }
 
 bool board_cycle_due(void) { return board.sample_ready; }
+
+bool board_take_stored_params(AdcsParams *params)
+{
+    if (!board.stored_committed) {
+        return false;
+    }
+    board.stored_committed = false;
+    *params = board.stored;
+    return true;
+}
 
 void board_idle(void)
 {

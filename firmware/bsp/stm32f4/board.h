@@ -18,6 +18,7 @@
 #include <stdint.h>
 
 #include "bsp/stm32f4/drivers.h"
+#include "app/adcs_params.h"
 #include "hal/adcs_hal.h"
 
 /** What the board reports once after a reset (the PIL configuration sends it as BOOT). */
@@ -37,5 +38,10 @@ void board_started(const BoardBootInfo *boot);
 bool board_cycle_due(void);
 /** Between cycles: sleep until an interrupt (default) / service the links, then sleep (PIL). */
 void board_idle(void);
+/** true once after a new stored parameter set was committed (PIL: PARAM frames from the host,
+ *  what flash holds on silicon), copied into *params; the application is then initialised
+ *  with it as at a boot (validated as a whole there) and board_started announces it again.
+ *  The default configuration has no uplink of a stored set yet: always false. */
+bool board_take_stored_params(AdcsParams *params);
 
 #endif

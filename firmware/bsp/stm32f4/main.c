@@ -45,6 +45,11 @@ int main(void)
     board_started(&boot);
     for (;;) {
         while (!board_cycle_due()) {
+            if (board_take_stored_params(&params)) {
+                boot.init_status = adcs_app_init(&app, &params);
+                boot.param_index = refused_param_index(boot.init_status, &app.last_param_error);
+                board_started(&boot);
+            }
             board_idle();
         }
         (void)adcs_app_step_hal(&app, &hal);
