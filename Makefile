@@ -7,7 +7,7 @@
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 
-USER_GOALS := all sil test flight pil bench report fuzz coverage
+USER_GOALS := all sil test flight pil pil-replay bench report fuzz coverage
 .PHONY: $(USER_GOALS) deps clean help
 
 $(USER_GOALS): deps
@@ -23,7 +23,8 @@ help:
 	@echo "make sil [SCENARIO=name]   build everything, run a SIL scenario (default: default)"
 	@echo "make test                  build and run every test suite"
 	@echo "make flight                cross-compile the firmware for the Cortex-M4F board"
-	@echo "make pil | bench | report | fuzz | coverage"
+	@echo "make pil                   fly the flight image closed loop on QEMU netduinoplus2 (vs the SIL)"
+	@echo "make pil-replay | bench | report | fuzz | coverage"
 
 # In dependency order: a fragment may use in its prerequisite lists (expanded when a rule
 # is read) what the fragments before it define -- pil.mk needs sil.mk's binaries and

@@ -12,10 +12,17 @@
  *   ADCS_PIL_LOG        the emulator's output (default: discarded)
  *   ADCS_PIL_STATS      per-cycle target measurements as CSV (default: none)
  *   ADCS_PIL_TIMEOUT_S  wall-clock bound on one exchange (default 10)
- *   ADCS_PIL_RESET_AT_S kill and restart the emulator once at this simulated time */
+ *   ADCS_PIL_RESET_AT_S kill and restart the emulator once at this simulated time
+ * Fault injection for the tests:
+ *   ADCS_PIL_HANG_AT_S  mark the sample at this time PIL_LINK_VALID_HANG: the board's main
+ *                       loop stops kicking after the cycle and its watchdog resets it
+ *   ADCS_PIL_STOP_AT_S  SIGSTOP the emulator at this time: a board that stops answering
+ * A board that resets by itself (a BOOT instead of an ANSWER) gets its stored set again and
+ * the lost sample once more; every reset is reported on stderr and counted in telemetry. */
 #include "bsp/host/fw_backend.h"
 #include "bsp/host/fw_backend_pil.h"
 
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,8 +35,8 @@ static PilSerial g_link;
 static int g_open, g_failed;
 static AdcsParams g_params;
 static FILE *g_stats;
-static double g_reset_at_s = -1.0;
-static uint32_t g_resets;
+static double g_reset_at_s = -1.0, g_hang_at_s = -1.0, g_stop_at_s = -1.0;
+static uint32_t g_resets, g_self_resets;
 
 PilSerial *fwb_pil_serial(void) { return g_open ? &g_link : NULL; }
 
@@ -89,6 +96,8 @@ int fwb_open(const char *scenario_path, char *err, size_t errlen)
     p.timeout_s = env_num("ADCS_PIL_TIMEOUT_S", 10.0);
     p.boot_timeout_s = 30.0;
     g_reset_at_s = env_num("ADCS_PIL_RESET_AT_S", -1.0);
+    g_hang_at_s = env_num("ADCS_PIL_HANG_AT_S", -1.0);
+    g_stop_at_s = env_num("ADCS_PIL_STOP_AT_S", -1.0);
     if (p.elf == NULL || *p.elf == '\0') {
         snprintf(err, errlen, "the PIL backend needs ADCS_PIL_ELF (the flight image with the PIL link)");
         return -1;
@@ -132,9 +141,32 @@ int fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
         board_reset(in);
         if (g_failed) return -1;
     }
+    AdcsSensorInput sample = *in;
+    double t_s = 1e-6 * (double)in->t_us;
+    if (g_hang_at_s >= 0.0 && t_s >= g_hang_at_s) {
+        g_hang_at_s = -1.0;
+        sample.valid |= PIL_LINK_VALID_HANG;
+    }
+    if (g_stop_at_s >= 0.0 && t_s >= g_stop_at_s && g_link.pid > 0) {
+        g_stop_at_s = -1.0;
+        kill(g_link.pid, SIGSTOP);
+    }
     uint32_t insns = 0;
-    if (pil_serial_exchange(&g_link, in, out, &insns) != 0) {
-        fprintf(stderr, "[pil] %s\n", g_link.err);
+    int r = pil_serial_exchange(&g_link, &sample, out, &insns);
+    if (r == 1) {
+        fprintf(stderr, "[pil] the board reset itself at t = %.1f s (cycle %u, reset cause %u): stored set sent "
+                        "again, the sample repeated\n", t_s, (unsigned)in->seq, (unsigned)g_link.boot.reset_cause);
+        char err[256];
+        g_self_resets++;
+        if (upload_params(err, sizeof err) != 0) {
+            fprintf(stderr, "[pil] %s\n", err);
+            g_failed = 1;
+            return -1;
+        }
+        r = pil_serial_exchange(&g_link, in, out, &insns);
+    }
+    if (r != 0) {
+        fprintf(stderr, "[pil] %s\n", r < 0 ? g_link.err : "the board reset again at once");
         g_failed = 1;
         return -1;
     }
@@ -150,7 +182,7 @@ int fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
 
 static const char *const k_health[FW_HEALTH_N] = {
     "cycles", "cycle_insns", "stack_used", "overruns", "frames_bad", "junk_bytes", "seq_gaps",
-    "slcan_errors", "can_wait_short", "boots", "host_frames_bad", "host_can_short", "resets", NULL, NULL, NULL,
+    "slcan_errors", "can_wait_short", "boots", "host_frames_bad", "host_can_short", "resets", "self_resets", NULL, NULL,
 };
 
 void fwb_health(int32_t c[FW_HEALTH_N], int32_t *reason)
@@ -170,6 +202,7 @@ void fwb_health(int32_t c[FW_HEALTH_N], int32_t *reason)
     c[10] = (int32_t)(g_link.cnt.frames.bad_crc + g_link.cnt.frames.bad_len);
     c[11] = (int32_t)g_link.cnt.can_short;
     c[12] = (int32_t)g_resets;
+    c[13] = (int32_t)g_self_resets;
     *reason = 0;
 }
 

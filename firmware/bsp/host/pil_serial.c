@@ -321,7 +321,7 @@ int pil_serial_param_commit(PilSerial *s)
 
 static int exchange_done(const PilSerial *s, const Wait *w)
 {
-    return w->got_answer && w->got_stats && s->rxq_len >= w->can_at_start + w->can_announced;
+    return w->got_boot || (w->got_answer && w->got_stats && s->rxq_len >= w->can_at_start + w->can_announced);
 }
 
 int pil_serial_exchange(PilSerial *s, const AdcsSensorInput *in, AdcsCycleOutput *out, uint32_t *insns)
@@ -339,6 +339,10 @@ int pil_serial_exchange(PilSerial *s, const AdcsSensorInput *in, AdcsCycleOutput
     w.can_at_start = s->rxq_len;
     int r = pump(s, &w, wall_s() + s->p.timeout_s, exchange_done);
     s->cnt.frames = s->dec.cnt;
+    if (r == 1 && w.got_boot && !w.got_answer) {
+        s->rxq_len = 0; /* what it sent before the reset belongs to no cycle */
+        return 1;       /* the board reset itself: the sample was lost with it */
+    }
     if (r == 1) {
         s->cnt.exchanges++;
         return 0;
@@ -348,6 +352,7 @@ int pil_serial_exchange(PilSerial *s, const AdcsSensorInput *in, AdcsCycleOutput
         s->cnt.exchanges++;
         return 0;
     }
+
     s->cnt.timeouts++;
     snprintf(s->err, sizeof s->err, "pil: the board %s at cycle %u (t = %.1f s)",
              r < 0 ? "closed its serial link" : "stopped answering", (unsigned)in->seq, 1e-6 * (double)in->t_us);

@@ -67,7 +67,9 @@ int  pil_serial_restart(PilSerial *s);
 int  pil_serial_param(PilSerial *s, uint16_t index, float value);
 /** Ends a PARAM burst: the board re-initialises with the stored set and answers BOOT. */
 int  pil_serial_param_commit(PilSerial *s);
-/** One cycle: 0 with out, insns and the STATS filled, or -1 (silence, message in s->err). */
+/** One cycle: 0 with out, insns and the STATS filled; 1 when a BOOT came instead of the
+ *  ANSWER (the board reset itself, e.g. its watchdog: the sample was lost); -1 on silence
+ *  (message in s->err). */
 int  pil_serial_exchange(PilSerial *s, const AdcsSensorInput *in, AdcsCycleOutput *out, uint32_t *insns);
 /** Queues one CAN frame to the board (written at once, announced in the next SAMPLE). */
 int  pil_serial_can_send(PilSerial *s, const CanFrame *f);
