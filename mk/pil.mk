@@ -42,7 +42,9 @@ _pil-replay: $(PIL_DEPS)
 EXTRA_TEST_DEPS += $(PIL_DEPS) $(PIL_LOOP_DEPS)
 EXTRA_TESTS += pil_short=$(VENV_PY)~tools/pil.py~--build~$(BUILD)~--work~$(BUILD)/pil-short~--duration-s~600
 
-.PHONY: bench-pil
+.PHONY: bench-pil bench-pil-loop
 bench-pil: $(PIL_DEPS)
 	@$(VENV_PY) tools/bench_pil.py --build $(BUILD)
-_bench: bench-pil
+bench-pil-loop: $(PIL_LOOP_DEPS)
+	@$(VENV_PY) tools/bench_pil_loop.py --build $(BUILD)
+_bench: bench-pil bench-pil-loop
