@@ -135,6 +135,12 @@ def print_table(name, c, names):
         print(f"  {'target: instructions per cycle':44s} mean {ins['mean']:.0f}, p99 {ins['p99']:.0f}, max {ins['max']:.0f}")
         print(f"  {'target: stack high-water mark':44s} {tg['stack_used_bytes']} B; overruns {tg['overruns']}, "
               f"bad frames {tg['frames_bad']}, boots {tg['boots']}")
+        lk = tg.get("link")
+        if lk:
+            fb, pc = lk["frame_bytes"], lk["per_cycle_bytes"]
+            print(f"  {'link frames [B]':44s} " + ", ".join(f"{k} {v}" for k, v in fb.items()))
+            print(f"  {'link bytes per cycle':44s} USART1 {pc['usart1_to_board']:.0f} in / {pc['usart1_from_board']:.0f} out, "
+                  f"USART2 (SLCAN) {pc['usart2_to_board']:.0f} in / {pc['usart2_from_board']:.0f} out")
     for k, ok in c["checks"].items():
         print(f"  [{'ok' if ok else 'FAIL'}] {k}")
 

@@ -259,7 +259,9 @@ def pil_target_stats(path):
                                 "max": float(ins.max())},
             "stack_used_bytes": max(int(r["stack_used"]) for r in rows),
             **{k: int(last[k]) for k in ("overruns", "frames_bad", "junk_bytes", "seq_gaps",
-                                          "slcan_errors", "can_wait_short", "boots")}}
+                                          "slcan_errors", "can_wait_short", "boots")},
+            "link": (json.loads((path.parent / "pil_link.json").read_text())
+                     if (path.parent / "pil_link.json").exists() else None)}
 
 
 def check_scenario(args, bins, scn, ground=()):
@@ -503,7 +505,7 @@ def main(argv=None):
         out.mkdir(parents=True, exist_ok=True)
         for stale in ("summary.json", "run_stats.json", "sil.csv", "sil_sim.lcmlog",
                       "sil_live.lcmlog", "slew_plan.json", "fw_stats.json", "pil_stats.csv",
-                      "qemu.log"):
+                      "pil_link.json", "qemu.log"):
             (out / stale).unlink(missing_ok=True)
         transport = "pil-netduinoplus2" if args.pil else "memq" if args.single_process else (
             "udpm-host-net" if args.host_net else "udpm-netns")

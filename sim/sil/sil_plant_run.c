@@ -195,136 +195,184 @@ static void progress_line(const SilRunParams *run, int64_t t_end_us, double t0, 
     }
 }
 
+/* Everything one run carries from cycle to cycle. */
+typedef struct {
+    lcm_t              *lcm;
+    const SilRunParams *run;
+    const SilRunOptions *opt;
+    SilRunStats        *st;
+    SilLockstep        *ls;
+    SilLog              log;
+    SilCsv              csv;
+    int64_t             t_now_us;
+    RecordCtx           rctx;
+    lcm_subscription_t *rsub, *csub;
+    long                n_sub, n_cycles_run;
+    int64_t             period_us;
+    int                 csv_every;
+    int                 ready;     /**< outputs open and lockstep up: run_finish must close them */
+    int                 last_mode;
+    SilCoilMean         coil;
+    SilRowMeans         row_means;
+    adcs_truth_t        truth;
+} RunCtx;
+
+/* The plan, the outputs, the lockstep and the subscriptions.  SIL_EXIT_OK, or a status with
+ * err set; c->ready says whether run_finish must still close what was opened (a refused CAN
+ * attach: the run goes on with no cycles and writes its outputs). */
+static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t errlen)
+{
+    SilCyclePlan plan;
+    if (sil_cycle_plan(c->run->fw_period_s, c->run->plant_dt_s, c->run->duration_s, &plan) != 0) {
+        snprintf(err, errlen,
+                 "run: fw_period_s (%g) must be a whole number (>= 1) of plant_dt_s (%g), and "
+                 "duration_s (%g) at least one firmware period",
+                 c->run->fw_period_s, c->run->plant_dt_s, c->run->duration_s);
+        return SIL_EXIT_USAGE;
+    }
+    c->n_sub = plan.n_sub;
+    c->period_us = plan.period_us;
+    c->csv_every = c->opt->csv_every > 0 ? c->opt->csv_every : 10;
+    c->n_cycles_run = plan.n_cycles;
+    int status = open_outputs(c->opt, &c->csv, &c->log, err, errlen);
+    if (status != SIL_EXIT_OK) return status;
+    if (sil_lockstep_init(c->ls, c->lcm, lp, err, errlen) != 0) {
+        sil_csv_close(&c->csv);
+        sil_log_close(&c->log);
+        return SIL_EXIT_FAIL;
+    }
+    c->ready = 1;
+    c->rctx = (RecordCtx){&c->log, &c->t_now_us};
+    c->rsub = c->log.f ? lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx) : NULL;
+    if (c->opt->can) {
+        if (silp_can_attach(c->lcm, err, errlen) != 0) {
+            status = SIL_EXIT_USAGE;
+            c->n_cycles_run = 0;
+        } else {
+            c->csub = lcm_subscribe(c->lcm, SIL_CH_CAN, on_can, c->ls);
+        }
+    }
+    if (c->opt->offload_records && (c->csv.f || c->log.f) && c->n_cycles_run > 0) {
+        char werr[256];
+        if (sil_record_offload_start(&c->log, &c->csv, werr, sizeof werr) != 0)
+            fprintf(stderr, "warning: %s; writing the outputs directly\n", werr);
+    }
+    return status;
+}
+
+/* The CSV row: the commands' means over the cycles since the previous row. */
+static void record_row(RunCtx *c, long k, const adcs_cycle_output_t *out)
+{
+    double i_mean[3];
+    for (int j = 0; j < 3; j++) i_mean[j] = sil_coil_mean_A(&c->coil, j);
+    sil_row_add(&c->row_means, out->dipole_B, out->pwm_duty, out->wheel_voltage, i_mean);
+    if (k % c->csv_every == 0) {
+        adcs_cycle_output_t row = *out;
+        sil_row_take(&c->row_means, row.dipole_B, row.pwm_duty, row.wheel_voltage, i_mean);
+        sil_csv_row(&c->csv, &c->truth, &row, i_mean);
+    }
+}
+
+/* One lockstep cycle k: sample out, answer in, commands applied, plant integrated.
+ * SIL_EXIT_OK, or the status that ends the run (*done_cycle: whether cycle k counts). */
+static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errlen)
+{
+    adcs_sensor_sample_t s;
+    adcs_cycle_output_t out;
+    *done_cycle = 0;
+    make_sample(c->opt, k, c->period_us, &c->coil, &s);
+    c->t_now_us = s.t_us;
+
+    const int timed = k % SIL_TIMING_EVERY == 1;
+    const double w0 = timed ? sil_wall_s() : 0.0;
+    /* Log order = lockstep order: sample, the cycle's frames/events, answer. */
+    int status = sil_lockstep_publish(c->ls, &s, err, errlen);
+    if (status != SIL_EXIT_OK) return status;
+    sil_log_write(&c->log, s.t_us, SIL_CH_SENSORS, c->ls->sample_raw, c->ls->sample_len);
+    status = sil_lockstep_wait(c->ls, &s, &out, err, errlen);
+    if (timed) c->st->wall_exchange_s += SIL_TIMING_EVERY * (sil_wall_s() - w0);
+    if (status != SIL_EXIT_OK) return status;
+    sil_log_write(&c->log, s.t_us, SIL_CH_CYCLE, c->ls->answer_raw, c->ls->answer_len);
+    silp_apply(&out);
+    note_output(c->st, k, s.t_us, &out, &c->last_mode);
+    if (k % c->csv_every == 0) record_truth(c->lcm, c->opt, &c->log, k, s.t_us, &c->truth);
+
+    const double w2 = timed ? sil_wall_s() : 0.0;
+    long steps = integrate_cycle(c->n_sub, c->run->plant_dt_s, (double)out.coil_on_time_s, &c->coil, err, errlen);
+    if (timed) c->st->wall_plant_s += SIL_TIMING_EVERY * (sil_wall_s() - w2);
+    record_row(c, k, &out);
+    *done_cycle = 1;
+    if (steps < c->n_sub) return SIL_EXIT_FAIL;
+    c->st->plant_steps += (uint64_t)c->n_sub;
+    return SIL_EXIT_OK;
+}
+
+/* Statistics, the end message, the outputs closed and run_stats.json written. */
+static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_t errlen)
+{
+    SilRunStats *st = c->st;
+    /* The writer catching up counts in the run's wall time, as writing directly would. */
+    int io = sil_record_offload_finish() != 0;
+    st->cycles = (uint64_t)k;
+    st->sim_time_s = 1e-6 * (double)(k * c->period_us);
+    st->wall_time_s = sil_wall_s() - t0;
+    st->real_time_factor = st->wall_time_s > 0 ? st->sim_time_s / st->wall_time_s : 0.0;
+    st->republish = c->ls->n_republish;
+    st->duplicate = c->ls->n_duplicate;
+    if (status == SIL_EXIT_OK || status == SIL_EXIT_SIGNAL)
+        sil_lockstep_send_end(c->ls, k * c->period_us, (int32_t)k);
+    if (c->rsub) lcm_unsubscribe(c->lcm, c->rsub);
+    if (c->csub) lcm_unsubscribe(c->lcm, c->csub);
+    sil_lockstep_fini(c->ls);
+
+    if (c->csv.f && sil_csv_close(&c->csv) != 0) io = 1;
+    if (c->log.f && sil_log_close(&c->log) != 0) io = 1;
+    if (io && status == SIL_EXIT_OK) {
+        snprintf(err, errlen, "writing the outputs in %s failed (disk full?)", c->opt->out_dir);
+        status = SIL_EXIT_IO;
+    }
+    if (c->opt->out_dir && write_stats(c->opt->out_dir, c->opt, c->run, st, status, err) != 0 &&
+        status == SIL_EXIT_OK) {
+        snprintf(err, errlen, "cannot write %s/run_stats.json", c->opt->out_dir);
+        status = SIL_EXIT_IO;
+    }
+    return status;
+}
+
 int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *lp,
                   const SilRunOptions *opt, volatile int *stop, SilRunStats *st, char *err,
                   size_t errlen)
 {
     static SilLockstep ls;
-    SilLog log;
-    SilCsv csv;
-    int64_t t_now_us = 0;
-    RecordCtx rctx = {&log, &t_now_us};
-    int status = SIL_EXIT_OK;
-
+    static RunCtx c;
+    memset(&c, 0, sizeof c);
     memset(st, 0, sizeof *st);
-    memset(&log, 0, sizeof log);
-    memset(&csv, 0, sizeof csv);
+    c.lcm = lcm;
+    c.run = run;
+    c.opt = opt;
+    c.st = st;
+    c.ls = &ls;
+    c.last_mode = -1;
     err[0] = '\0';
 
-    SilCyclePlan plan;
-    if (sil_cycle_plan(run->fw_period_s, run->plant_dt_s, run->duration_s, &plan) != 0) {
-        snprintf(err, errlen,
-                 "run: fw_period_s (%g) must be a whole number (>= 1) of plant_dt_s (%g), and "
-                 "duration_s (%g) at least one firmware period",
-                 run->fw_period_s, run->plant_dt_s, run->duration_s);
-        return SIL_EXIT_USAGE;
-    }
-    const long n_sub = plan.n_sub;
-    const int64_t period_us = plan.period_us;
-    const int csv_every = opt->csv_every > 0 ? opt->csv_every : 10;
-    long n_cycles_run = plan.n_cycles;
-
-    status = open_outputs(opt, &csv, &log, err, errlen);
-    if (status != SIL_EXIT_OK) return status;
-    if (sil_lockstep_init(&ls, lcm, lp, err, errlen) != 0) {
-        sil_csv_close(&csv);
-        sil_log_close(&log);
-        return SIL_EXIT_FAIL;
-    }
-    lcm_subscription_t *rsub = log.f ? lcm_subscribe(lcm, SIL_CH_RECORD_RE, on_record, &rctx)
-                                     : NULL;
-    lcm_subscription_t *csub = NULL;
-    if (opt->can) {
-        if (silp_can_attach(lcm, err, errlen) != 0) {
-            status = SIL_EXIT_USAGE;
-            n_cycles_run = 0;
-        } else {
-            csub = lcm_subscribe(lcm, SIL_CH_CAN, on_can, &ls);
-        }
-    }
-
-    if (opt->offload_records && (csv.f || log.f) && n_cycles_run > 0) {
-        char werr[256];
-        if (sil_record_offload_start(&log, &csv, werr, sizeof werr) != 0)
-            fprintf(stderr, "warning: %s; writing the outputs directly\n", werr);
-    }
+    int status = run_setup(&c, lp, err, errlen);
+    if (!c.ready) return status;
     const double t0 = sil_wall_s();
     double t_next_progress = t0 + 1.0;
-    adcs_sensor_sample_t s;
-    adcs_cycle_output_t out;
-    adcs_truth_t truth;
     long k;
-    int last_mode = -1;
-    SilCoilMean coil = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0};
-    SilRowMeans row_means = {{0}, {0}, {0}, {0}, 0};
-    for (k = 0; k < n_cycles_run; k++) {
+    for (k = 0; k < c.n_cycles_run && status == SIL_EXIT_OK; k++) {
         if (stop && *stop) {
-            snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)t_now_us);
+            snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)c.t_now_us);
             status = SIL_EXIT_SIGNAL;
             break;
         }
-        make_sample(opt, k, period_us, &coil, &s);
-        t_now_us = s.t_us;
-
-        const int timed = k % SIL_TIMING_EVERY == 1;
-        const double w0 = timed ? sil_wall_s() : 0.0;
-        /* Log order = lockstep order: sample, the cycle's frames/events, answer. */
-        status = sil_lockstep_publish(&ls, &s, err, errlen);
-        if (status != SIL_EXIT_OK) break;
-        sil_log_write(&log, s.t_us, SIL_CH_SENSORS, ls.sample_raw, ls.sample_len);
-        status = sil_lockstep_wait(&ls, &s, &out, err, errlen);
-        if (timed) st->wall_exchange_s += SIL_TIMING_EVERY * (sil_wall_s() - w0);
-        if (status != SIL_EXIT_OK) break;
-        sil_log_write(&log, s.t_us, SIL_CH_CYCLE, ls.answer_raw, ls.answer_len);
-        silp_apply(&out);
-        note_output(st, k, s.t_us, &out, &last_mode);
-        const int csv_row_due = k % csv_every == 0;
-        if (csv_row_due) record_truth(lcm, opt, &log, k, s.t_us, &truth);
-
-        const double w2 = timed ? sil_wall_s() : 0.0;
-        long steps = integrate_cycle(n_sub, run->plant_dt_s, (double)out.coil_on_time_s, &coil, err, errlen);
-        if (timed) st->wall_plant_s += SIL_TIMING_EVERY * (sil_wall_s() - w2);
-        double i_mean[3];
-        for (int j = 0; j < 3; j++) i_mean[j] = sil_coil_mean_A(&coil, j);
-        sil_row_add(&row_means, out.dipole_B, out.pwm_duty, out.wheel_voltage, i_mean);
-        if (csv_row_due) {
-            adcs_cycle_output_t row = out;
-            sil_row_take(&row_means, row.dipole_B, row.pwm_duty, row.wheel_voltage, i_mean);
-            sil_csv_row(&csv, &truth, &row, i_mean);
-        }
-        if (steps < n_sub) {
-            status = SIL_EXIT_FAIL;
-            k++;
+        int done;
+        status = run_cycle(&c, k, &done, err, errlen);
+        if (status != SIL_EXIT_OK) {
+            k += done; /* a failed integration still counts its cycle */
             break;
         }
-        st->plant_steps += (uint64_t)n_sub;
-
-        if (opt->progress && (k & 1023) == 0) progress_line(run, s.t_us + period_us, t0, &t_next_progress);
+        if (opt->progress && (k & 1023) == 0) progress_line(run, c.t_now_us + c.period_us, t0, &t_next_progress);
     }
-    /* The writer catching up counts in the run's wall time, as writing directly would. */
-    int io = sil_record_offload_finish() != 0;
-    st->cycles = (uint64_t)k;
-    st->sim_time_s = 1e-6 * (double)(k * period_us);
-    st->wall_time_s = sil_wall_s() - t0;
-    st->real_time_factor = st->wall_time_s > 0 ? st->sim_time_s / st->wall_time_s : 0.0;
-    st->republish = ls.n_republish;
-    st->duplicate = ls.n_duplicate;
-    if (status == SIL_EXIT_OK || status == SIL_EXIT_SIGNAL)
-        sil_lockstep_send_end(&ls, k * period_us, (int32_t)k);
-    if (rsub) lcm_unsubscribe(lcm, rsub);
-    if (csub) lcm_unsubscribe(lcm, csub);
-    sil_lockstep_fini(&ls);
-
-    if (csv.f && sil_csv_close(&csv) != 0) io = 1;
-    if (log.f && sil_log_close(&log) != 0) io = 1;
-    if (io && status == SIL_EXIT_OK) {
-        snprintf(err, errlen, "writing the outputs in %s failed (disk full?)", opt->out_dir);
-        status = SIL_EXIT_IO;
-    }
-    if (opt->out_dir && write_stats(opt->out_dir, opt, run, st, status, err) != 0 &&
-        status == SIL_EXIT_OK) {
-        snprintf(err, errlen, "cannot write %s/run_stats.json", opt->out_dir);
-        status = SIL_EXIT_IO;
-    }
-    return status;
+    return run_finish(&c, k, status, t0, err, errlen);
 }

@@ -228,8 +228,39 @@ int fwb_ground_stats(const char *path, char *err, size_t errlen)
     return -1;
 }
 
+/* The link's traffic: each frame's size on the wire (fixed by pil_link.h) and the bytes that
+ * went each way, per cycle, beside the stats CSV (pil_link.json). */
+static void write_link_json(void)
+{
+    const char *sp = getenv("ADCS_PIL_STATS");
+    if (!sp || !*sp || !g_open) return;
+    char path[1024];
+    snprintf(path, sizeof path, "%s", sp);
+    char *slash = strrchr(path, '/');
+    snprintf(slash ? slash + 1 : path, sizeof path - (size_t)(slash ? slash + 1 - path : 0), "pil_link.json");
+    FILE *f = fopen(path, "w");
+    if (!f) return;
+    const PilSerialCounters *c = &g_link.cnt;
+    double n = c->exchanges > 0 ? (double)c->exchanges : 1.0;
+    const unsigned over = PIL_FRAME_HEADER + PIL_FRAME_TRAILER;
+    fprintf(f, "{\n  \"frame_bytes\": {\"SAMPLE\": %u, \"ANSWER\": %u, \"STATS\": %u, \"BOOT\": %u, \"PARAM\": %u},\n",
+            over + PIL_LINK_SAMPLE_BYTES, over + PIL_LINK_ANSWER_BYTES, over + PIL_LINK_STATS_BYTES,
+            over + PIL_LINK_BOOT_BYTES, over + PIL_LINK_PARAM_BYTES);
+    fprintf(f, "  \"exchanges\": %u,\n  \"per_cycle_bytes\": {\"usart1_to_board\": %.1f, \"usart1_from_board\": %.1f, "
+               "\"usart2_to_board\": %.1f, \"usart2_from_board\": %.1f},\n",
+            (unsigned)c->exchanges, (double)c->link_tx_bytes / n, (double)c->link_rx_bytes / n,
+            (double)c->can_tx_bytes / n, (double)c->can_rx_bytes / n);
+    fprintf(f, "  \"can_frames\": {\"to_board\": %u, \"from_board\": %u},\n  \"host_decoder\": {\"bad_crc\": %u, "
+               "\"bad_len\": %u, \"junk_bytes\": %u},\n  \"slcan_errors\": %u, \"can_short\": %u, \"stale_answers\": %u\n}\n",
+            (unsigned)c->can_tx, (unsigned)c->can_rx, (unsigned)c->frames.bad_crc, (unsigned)c->frames.bad_len,
+            (unsigned)c->frames.junk_bytes, (unsigned)c->slcan_errors, (unsigned)c->can_short,
+            (unsigned)c->stale_answers);
+    fclose(f);
+}
+
 void fwb_close(void)
 {
+    write_link_json();
     if (g_stats) fclose(g_stats);
     g_stats = NULL;
     if (g_open) pil_serial_stop(&g_link);

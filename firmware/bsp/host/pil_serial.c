@@ -176,6 +176,8 @@ static int pump(PilSerial *s, Wait *w, double t_end, int (*done)(const PilSerial
                 if (errno == EAGAIN || errno == EINTR) continue;
                 return -1;
             }
+            if (k == 0) s->cnt.link_rx_bytes += (uint64_t)n;
+            else s->cnt.can_rx_bytes += (uint64_t)n;
             for (ssize_t i = 0; i < n; i++) {
                 if (k == 0) {
                     PilFrame f;
@@ -295,6 +297,7 @@ static int send_frame(PilSerial *s, uint8_t type, uint32_t seq, const uint8_t *p
     uint8_t buf[PIL_FRAME_MAX];
     size_t n = pil_frame_encode(type, seq, payload, len, buf, sizeof buf);
     if (n == 0 || write_all(s, s->fd_link, buf, n) != 0) return fail(s, "pil: cannot write to the board%s: %s", "");
+    s->cnt.link_tx_bytes += n;
     return 0;
 }
 
@@ -367,6 +370,7 @@ int pil_serial_can_send(PilSerial *s, const CanFrame *f)
     if (write_all(s, s->fd_can, (const uint8_t *)line, (size_t)n) != 0) return fail(s, "pil: cannot write CAN to the board%s: %s", "");
     s->tx_since_sample++;
     s->cnt.can_tx++;
+    s->cnt.can_tx_bytes += (uint64_t)n;
     return 0;
 }
 

@@ -36,6 +36,8 @@ typedef struct {
     uint32_t can_overflow;    /**< frames dropped because the queue was full */
     uint32_t slcan_errors;    /**< malformed lines from the board */
     uint32_t can_short;       /**< ANSWERs whose announced CAN frames did not all come */
+    uint64_t link_tx_bytes, link_rx_bytes; /**< USART1, both ways */
+    uint64_t can_tx_bytes, can_rx_bytes;   /**< USART2 (SLCAN text), both ways */
     PilFrameCounters frames;  /**< the host decoder's counters (bad CRC, length, junk) */
 } PilSerialCounters;
 
