@@ -36,7 +36,8 @@ for i in $(seq 200); do grep -q ready "$D/emu.err" && break; sleep 0.05; done
 "$DRV" --can lcm:CAN_TCU --cycles 40 --period-ms 20 --duty 0.5,-0.25,0.75 --on-time 0.015 \
     --min-healthy 40 --max-cycles 1500 > "$D/fw.json"
 N=$("$PY" -c 'import json, sys; print(json.load(open(sys.argv[1]))["counters"]["tx_frames"])' "$D/fw.json")
-"$PY" tests/e2e/lcm_wait.py count "$D/can.lcmlog" CAN_TCU "$N" --sender "$SENDER_ADCS"
+# a starved logger (a loaded machine) catches up: the bound is generous, the wait ends early
+"$PY" tests/e2e/lcm_wait.py count "$D/can.lcmlog" CAN_TCU "$N" --sender "$SENDER_ADCS" --timeout-s 120
 kill $EMU; wait $EMU || true
 kill -INT $LOG; wait $LOG || true
 """
