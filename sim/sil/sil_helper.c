@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <signal.h>
+#include <string.h>
 #include <stdio.h>
 #include <sys/mman.h>
 #include <sys/wait.h>
@@ -36,8 +37,15 @@ int sil_helper_fork(void *shared, size_t bytes, SilHelperDeath death,
         return -1;
     }
     if (p == 0) {
-        signal(SIGINT, SIG_IGN);
-        signal(SIGTERM, death == SIL_HELPER_DIES_WITH_PARENT ? SIG_DFL : SIG_IGN);
+        /* The parent stops the run on SIGINT/SIGTERM at a cycle boundary and then ends its
+         * helpers itself: a Ctrl-C to the process group must not take the writer first. */
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sigemptyset(&sa.sa_mask);
+        sa.sa_handler = SIG_IGN;
+        sigaction(SIGINT, &sa, NULL);
+        sa.sa_handler = death == SIL_HELPER_DIES_WITH_PARENT ? SIG_DFL : SIG_IGN;
+        sigaction(SIGTERM, &sa, NULL);
 #ifdef __linux__
         if (death == SIL_HELPER_DIES_WITH_PARENT) prctl(PR_SET_PDEATHSIG, SIGKILL);
 #endif

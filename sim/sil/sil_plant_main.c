@@ -2,6 +2,7 @@
 #include <signal.h>
 #include <stdio.h>
 
+#include "bsp/host/host_signal.h"
 #include "sil/sil_args.h"
 #include "sil/sil_proto.h"
 
@@ -30,17 +31,17 @@ int main(int argc, char **argv)
         silp_close();
         return SIL_EXIT_FAIL;
     }
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
+    host_signal_install(on_signal);
     SilRunStats st;
     rc = sil_plant_run(lcm, &run, &a.lp, &a.opt, &g_stop, &st, err, sizeof err);
     fprintf(stderr,
             "adcs_plant[%s]: %s: %.1f s simulated in %.2f s (%.0fx real time), %llu cycles, "
             "%llu re-publishes, %llu duplicate answers\n",
-            silp_name(), rc == SIL_EXIT_OK ? "done" : "FAILED", st.sim_time_s, st.wall_time_s,
+            silp_name(), rc == SIL_EXIT_OK ? "done" : rc == SIL_EXIT_SIGNAL ? "interrupted" : "FAILED", st.sim_time_s, st.wall_time_s,
             st.real_time_factor, (unsigned long long)st.cycles,
             (unsigned long long)st.republish, (unsigned long long)st.duplicate);
     if (rc != SIL_EXIT_OK) fprintf(stderr, "adcs_plant: %s\n", err);
+    if (rc == SIL_EXIT_SIGNAL && g_stop) rc = host_signal_exit_status(g_stop);
     silp_close(); /* before lcm_destroy: the TCU endpoint unsubscribes */
     lcm_destroy(lcm);
     return rc;

@@ -2,6 +2,7 @@
 #include "sil/sil_plant_run.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -16,6 +17,22 @@
  * scaled: four clock reads per cycle were 3 % of a single-process run.  Cycle 0 (which in a
  * two-process run includes the firmware process start-up) is never one of them. */
 #define SIL_TIMING_EVERY 8
+
+/* SIGINT/SIGTERM are blocked while the cycles run and looked for (sigpending) at every
+ * SIL_SIGNAL_EVERY-th cycle boundary: a signal never interrupts a lockstep wait or a write
+ * (the run stops between two whole cycles, its outputs complete), and the look costs one
+ * system call per SIL_SIGNAL_EVERY cycles.  The handler of the caller runs once the run has
+ * finished and the mask is restored. */
+#define SIL_SIGNAL_EVERY 64
+
+static int pending_stop_signal(void)
+{
+    sigset_t p;
+    if (sigpending(&p) != 0) return 0;
+    if (sigismember(&p, SIGINT) == 1) return SIGINT;
+    if (sigismember(&p, SIGTERM) == 1) return SIGTERM;
+    return 0;
+}
 
 typedef struct {
     SilLog  *log;
@@ -357,12 +374,20 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
 
     int status = run_setup(&c, lp, err, errlen);
     if (!c.ready) return status;
+    sigset_t stop_sigs, old_mask;
+    sigemptyset(&stop_sigs);
+    sigaddset(&stop_sigs, SIGINT);
+    sigaddset(&stop_sigs, SIGTERM);
+    const int masked = stop && sigprocmask(SIG_BLOCK, &stop_sigs, &old_mask) == 0;
     const double t0 = sil_wall_s();
     double t_next_progress = t0 + 1.0;
     long k;
     for (k = 0; k < c.n_cycles_run && status == SIL_EXIT_OK; k++) {
+        if (masked && !*stop && k % SIL_SIGNAL_EVERY == 0) *stop = pending_stop_signal();
         if (stop && *stop) {
-            snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)c.t_now_us);
+            snprintf(err, errlen, "stopped by %s at t = %.1f s (after %ld whole cycles)",
+                     *stop == SIGINT ? "SIGINT" : *stop == SIGTERM ? "SIGTERM" : "a signal",
+                     1e-6 * (double)(k * c.period_us), k);
             status = SIL_EXIT_SIGNAL;
             break;
         }
@@ -374,5 +399,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         }
         if (opt->progress && (k & 1023) == 0) progress_line(run, c.t_now_us + c.period_us, t0, &t_next_progress);
     }
-    return run_finish(&c, k, status, t0, err, errlen);
+    status = run_finish(&c, k, status, t0, err, errlen);
+    if (masked) sigprocmask(SIG_SETMASK, &old_mask, NULL); /* a pending signal runs its handler */
+    return status;
 }

@@ -42,7 +42,11 @@ typedef struct {
 } SilRunStats;
 
 /** Runs the whole scenario.  Returns SIL_EXIT_* with a message in err on failure; what was
- *  recorded until then is flushed and kept.  *stop is polled (signal handlers set it). */
+ *  recorded until then is flushed and kept.  stop (the caller's SIGINT/SIGTERM flag): the
+ *  run blocks both signals while it runs and looks for a pending one every 64 cycles (no
+ *  wait or write is ever interrupted); one pending, or *stop set, stops it at that cycle
+ *  boundary with SIL_EXIT_SIGNAL, *stop = the signal and the outputs complete up to the last
+ *  whole cycle.  The caller's handler runs when the mask is restored, before the return. */
 int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *lp,
                   const SilRunOptions *opt, volatile int *stop, SilRunStats *st, char *err,
                   size_t errlen);

@@ -9,6 +9,7 @@
 #include "bsp/host/fw_ground.h"
 #include "bsp/host/host_can.h"
 #include "bsp/host/host_link.h"
+#include "bsp/host/host_signal.h"
 #include "sil/sil_args.h"
 #include "sil/sil_proto.h"
 
@@ -76,15 +77,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs_sil1: CAN: %s\n", err);
         return SIL_EXIT_FAIL;
     }
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
+    host_signal_install(on_signal);
     SilRunStats st;
     a.opt.fw_wall_s = &hl.fw_wall_s;
     a.lp.answers_published = &hl.n_answers_published;
     rc = sil_plant_run(lcm, &run, &a.lp, &a.opt, &g_stop, &st, err, sizeof err);
     fprintf(stderr,
             "adcs_sil1[%s+%s]: %s: %.1f s simulated in %.2f s (%.0fx real time), %llu cycles\n",
-            silp_name(), fwb_name(), rc == SIL_EXIT_OK ? "done" : "FAILED", st.sim_time_s,
+            silp_name(), fwb_name(), rc == SIL_EXIT_OK ? "done" : rc == SIL_EXIT_SIGNAL ? "interrupted" : "FAILED", st.sim_time_s,
             st.wall_time_s, st.real_time_factor, (unsigned long long)st.cycles);
     if (rc != SIL_EXIT_OK) fprintf(stderr, "adcs_sil1: %s\n", err);
     if (fwb_ground_stats(a.fw_stats_path, err, sizeof err) != 0) {
@@ -104,5 +104,6 @@ int main(int argc, char **argv)
     silp_close(); /* before lcm_destroy: the TCU endpoint unsubscribes */
     lcm_destroy(lcm);
     fwb_close();
+    if (rc == SIL_EXIT_SIGNAL && g_stop) rc = host_signal_exit_status(g_stop);
     return rc;
 }

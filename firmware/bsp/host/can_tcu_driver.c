@@ -14,6 +14,7 @@
 
 #include "bsp/host/can_backend.h"
 #include "bsp/host/can_tcu_opts.h"
+#include "bsp/host/host_signal.h"
 #include "proto/tcu_link.h"
 
 static volatile sig_atomic_t g_stop = 0;
@@ -208,8 +209,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "can_tcu_driver: %s\n", err);
         return 3;
     }
-    signal(SIGTERM, on_signal);
-    signal(SIGINT, on_signal);
+    host_signal_install(on_signal);
 
     TcuLinkParams p;
     if (link_setup(&o, &p) != 0) {

@@ -9,6 +9,7 @@
 #include "bsp/host/fw_host_opts.h"
 #include "bsp/host/host_can.h"
 #include "bsp/host/host_link.h"
+#include "bsp/host/host_signal.h"
 
 static volatile sig_atomic_t g_stop;
 static void on_signal(int sig) { g_stop = sig; }
@@ -84,8 +85,7 @@ static int link_setup(const FwHostOpts *o, HostLink *hl, lcm_t **lcm_out)
     }
     hl->drop_every = (int32_t)o->drop_every;
     hl->dup_every = (int32_t)o->dup_every;
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
+    host_signal_install(on_signal);
     *lcm_out = lcm;
     return 0;
 }
@@ -114,6 +114,7 @@ static int serve_lockstep(lcm_t *lcm, HostLink *hl, double silence_s)
     double t_last = wall_s();
     while (!hl->ended && !g_stop) {
         int r = lcm_handle_timeout(lcm, 200);
+        if (r < 0 && g_stop) break; /* EINTR: the signal's own exit */
         if (r < 0) {
             fprintf(stderr, "adcs_fw: LCM receive failed\n");
             return 1;
@@ -159,7 +160,7 @@ int main(int argc, char **argv)
     lcm_t *lcm = NULL;
     if (link_setup(&o, &hl, &lcm) != 0) return 1;
     rc = serve_lockstep(lcm, &hl, o.silence_s);
-    if (g_stop) rc = 5;
+    if (g_stop) rc = host_signal_exit_status((int)g_stop);
     print_report(&hl);
     host_can_detach(&hl);
     host_link_fini(&hl);

@@ -230,6 +230,9 @@ static int launch(PilSerial *s)
     pid_t pid = fork();
     if (pid < 0) return fail(s, "pil: cannot fork for %s: %s", s->p.qemu);
     if (pid == 0) {
+        sigset_t none; /* a restart in mid-run forks under the run's blocked SIGINT/SIGTERM */
+        sigemptyset(&none);
+        sigprocmask(SIG_SETMASK, &none, NULL);
         int fd = open(s->p.log_path ? s->p.log_path : "/dev/null", O_WRONLY | O_CREAT | O_APPEND, 0644);
         if (fd >= 0) {
             dup2(fd, 1);
