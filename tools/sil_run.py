@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Run one SIL scenario end to end: the plant process (time authority), the firmware host
-process and an LCM logger, in lockstep over LCM.
+"""Run one SIL scenario end to end: the plant process (time authority) and the firmware host
+process (and, with --live-log, an LCM logger), in lockstep over LCM.
 
 By default the three run inside a private network namespace (unshare -n; lo up, multicast
 on lo, 224.0.0.0/4 routed to lo) so LCM's UDP multicast never leaves the process group.
@@ -11,21 +11,47 @@ Outputs in out/<scenario>/:
   sil_sim.lcmlog  the plant's log, event timestamps = simulated time [us], one copy of every
                   exchanged message in lockstep order: byte-identical for the same scenario,
                   seed and firmware (also across transports)
-  sil_live.lcmlog lcm-logger's capture of the live bus (wall-clock timestamps; two-process
-                  runs only); both logs replay with lcm-logplayer
+  sil_live.lcmlog (--live-log, two-process runs only) lcm-logger's capture of the live bus
+                  (wall-clock timestamps, best effort; it duplicates the sim log, so it is
+                  off by default: a default run wrote 430 MB with it); both logs replay with
+                  lcm-logplayer
   sil.csv         main signals every --csv-every firmware cycles (byte-identical like above)
   run_stats.json  the plant's own accounting; summary.json  the run's figures; *.png  plots
   slew_plan.json, fw_stats.json  (--slew-plan, --fw-stats, single process) the firmware's
                   slew plan and its own accounting of the run (cycles per mode, law
                   saturation, counters, mode events)
-Exit status: 0 on success; non-zero with a message on a bad scenario, a failed or hung
-process (what was logged so far is kept).
+The run writes into a fresh directory beside --out (<out>.partial-<pid>) and moves its
+files into --out only at the end, each replacing the previous run's file of that name (other
+files in --out stay); a run refused before it starts (bad scenario or options) touches
+nothing in --out and writes its summary (status "rejected") to <out>.rejected.json.  A lock
+file <out>.lock holds the running runner's pid: a second run into the same --out is refused
+(a lock whose pid is gone is stale and taken over).
+
+summary.json always has "status" (ok, failed, interrupted) and "error" (null or the one line
+printed); a value that is not a finite number (NaN, Inf) is written as null and its key is
+listed in "non_finite".
+
+Exit status:
+  0    success
+  1    internal error
+  2    bad option or scenario (nothing run, --out untouched)
+  3    a process stopped answering (lockstep timeout; a stopped (SIGSTOP) process included)
+  4    the outputs could not be written (output directory not creatable, disk full)
+  6    lockstep protocol violation
+  7    --out is in use by another run (its lock file names the pid)
+  8    a SIL process was killed by a signal (its outputs end at the last whole row)
+  130  interrupted by SIGINT (Ctrl-C), 143 by SIGTERM: the run stopped at a cycle boundary,
+       every output is complete up to the last whole cycle, summary.json says
+       "status": "interrupted" with the simulated time reached
 """
 import argparse
 import csv as csv_mod
+import errno
+import io as io_mod
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -53,7 +79,51 @@ EXIT_MEANING = {
     4: "could not write the outputs",
     5: "stopped by a signal",
     6: "lockstep protocol violation",
+    130: "interrupted by SIGINT",
+    143: "interrupted by SIGTERM",
 }
+EXIT_BUSY = 7
+EXIT_KILLED = 8
+EXIT_IO = 4
+
+
+class Stop:
+    """SIGINT/SIGTERM to the runner: remembered (the first one), forwarded to the process that
+    owns the run's time (the plant, the single-process runner, or the runner re-started inside
+    the namespace), never a KeyboardInterrupt.  The children run in their own process groups,
+    so a Ctrl-C to the terminal's group reaches them only through here, once, in order."""
+
+    sig = 0
+    target = None  # the Popen to forward to
+
+    @classmethod
+    def install(cls):
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, cls._on)
+
+    @classmethod
+    def _on(cls, signum, frame):
+        if not cls.sig:
+            cls.sig = signum
+        cls.forward()
+
+    @classmethod
+    def forward(cls):
+        p = cls.target
+        if cls.sig and p is not None and p.poll() is None:
+            try:
+                p.send_signal(cls.sig)
+            except OSError:
+                pass
+
+    @classmethod
+    def set_target(cls, p):
+        cls.target = p
+        cls.forward()  # a signal that came before the child existed
+
+    @classmethod
+    def status(cls):
+        return 128 + cls.sig if cls.sig else 0
 
 
 class SilError(Exception):
@@ -64,6 +134,35 @@ class SilError(Exception):
         self.status = status
 
 
+def proc_state(p):
+    """The kernel's state letter of a child (T = stopped, e.g. SIGSTOP), or None."""
+    if p is None or p.poll() is not None:
+        return None
+    try:
+        stat = Path(f"/proc/{p.pid}/stat").read_text()
+        return stat[stat.rindex(")") + 2]
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+class StoppedWatch:
+    """A child that stays stopped (state T: SIGSTOP, SIGTSTP) longer than limit_s fails the
+    run with a message naming it (without this the runner would wait for it for ever)."""
+
+    def __init__(self, limit_s):
+        self.limit_s = limit_s
+        self.since = {}
+
+    def check(self, who, p):
+        if proc_state(p) == "T":
+            t0 = self.since.setdefault(who, time.monotonic())
+            if time.monotonic() - t0 >= self.limit_s:
+                raise SilError(f"the {who} process (pid {p.pid}) has been stopped (SIGSTOP/"
+                               f"SIGTSTP) for {self.limit_s:.0f} s; run ended", 3)
+        else:
+            self.since.pop(who, None)
+
+
 def log(msg):
     print(f"[sil_run] {msg}", file=sys.stderr, flush=True)
 
@@ -72,8 +171,22 @@ def resolve_scenario(arg):
     """Name in sim/scenarios or a path -> (name, Path).  Raises SilError(status 2)."""
     p = Path(arg)
     if arg.endswith(".scn") or "/" in arg:
-        if not p.is_file():
+        if not p.exists():
             raise SilError(f"scenario file not found: {arg}", 2)
+        if p.is_dir():
+            raise SilError(f"scenario {arg} is a directory, not a scenario file", 2)
+        if not p.is_file():
+            raise SilError(f"scenario {arg} is not a regular file (a device, FIFO or socket)", 2)
+        try:
+            raw = p.read_bytes()
+        except OSError as e:
+            raise SilError(f"cannot read scenario {arg}: {e.strerror}", 2)
+        try:
+            raw.decode("utf-8")
+        except UnicodeDecodeError as e:
+            line = raw[:e.start].count(b"\n") + 1
+            raise SilError(f"scenario {arg} line {line}: not UTF-8 text (byte 0x{raw[e.start]:02x} "
+                           f"at offset {e.start})", 2)
         return p.stem, p.resolve()
     cand = SCENARIO_DIR / f"{arg}.scn"
     if cand.is_file():
@@ -125,6 +238,7 @@ def stop_proc(p, sig=signal.SIGTERM, wait_s=3.0):
         return
     try:
         p.send_signal(sig)
+        p.send_signal(signal.SIGCONT)  # a stopped process acts on the signal only once resumed
         p.wait(timeout=wait_s)
     except subprocess.TimeoutExpired:
         p.kill()
@@ -157,9 +271,23 @@ def wait_logger_idle(path, quiet_s=0.5, max_s=30.0):
 def describe_rc(who, rc):
     if rc is None:
         return f"{who}: still running"
+    if rc == "stopped":
+        return f"{who}: stopped (SIGSTOP/SIGTSTP), ended by the runner"
     if rc < 0:
         return f"{who}: killed by signal {-rc} ({signal.Signals(-rc).name})"
     return f"{who}: exit {rc}" + (f" ({EXIT_MEANING[rc]})" if rc in EXIT_MEANING else "")
+
+
+def ground_args(args, out):
+    """The single-process runner's ground-segment options."""
+    ground = [a for c in args.command_mode for a in ("--command-mode", c)]
+    if args.slew_plan:
+        ground += ["--plan", str(out / "slew_plan.json")]
+    if args.fw_stats:
+        ground += ["--fw-stats", str(out / "fw_stats.json")]
+    if args.through_end:
+        ground += ["--through-end"]
+    return ground
 
 
 def run_processes(args, name, scn, out, bins):
@@ -178,67 +306,82 @@ def run_processes(args, name, scn, out, bins):
         common += ["--truth-attitude"]
     if args.no_helpers and args.single_process:
         common += ["--no-helpers"]
-    ground = [a for c in args.command_mode for a in ("--command-mode", c)]
-    if args.slew_plan:
-        ground += ["--plan", str(out / "slew_plan.json")]
-    if args.fw_stats:
-        ground += ["--fw-stats", str(out / "fw_stats.json")]
-    if args.through_end:
-        ground += ["--through-end"]
+    ground = ground_args(args, out)
     common += ground
-    check_scenario(args, bins, scn, ground)
     t0 = time.monotonic()
+    watch = StoppedWatch(max(2.0, 2.0 * args.timeout_s))
+    if Stop.sig:
+        raise SilError("interrupted before the run started", Stop.status())
     if args.single_process:
         env = pil_env(args, bins, out) if args.pil else None
-        rc = subprocess.call([str(bins["single"]), *common], env=env)
-        return rc, rc, time.monotonic() - t0
+        single = subprocess.Popen([str(bins["single"]), *common], env=env, process_group=0)
+        try:
+            Stop.set_target(single)
+            while single.poll() is None:
+                watch.check("adcs_sil1", single)
+                time.sleep(0.05)
+            return single.returncode, single.returncode, time.monotonic() - t0
+        finally:
+            Stop.set_target(None)
+            stop_proc(single, signal.SIGKILL)
 
     logger = fw = plant = None
     live = out / "sil_live.lcmlog"
     try:
-        if not args.no_live_log:
+        if args.live_log:
             # A large socket buffer: the lockstep runs at tens of thousands of messages per
             # second and the logger must not fall behind (it is best effort, UDP).
             logger = subprocess.Popen([str(lcm_tool("lcm-logger")), "-q", "-f",
                                        "-l", LIVE_LOG_URL, str(live)],
-                                      stdout=subprocess.DEVNULL)
+                                      stdout=subprocess.DEVNULL, process_group=0)
             # Wait until the logger records: publish a probe (channel ADCS_SIL_PROBE, also in
             # the live log) until its file grows; it flushes every 100 ms.
             import lcm as lcm_py
             probe = lcm_py.LCM()
             t_end = time.monotonic() + 10.0
-            while time.monotonic() < t_end and logger.poll() is None:
+            while time.monotonic() < t_end and logger.poll() is None and not Stop.sig:
                 probe.publish("ADCS_SIL_PROBE", b"sil_run: logger ready?")
                 if live.exists() and live.stat().st_size > 0:
                     break
                 time.sleep(0.02)
             del probe
+            if Stop.sig:
+                raise SilError("interrupted before the run started", Stop.status())
             if logger.poll() is not None or not live.exists() or live.stat().st_size == 0:
                 raise SilError("lcm-logger did not start recording within 10 s "
                                f"({describe_rc('lcm-logger', logger.poll())})")
         fw_cmd = [str(bins["fw"]), "--scenario", str(scn), *(["--can"] if args.can else []),
                   *args.fw_arg]
-        fw = subprocess.Popen(fw_cmd, env=dict(os.environ))
-        plant = subprocess.Popen([str(bins["plant"]), *common])
+        # Own process groups: a Ctrl-C reaches the plant only through Stop (the plant stops
+        # at a cycle boundary and sends the end-of-run sample; the firmware ends on it).
+        fw = subprocess.Popen(fw_cmd, env=dict(os.environ), process_group=0)
+        if Stop.sig:
+            raise SilError("interrupted before the run started", Stop.status())
+        plant = subprocess.Popen([str(bins["plant"]), *common], process_group=0)
+        Stop.set_target(plant)
         # Watch both: a firmware that dies ends the run now, not after the plant's timeout.
+        said = False
         while plant.poll() is None:
-            if fw.poll() is not None and fw.returncode != 0:
+            if fw.poll() is not None and fw.returncode != 0 and not said:
                 log(f"the firmware process ended early ({describe_rc('firmware', fw.returncode)}); "
                     "the plant will stop at its lockstep timeout")
-                break
+                said = True
+            watch.check("plant", plant)
             time.sleep(0.05)
         plant_rc = plant.wait()
         if logger is not None:
             wait_logger_idle(live)
         try:
-            fw_rc = fw.wait(timeout=5.0 if plant_rc == 0 else 0.5)
+            fw_rc = fw.wait(timeout=5.0 if plant_rc == 0 or Stop.sig else 0.5)
         except subprocess.TimeoutExpired:
+            stopped = proc_state(fw) == "T"
             stop_proc(fw)
             fw_rc = fw.returncode
+            if stopped:
+                fw_rc = "stopped"
         return plant_rc, fw_rc, time.monotonic() - t0
-    except KeyboardInterrupt:
-        raise SilError("interrupted", 5)
     finally:
+        Stop.set_target(None)
         stop_proc(plant, signal.SIGINT)
         stop_proc(fw)
         stop_proc(logger, signal.SIGTERM)
@@ -297,15 +440,97 @@ def fw_param(bins, scn, name):
 # ---------------------------------------------------------------------------------------
 # Summary from the CSV and the plant's run_stats.json
 def load_csv(path):
+    """sil.csv -> ({column: array} or None, note or None).  Whole rows only: a last row cut
+    short (the process writing it was killed) or a row with another number of fields is left
+    out, and the note says so."""
     import numpy as np
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    if not header or header == [""]:
+    text = path.read_bytes().decode("utf-8", errors="replace")
+    lines = text.split("\n")
+    header = lines[0].strip().split(",")
+    if header == [""]:
+        return None, ("sil.csv is empty" if not text else None)
+    body = lines[1:]
+    cut = body.pop() if body else ""  # "" after the last newline; else a row cut short
+    good = [ln for ln in body if ln.count(",") == len(header) - 1]
+    notes = []
+    if cut:
+        notes.append(f"sil.csv is truncated: its last row has {cut.count(',') + 1} of "
+                     f"{len(header)} fields and no line end (the process writing it stopped "
+                     f"mid-row); the summary uses the {len(good)} whole rows")
+    if len(good) != len(body):
+        notes.append(f"sil.csv: {len(body) - len(good)} rows without {len(header)} fields left out")
+    note = "; ".join(notes) or None
+    if not good:
+        return None, note
+    try:
+        data = np.loadtxt(io_mod.StringIO("\n".join(good)), delimiter=",", ndmin=2)
+    except ValueError as e:
+        return None, f"sil.csv is not numeric ({e})"
+    return {h: data[:, i] for i, h in enumerate(header)}, note
+
+
+_NONFINITE_TOKEN = re.compile(r"(?<![\w.])-?(nan|inf|infinity)(?![\w.])", re.IGNORECASE)
+
+
+def read_json_lenient(path):
+    """A JSON file that may hold C's nan/inf tokens (printf of a non-finite double): those
+    become None -> (obj, whether any did).  Raises SilError if the file is not JSON even so."""
+    text = path.read_bytes().decode("utf-8", errors="replace")
+    try:
+        return json.loads(text), False
+    except ValueError:
+        pass
+    try:
+        return json.loads(_NONFINITE_TOKEN.sub("null", text)), True
+    except ValueError as e:
+        raise SilError(f"{path.name} is not valid JSON ({e}); the plant wrote it incompletely", 1)
+
+
+def finite(obj, where="", bad=None):
+    """obj with every non-finite float replaced by None; their keys appended to bad."""
+    if isinstance(obj, dict):
+        return {k: finite(v, f"{where}.{k}" if where else str(k), bad) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [finite(v, f"{where}[{i}]", bad) for i, v in enumerate(obj)]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        if bad is not None:
+            bad.append(where)
         return None
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    if data.size == 0:
-        return None
-    return {h: data[:, i] for i, h in enumerate(header)}
+    return obj
+
+
+def write_json(path, obj):
+    """Valid JSON whatever the numbers: NaN/Inf written as null and listed in "non_finite".
+    Written to a temporary name and renamed, so a full disk never leaves half a file."""
+    bad = []
+    clean = finite(obj, bad=bad)
+    if bad and isinstance(clean, dict):
+        clean["non_finite"] = bad
+    data = (json.dumps(clean, indent=2, allow_nan=False) + "\n").encode()
+    tmp = path.with_name(path.name + ".tmp")
+    try:
+        if path.exists() and path.stat().st_size >= len(data):
+            # In place over the space reserved for it (reserve_json): works on a full disk.
+            with open(path, "r+b") as f:
+                f.write(data)
+                f.truncate()
+        else:
+            tmp.write_bytes(data)
+            os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        raise SilError(f"cannot write {path}: {e.strerror}", EXIT_IO)
+    return clean
+
+
+def reserve_json(path, obj, size=65536):
+    """obj as JSON padded with blanks to size bytes: the space summary.json is later written
+    into, so that a run that fills the disk still says so in its summary."""
+    data = (json.dumps(obj, indent=2) + "\n").encode()
+    try:
+        path.write_bytes(data + b" " * max(0, size - len(data)))
+    except OSError as e:
+        raise SilError(f"cannot write {path}: {e.strerror}", EXIT_IO)
 
 
 def live_log_coverage(path, stats, build):
@@ -443,7 +668,12 @@ def main(argv=None):
                          "of D s otherwise ends with the cycle at D minus one cycle)")
     ap.add_argument("--host-net", action="store_true",
                     help="use the host network (lcm-spy can watch) instead of a namespace")
-    ap.add_argument("--no-live-log", action="store_true", help="do not start lcm-logger")
+    ap.add_argument("--live-log", action="store_true",
+                    help="two processes: also capture the live bus with lcm-logger into "
+                         "sil_live.lcmlog (off by default: it duplicates the sim log, about "
+                         "400 MB on a default run, and it is best effort)")
+    ap.add_argument("--no-live-log", action="store_true",
+                    help="the default (kept for old command lines): no lcm-logger")
     ap.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     ap.add_argument("--standin", action="store_true",
                     help="TEST ONLY: use the stand-in plant/firmware of tests/e2e")
@@ -460,109 +690,326 @@ def main(argv=None):
                          "(a board reset in mid-run)")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     args = ap.parse_args(argv)
-
+    Stop.install()
     try:
-        if args.csv_every < 1:
-            raise SilError("--csv-every must be >= 1", 2)
-        name, scn = resolve_scenario(args.scenario)
-        if args.pil_reset_at_s is not None and not args.pil:
-            raise SilError("--pil-reset-at-s needs --pil", 2)
-        if args.pil:
-            if args.standin or args.standin_fw or args.host_net:
-                raise SilError("--pil runs the flight image in one process: no --standin, "
-                               "--standin-fw or --host-net", 2)
-            if args.command_mode or args.slew_plan or args.fw_stats:
-                raise SilError("--command-mode, --slew-plan and --fw-stats command the host "
-                               "build's firmware in memory; not with --pil", 2)
-            args.single_process = True
-        if args.standin_fw and args.single_process:
-            raise SilError("--standin-fw works with two processes only", 2)
-        if (args.command_mode or args.slew_plan or args.fw_stats or args.through_end) \
-                and not args.single_process:
-            raise SilError("--command-mode, --slew-plan, --fw-stats and --through-end need "
-                           "--single-process "
-                           "(the firmware app runs inside the runner)", 2)
-        bins = binaries(args.build, args.standin, args.standin_fw, args.single_process, args.pil)
-        try:
-            io = adcs_io.load(args.build)
-        except adcs_io.IoContractError as e:
-            raise SilError(str(e), 2)
-        need_ns = not args.single_process and not args.host_net and os.environ.get(NETNS_ENV) != "1"
-        if need_ns:
-            if shutil.which("unshare") is None or shutil.which("ip") is None:
-                raise SilError("unshare/ip not found (util-linux, iproute2); use --host-net or "
-                               "--single-process")
-            env = dict(os.environ, **{NETNS_ENV: "1"})
-            cmd = in_namespace_cmd([sys.executable, str(Path(__file__).resolve()),
-                                    *(argv if argv is not None else sys.argv[1:])])
-            rc = subprocess.call(cmd, env=env)
-            if rc != 0 and not (Path(args.out) if args.out else ROOT / "out" / name).exists():
-                log("could not enter a private network namespace (unshare -n needs root or "
-                    "user namespaces); use --host-net or --single-process")
-            return rc
-
-        out = Path(args.out) if args.out else ROOT / "out" / (f"pil-{name}" if args.pil else name)
-        out.mkdir(parents=True, exist_ok=True)
-        for stale in ("summary.json", "run_stats.json", "sil.csv", "sil_sim.lcmlog",
-                      "sil_live.lcmlog", "slew_plan.json", "fw_stats.json", "pil_stats.csv",
-                      "pil_link.json", "qemu.log"):
-            (out / stale).unlink(missing_ok=True)
-        transport = "pil-netduinoplus2" if args.pil else "memq" if args.single_process else (
-            "udpm-host-net" if args.host_net else "udpm-netns")
-        if args.can:
-            transport += "+can"
-        if args.truth_attitude:
-            transport += "+truth-attitude"
-        log(f"scenario {name} ({scn}), transport {transport}, outputs in {out}")
-        if args.host_net and not args.single_process:
-            jar = Path(args.build) / "gen" / "lcm-java" / "adcs_lcmtypes.jar"
-            log(f"watch live: CLASSPATH={jar} {Path(sys.executable).parent / 'lcm-spy'}"
-                + ("" if jar.exists() else f"  (build the jar: make BUILD={args.build} _sil-java)"))
-        plant_rc, fw_rc, wall = run_processes(args, name, scn, out, bins)
-
-        stats_path = out / "run_stats.json"
-        stats = json.loads(stats_path.read_text()) if stats_path.exists() else {}
-        if stats:
-            thr = fw_param(bins, scn, "mode.rate_low_deg_s")
-            if thr is not None:
-                stats["detumble_threshold_rad_s"] = math.radians(thr)
-            stats["detumble_dwell_s"] = fw_param(bins, scn, "mode.dwell_s") or 0.0
-            stats["slew_target"] = [fw_param(bins, scn, f"slew.{k}")
-                                    for k in ("axis_x", "axis_y", "axis_z", "angle_deg")]
-        csv = load_csv(out / "sil.csv") if (out / "sil.csv").exists() else None
-        if stats:
-            summary = summarize(csv, stats, name, transport, wall, io.modes)
-            summary["live_log_coverage"] = live_log_coverage(out / "sil_live.lcmlog", stats, args.build)
-            if args.pil:
-                summary["target"] = pil_target_stats(out / "pil_stats.csv")
-            (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-            if not args.no_plots and csv is not None:
-                try:
-                    import plot_sil
-                    plot_sil.plot_all(csv, out, name, io.mode_names)
-                except Exception as e:  # the run's data is fine; say what failed
-                    raise SilError(f"plotting failed ({type(e).__name__}: {e}); the logs, CSV "
-                                   f"and summary.json in {out} are complete", 4)
-        failed = plant_rc != 0 or (not args.single_process and fw_rc not in (0, None))
-        if failed:
-            msgs = [describe_rc("adcs_sil1" if args.single_process else "plant", plant_rc)]
-            if not args.single_process:
-                msgs.append(describe_rc("firmware", fw_rc))
-            if stats.get("error"):
-                msgs.append(stats["error"])
-            raise SilError("run FAILED: " + "; ".join(msgs) + f". Kept what was logged in {out}",
-                           plant_rc if plant_rc > 0 else 1)
-        s = json.loads((out / "summary.json").read_text())
-        log(f"done: {s['sim_time_s']:.0f} s simulated at {s['real_time_factor']:.0f}x real time; "
-            f"detumble {s['detumble_time_s']} s, final attitude error "
-            f"{s['final_attitude_error_deg']:.3g} deg, final rate {s['final_rate_deg_s']:.3g} deg/s")
-        print(f"SIL outputs: {out}  (summary.json, sil.csv, sil_sim.lcmlog"
-              f"{', sil_live.lcmlog' if not args.single_process and not args.no_live_log else ''}"
-              f"{', *.png' if not args.no_plots else ''})")
-        return 0
+        return run(args, argv)
     except SilError as e:
         log(str(e))
         return e.status
+    except OSError as e:  # anything the paths below did not name themselves
+        log(f"error: {e.strerror or e} ({e.filename or 'no file'})")
+        return EXIT_IO
+    except Exception as e:  # never a traceback: one line naming the cause
+        log(f"internal error: {type(e).__name__}: {e}")
+        return 1
+
+
+def transport_name(args):
+    t = "pil-netduinoplus2" if args.pil else "memq" if args.single_process else (
+        "udpm-host-net" if args.host_net else "udpm-netns")
+    if args.can:
+        t += "+can"
+    if args.truth_attitude:
+        t += "+truth-attitude"
+    return t
+
+
+class OutLock:
+    """<out>.lock with the runner's pid, created exclusively; a lock whose pid is no longer
+    running is stale and taken over."""
+
+    def __init__(self, out):
+        self.path = out.parent / (out.name + ".lock")
+        self.held = False
+
+    def acquire(self):
+        for _ in range(3):
+            try:
+                fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+            except FileExistsError:
+                pid = self.holder()
+                if pid is not None and pid_alive(pid):
+                    raise SilError(f"output directory {self.path.with_suffix('')} is in use by "
+                                   f"run pid {pid} (lock file {self.path}); wait for it or "
+                                   f"give another --out", EXIT_BUSY)
+                log(f"removing stale lock {self.path} (pid {pid} is not running)")
+                self.path.unlink(missing_ok=True)
+                continue
+            except OSError as e:
+                raise SilError(f"cannot create the lock file {self.path}: {e.strerror}", EXIT_IO)
+            with os.fdopen(fd, "w") as f:
+                f.write(f"{os.getpid()}\n")
+            self.held = True
+            return
+        raise SilError(f"cannot take the lock {self.path} (another run keeps taking it)", EXIT_BUSY)
+
+    def holder(self):
+        try:
+            return int(self.path.read_text().split()[0])
+        except (OSError, ValueError, IndexError):
+            return None
+
+    def release(self):
+        if self.held and self.holder() == os.getpid():
+            self.path.unlink(missing_ok=True)
+        self.held = False
+
+
+def pid_alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    st = Path(f"/proc/{pid}/stat")
+    try:  # a zombie holds no lock
+        text = st.read_text()
+        return text[text.rindex(")") + 2] != "Z"
+    except (OSError, ValueError, IndexError):
+        return True
+
+
+OUTPUT_FILES = ("summary.json", "run_stats.json", "sil.csv", "sil_sim.lcmlog", "sil_live.lcmlog",
+                "slew_plan.json", "fw_stats.json", "pil_stats.csv", "pil_link.json", "qemu.log",
+                "attitude_vs_u.png", "wheels.png", "modes.png", "actuators.png")
+
+
+def publish(work, out):
+    """The run's files from work into out: each replaces the previous run's file of that name
+    (a rename on the same file system), a previous output this run did not make is removed,
+    other files stay; summary.json moves last."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise SilError(f"cannot create the output directory {out}: {e.strerror}", EXIT_IO)
+    made = {f.name for f in work.iterdir()}
+    for stale in OUTPUT_FILES:
+        if stale not in made:
+            (out / stale).unlink(missing_ok=True)
+    for f in sorted(work.iterdir(), key=lambda f: f.name == "summary.json"):
+        os.replace(f, out / f.name)
+    work.rmdir()
+
+
+def out_dir(args, name):
+    return (Path(args.out) if args.out else
+            ROOT / "out" / (f"pil-{name}" if args.pil else name)).absolute()
+
+
+def run(args, argv):
+    """A refusal before the run (exit 2) writes its summary beside --out, never into it."""
+    try:
+        return run_checked(args, argv)
+    except SilError as e:
+        if e.status == 2:
+            write_rejected(out_dir(args, Path(args.scenario).stem), args, e)
+        raise
+
+
+def write_rejected(out, args, e):
+    """<out>.rejected.json: status "rejected" and the error (only if out's parent exists)."""
+    if not out.parent.is_dir():
+        return
+    try:
+        write_json(out.parent / (out.name + ".rejected.json"),
+                   {"scenario": args.scenario, "status": "rejected", "error": str(e),
+                    "out": str(out)})
+    except SilError:
+        pass
+
+
+def run_checked(args, argv):
+    if args.csv_every < 1:
+        raise SilError("--csv-every must be >= 1", 2)
+    name, scn = resolve_scenario(args.scenario)
+    if args.pil_reset_at_s is not None and not args.pil:
+        raise SilError("--pil-reset-at-s needs --pil", 2)
+    if args.pil:
+        if args.standin or args.standin_fw or args.host_net:
+            raise SilError("--pil runs the flight image in one process: no --standin, "
+                           "--standin-fw or --host-net", 2)
+        if args.command_mode or args.slew_plan or args.fw_stats:
+            raise SilError("--command-mode, --slew-plan and --fw-stats command the host "
+                           "build's firmware in memory; not with --pil", 2)
+        args.single_process = True
+    if args.standin_fw and args.single_process:
+        raise SilError("--standin-fw works with two processes only", 2)
+    if (args.command_mode or args.slew_plan or args.fw_stats or args.through_end) \
+            and not args.single_process:
+        raise SilError("--command-mode, --slew-plan, --fw-stats and --through-end need "
+                       "--single-process "
+                       "(the firmware app runs inside the runner)", 2)
+    if args.live_log and args.single_process:
+        raise SilError("--live-log needs two processes (there is no bus to capture over memq)", 2)
+    bins = binaries(args.build, args.standin, args.standin_fw, args.single_process, args.pil)
+    try:
+        io = adcs_io.load(args.build)
+    except adcs_io.IoContractError as e:
+        raise SilError(str(e), 2)
+    out = out_dir(args, name)
+    rejected = out.parent / (out.name + ".rejected.json")
+    need_ns = not args.single_process and not args.host_net and os.environ.get(NETNS_ENV) != "1"
+    if need_ns:
+        if shutil.which("unshare") is None or shutil.which("ip") is None:
+            raise SilError("unshare/ip not found (util-linux, iproute2); use --host-net or "
+                           "--single-process")
+        env = dict(os.environ, **{NETNS_ENV: "1"})
+        cmd = in_namespace_cmd([sys.executable, str(Path(__file__).resolve()),
+                                *(argv if argv is not None else sys.argv[1:])])
+        inner = subprocess.Popen(cmd, env=env, process_group=0)
+        try:
+            Stop.set_target(inner)
+            rc = inner.wait()
+        finally:
+            Stop.set_target(None)
+            stop_proc(inner, signal.SIGTERM, wait_s=30.0)
+        if rc == 1 and not out.exists() and not rejected.exists():
+            log("could not enter a private network namespace (unshare -n needs root or "
+                "user namespaces); use --host-net or --single-process")
+        if Stop.sig and rc == 0:
+            rc = Stop.status()
+        return rc
+
+    transport = transport_name(args)
+    # Validation before anything in --out is touched: a refused scenario leaves the previous
+    # run's outputs as they were; its summary goes beside --out.
+    check_scenario(args, bins, scn, ground_args(args, out))
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise SilError(f"cannot create the output directory {out}: {e.strerror}", EXIT_IO)
+    if out.exists() and not out.is_dir():
+        raise SilError(f"cannot create the output directory {out}: it exists and is not a "
+                       "directory", EXIT_IO)
+    lock = OutLock(out)
+    lock.acquire()
+    work = out.parent / f"{out.name}.partial-{os.getpid()}"
+    try:
+        try:
+            work.mkdir()
+        except OSError as e:
+            raise SilError(f"cannot create the output directory {work}: {e.strerror}", EXIT_IO)
+        rejected.unlink(missing_ok=True)
+        return run_into(args, name, scn, bins, io, out, work, transport)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+        lock.release()
+
+
+def run_into(args, name, scn, bins, io, out, work, transport):
+    """The run with its outputs in work, then published into out (also when it failed or was
+    interrupted: what was logged is kept, summary.json says what happened)."""
+    log(f"scenario {name} ({scn}), transport {transport}, outputs in {out}")
+    if args.host_net and not args.single_process:
+        jar = Path(args.build) / "gen" / "lcm-java" / "adcs_lcmtypes.jar"
+        log(f"watch live: CLASSPATH={jar} {Path(sys.executable).parent / 'lcm-spy'}"
+            + ("" if jar.exists() else f"  (build the jar: make BUILD={args.build} _sil-java)"))
+    fail = None
+    reserve_json(work / "summary.json", {"scenario": name, "transport": transport,
+                                         "status": "failed",
+                                         "error": "the runner ended before the run did"})
+    try:
+        plant_rc, fw_rc, wall = run_processes(args, name, scn, work, bins)
+    except SilError as e:
+        fail, plant_rc, fw_rc, wall = e, None, None, 0.0
+
+    stats = {}
+    stats_path = work / "run_stats.json"
+    if stats_path.exists():
+        try:
+            stats, fixed = read_json_lenient(stats_path)
+            if fixed:  # valid JSON on disk too
+                write_json(stats_path, stats)
+        except SilError as e:
+            fail = fail or e
+            stats = {}
+    if stats:
+        thr = fw_param(bins, scn, "mode.rate_low_deg_s")
+        if thr is not None:
+            stats["detumble_threshold_rad_s"] = math.radians(thr)
+        stats["detumble_dwell_s"] = fw_param(bins, scn, "mode.dwell_s") or 0.0
+        stats["slew_target"] = [fw_param(bins, scn, f"slew.{k}")
+                                for k in ("axis_x", "axis_y", "axis_z", "angle_deg")]
+    csv, csv_note = load_csv(work / "sil.csv") if (work / "sil.csv").exists() else (None, None)
+
+    interrupted = bool(Stop.sig) and (fail is None or fail.status == Stop.status()) and \
+        plant_rc in (None, 5, 128 + Stop.sig, -Stop.sig)
+    who = "adcs_sil1" if args.single_process else "plant"
+    if interrupted:
+        status, code = "interrupted", Stop.status()
+        error = (stats.get("error") or (str(fail) if fail else None)
+                 or f"interrupted by {signal.Signals(Stop.sig).name}")
+    elif fail is not None:
+        status, code, error = "failed", fail.status, str(fail)
+    elif plant_rc != 0 or (not args.single_process and fw_rc not in (0, None)):
+        status = "failed"
+        msgs = [describe_rc(who, plant_rc)]
+        if not args.single_process:
+            msgs.append(describe_rc("firmware", fw_rc))
+        if stats.get("error"):
+            msgs.append(stats["error"])
+        if csv_note:
+            msgs.append(csv_note)
+        killed = (isinstance(plant_rc, int) and plant_rc < 0) or \
+            (isinstance(fw_rc, int) and fw_rc < 0)
+        code = (EXIT_KILLED if killed else 3 if fw_rc == "stopped" else
+                plant_rc if isinstance(plant_rc, int) and 0 < plant_rc < 128 else 1)
+        error = "run FAILED: " + "; ".join(msgs)
+    else:
+        status, code, error = "ok", 0, None
+        if csv_note:  # a complete run with a damaged CSV is not ok
+            status, code, error = "failed", EXIT_IO, csv_note
+
+    if stats:
+        summary = summarize(csv, stats, name, transport, wall, io.modes)
+        summary["live_log_coverage"] = live_log_coverage(work / "sil_live.lcmlog", stats,
+                                                         args.build)
+        if args.pil:
+            summary["target"] = pil_target_stats(work / "pil_stats.csv")
+    else:
+        summary = {"scenario": name, "seed": None, "transport": transport, "sim_time_s": None,
+                   "wall_time_total_s": round(wall, 3)}
+    summary["status"] = status
+    summary["error"] = error
+    if csv_note:
+        summary["csv_note"] = csv_note
+    plot_error = None
+    if status == "ok" and not args.no_plots and csv is not None:
+        try:
+            import plot_sil
+            plot_sil.plot_all(csv, work, name, io.mode_names)
+        except Exception as e:  # the run's data is fine; say what failed
+            plot_error = f"plotting failed ({type(e).__name__}: {e})"
+            summary["plot_error"] = plot_error
+    written = write_json(work / "summary.json", summary)
+    try:
+        publish(work, out)
+    except OSError as e:
+        raise SilError(f"cannot move the outputs into {out}: {e.strerror}; they are in {work}",
+                       EXIT_IO)
+    if status == "interrupted":
+        t = written.get("sim_time_s")
+        raise SilError(f"interrupted by {signal.Signals(Stop.sig).name} at t = "
+                       f"{t if t is not None else 0:.1f} s simulated; the outputs in {out} are "
+                       f"complete up to the last whole cycle (summary.json status "
+                       f"\"interrupted\")", code)
+    if status != "ok":
+        raise SilError(f"{error}. Kept what was logged in {out}", code)
+    if plot_error:
+        raise SilError(f"{plot_error}; the logs, CSV and summary.json in {out} are complete",
+                       EXIT_IO)
+    s = written
+    fmt = (lambda v, spec: "n/a" if v is None else format(v, spec))
+    log(f"done: {fmt(s['sim_time_s'], '.0f')} s simulated at "
+        f"{fmt(s['real_time_factor'], '.0f')}x real time; "
+        f"detumble {s['detumble_time_s']} s, final attitude error "
+        f"{fmt(s['final_attitude_error_deg'], '.3g')} deg, final rate "
+        f"{fmt(s['final_rate_deg_s'], '.3g')} deg/s")
+    print(f"SIL outputs: {out}  (summary.json, sil.csv, sil_sim.lcmlog"
+          f"{', sil_live.lcmlog' if args.live_log else ''}"
+          f"{', *.png' if not args.no_plots else ''})")
+    return 0
 
 
 if __name__ == "__main__":
