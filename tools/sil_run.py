@@ -273,6 +273,8 @@ def describe_rc(who, rc):
         return f"{who}: still running"
     if rc == "stopped":
         return f"{who}: stopped (SIGSTOP/SIGTSTP), ended by the runner"
+    if rc == "hung":
+        return f"{who}: still running after the plant ended (hung), ended by the runner"
     if rc < 0:
         return f"{who}: killed by signal {-rc} ({signal.Signals(-rc).name})"
     return f"{who}: exit {rc}" + (f" ({EXIT_MEANING[rc]})" if rc in EXIT_MEANING else "")
@@ -376,9 +378,7 @@ def run_processes(args, name, scn, out, bins):
         except subprocess.TimeoutExpired:
             stopped = proc_state(fw) == "T"
             stop_proc(fw)
-            fw_rc = fw.returncode
-            if stopped:
-                fw_rc = "stopped"
+            fw_rc = "stopped" if stopped else "hung"  # ended by the runner, not killed by others
         return plant_rc, fw_rc, time.monotonic() - t0
     finally:
         Stop.set_target(None)
@@ -441,31 +441,34 @@ def fw_param(bins, scn, name):
 # Summary from the CSV and the plant's run_stats.json
 def load_csv(path):
     """sil.csv -> ({column: array} or None, note or None).  Whole rows only: a last row cut
-    short (the process writing it was killed) or a row with another number of fields is left
-    out, and the note says so."""
+    short (the process writing it was killed) is left out and the note says so.  Streamed:
+    the runner's memory does not grow with the text of a long run's CSV."""
     import numpy as np
-    text = path.read_bytes().decode("utf-8", errors="replace")
-    lines = text.split("\n")
-    header = lines[0].strip().split(",")
+    with open(path, "rb") as f:
+        header = f.readline().decode("utf-8", errors="replace").strip().split(",")
+        n_lines = 0
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            n_lines += chunk.count(b"\n")
+        size = f.tell()
+        f.seek(max(0, size - 65536))
+        tail = f.read()
     if header == [""]:
-        return None, ("sil.csv is empty" if not text else None)
-    body = lines[1:]
-    cut = body.pop() if body else ""  # "" after the last newline; else a row cut short
-    good = [ln for ln in body if ln.count(",") == len(header) - 1]
-    notes = []
+        return None, ("sil.csv is empty" if size == 0 else None)
+    n_rows = n_lines  # lines ended by a newline, after the header's
+    cut = tail.rsplit(b"\n", 1)[-1] if size and not tail.endswith(b"\n") else b""
+    note = None
     if cut:
-        notes.append(f"sil.csv is truncated: its last row has {cut.count(',') + 1} of "
-                     f"{len(header)} fields and no line end (the process writing it stopped "
-                     f"mid-row); the summary uses the {len(good)} whole rows")
-    if len(good) != len(body):
-        notes.append(f"sil.csv: {len(body) - len(good)} rows without {len(header)} fields left out")
-    note = "; ".join(notes) or None
-    if not good:
+        note = (f"sil.csv is truncated: its last row has {cut.count(b',') + 1} of "
+                f"{len(header)} fields and no line end (the process writing it stopped "
+                f"mid-row); the summary uses the {n_rows} whole rows")
+    if n_rows == 0:
         return None, note
     try:
-        data = np.loadtxt(io_mod.StringIO("\n".join(good)), delimiter=",", ndmin=2)
+        data = np.loadtxt(path, delimiter=",", skiprows=1, max_rows=n_rows, ndmin=2)
     except ValueError as e:
-        return None, f"sil.csv is not numeric ({e})"
+        return None, f"sil.csv has a damaged row ({e})"
+    if data.shape[1] != len(header):
+        return None, f"sil.csv rows have {data.shape[1]} fields, its header {len(header)}"
     return {h: data[:, i] for i, h in enumerate(header)}, note
 
 
@@ -914,7 +917,7 @@ def run_into(args, name, scn, bins, io, out, work, transport):
     except SilError as e:
         fail, plant_rc, fw_rc, wall = e, None, None, 0.0
 
-    stats = {}
+    stats, notes = {}, []
     stats_path = work / "run_stats.json"
     if stats_path.exists():
         try:
@@ -922,8 +925,16 @@ def run_into(args, name, scn, bins, io, out, work, transport):
             if fixed:  # valid JSON on disk too
                 write_json(stats_path, stats)
         except SilError as e:
-            fail = fail or e
+            if plant_rc == 0 and fail is None:
+                fail = e
+            notes.append(str(e))
             stats = {}
+    try:
+        vfs = os.statvfs(work)
+        if vfs.f_bavail == 0:
+            notes.append(f"no space left on the file system of {out} (disk full)")
+    except OSError:
+        pass
     if stats:
         thr = fw_param(bins, scn, "mode.rate_low_deg_s")
         if thr is not None:
@@ -949,11 +960,12 @@ def run_into(args, name, scn, bins, io, out, work, transport):
             msgs.append(describe_rc("firmware", fw_rc))
         if stats.get("error"):
             msgs.append(stats["error"])
+        msgs += notes
         if csv_note:
             msgs.append(csv_note)
         killed = (isinstance(plant_rc, int) and plant_rc < 0) or \
             (isinstance(fw_rc, int) and fw_rc < 0)
-        code = (EXIT_KILLED if killed else 3 if fw_rc == "stopped" else
+        code = (EXIT_KILLED if killed else 3 if fw_rc in ("stopped", "hung") else
                 plant_rc if isinstance(plant_rc, int) and 0 < plant_rc < 128 else 1)
         error = "run FAILED: " + "; ".join(msgs)
     else:
@@ -968,7 +980,9 @@ def run_into(args, name, scn, bins, io, out, work, transport):
         if args.pil:
             summary["target"] = pil_target_stats(work / "pil_stats.csv")
     else:
-        summary = {"scenario": name, "seed": None, "transport": transport, "sim_time_s": None,
+        # No run_stats.json (the plant was killed): the time reached is the CSV's last row.
+        summary = {"scenario": name, "seed": None, "transport": transport,
+                   "sim_time_s": float(csv["t_s"][-1]) if csv is not None else None,
                    "wall_time_total_s": round(wall, 3)}
     summary["status"] = status
     summary["error"] = error

@@ -57,6 +57,15 @@ static void on_can(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     if (f.sender == ADCS_CAN_FRAME_T_SENDER_ADCS) sil_lockstep_note_frame(ls, ls->want_seq);
 }
 
+/* One "key": value line; a value that is not finite is written as null (JSON has no NaN). */
+static void json_num(FILE *f, const char *key, const char *fmt, double v)
+{
+    fprintf(f, "  \"%s\": ", key);
+    if (isfinite(v)) fprintf(f, fmt, v);
+    else fputs("null", f);
+    fputs(",\n", f);
+}
+
 static int write_stats(const char *dir, const SilRunOptions *o, const SilRunParams *run,
                        const SilRunStats *st, int status, const char *err)
 {
@@ -73,21 +82,24 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
         if (*p == '"' || *p == '\\') fputc('\\', f);
         fputc(*p >= 0x20 ? *p : ' ', f);
     }
+    fputs("\",\n", f);
+    json_num(f, "fw_period_s", "%.9g", run->fw_period_s);
+    json_num(f, "plant_dt_s", "%.9g", run->plant_dt_s);
+    json_num(f, "duration_s", "%.9g", run->duration_s);
+    json_num(f, "detumble_threshold_rad_s", "%.9g", run->detumble_threshold_rad_s);
+    json_num(f, "sim_time_s", "%.6f", st->sim_time_s);
+    json_num(f, "wall_time_s", "%.6f", st->wall_time_s);
+    json_num(f, "real_time_factor", "%.3f", st->real_time_factor);
     fprintf(f,
-            "\",\n  \"fw_period_s\": %.9g,\n  \"plant_dt_s\": %.9g,\n  \"duration_s\": %.9g,\n"
-            "  \"detumble_threshold_rad_s\": %.9g,\n"
-            "  \"sim_time_s\": %.6f,\n  \"wall_time_s\": %.6f,\n  \"real_time_factor\": %.3f,\n"
             "  \"cycles\": %llu,\n  \"plant_steps\": %llu,\n  \"republish\": %llu,\n"
-            "  \"duplicate_answers\": %llu,\n  \"wall_exchange_s\": %.6f,\n"
-            "  \"wall_plant_s\": %.6f,\n",
-            run->fw_period_s, run->plant_dt_s, run->duration_s, run->detumble_threshold_rad_s,
-            st->sim_time_s, st->wall_time_s, st->real_time_factor,
+            "  \"duplicate_answers\": %llu,\n",
             (unsigned long long)st->cycles, (unsigned long long)st->plant_steps,
-            (unsigned long long)st->republish, (unsigned long long)st->duplicate,
-            st->wall_exchange_s, st->wall_plant_s);
-    if (o->fw_wall_s) fprintf(f, "  \"wall_fw_s\": %.6f,\n", *o->fw_wall_s);
-    fprintf(f, "  \"max_abs_pwm\": %.9g,\n  \"max_abs_voltage_V\": %.9g,\n",
-            st->max_abs_pwm, st->max_abs_voltage_V);
+            (unsigned long long)st->republish, (unsigned long long)st->duplicate);
+    json_num(f, "wall_exchange_s", "%.6f", st->wall_exchange_s);
+    json_num(f, "wall_plant_s", "%.6f", st->wall_plant_s);
+    if (o->fw_wall_s) json_num(f, "wall_fw_s", "%.6f", *o->fw_wall_s);
+    json_num(f, "max_abs_pwm", "%.9g", st->max_abs_pwm);
+    json_num(f, "max_abs_voltage_V", "%.9g", st->max_abs_voltage_V);
     fprintf(f, "  \"n_mode_transitions\": %d,\n  \"mode_transitions\": [", st->n_mode_transitions);
     for (int i = 0; i < st->n_mode_transitions && i < SIL_MAX_TRANSITIONS; i++)
         fprintf(f, "%s\n    {\"t_s\": %.3f, \"from\": %d, \"to\": %d}", i ? "," : "",

@@ -265,10 +265,7 @@ def test_killed_process(tmp_path, who):
     assert_clean(err)
     line = runner_lines(err)[-1]
     assert "killed by signal 9 (SIGKILL)" in line, err
-    if who == "adcs_fw":  # the plant notices: lockstep timeout, the firmware named
-        assert p.returncode == 3, err
-    else:
-        assert p.returncode == sil_run.EXIT_KILLED, err
+    assert p.returncode == sil_run.EXIT_KILLED, err
     s = su.summary(out)
     assert s["status"] == "failed" and "SIGKILL" in s["error"]
     if who == "adcs_sil1" and "csv_note" in s:  # the writer may or may not have been mid-row

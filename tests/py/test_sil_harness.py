@@ -43,7 +43,7 @@ def test_live_log_holds_the_same_messages_best_effort(tmp_path):
     """lcm-logger's wall-clock log: what it caught are the sim-time log's sample and answer
     payloads, in order.  It is best effort (UDP, and lcm-logger's subscription queue drops
     when the logger is starved of CPU), so only most of them are required."""
-    run_ok(tmp_path, "--duration-s", 5)
+    run_ok(tmp_path, "--duration-s", 5, "--live-log")
     sim = [(ch, m.encode()) for _, ch, m in su.read_log(tmp_path / "sil_sim.lcmlog")
            if ch in ("ADCS_SENSORS", "ADCS_CYCLE")]
     live = [(ch, m.encode()) for _, ch, m in su.read_log(tmp_path / "sil_live.lcmlog")
