@@ -440,6 +440,11 @@ def fw_param(bins, scn, name):
 # ---------------------------------------------------------------------------------------
 # Summary from the CSV and the plant's run_stats.json
 def load_csv(path):
+    """sil.csv -> {column: array} of its whole rows, or None (tools/plot_sil.py, report)."""
+    return load_csv_whole(path)[0]
+
+
+def load_csv_whole(path):
     """sil.csv -> ({column: array} or None, note or None).  Whole rows only: a last row cut
     short (the process writing it was killed) is left out and the note says so.  Streamed:
     the runner's memory does not grow with the text of a long run's CSV."""
@@ -942,7 +947,7 @@ def run_into(args, name, scn, bins, io, out, work, transport):
         stats["detumble_dwell_s"] = fw_param(bins, scn, "mode.dwell_s") or 0.0
         stats["slew_target"] = [fw_param(bins, scn, f"slew.{k}")
                                 for k in ("axis_x", "axis_y", "axis_z", "angle_deg")]
-    csv, csv_note = load_csv(work / "sil.csv") if (work / "sil.csv").exists() else (None, None)
+    csv, csv_note = load_csv_whole(work / "sil.csv") if (work / "sil.csv").exists() else (None, None)
 
     interrupted = bool(Stop.sig) and (fail is None or fail.status == Stop.status()) and \
         plant_rc in (None, 5, 128 + Stop.sig, -Stop.sig)

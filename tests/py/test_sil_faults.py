@@ -312,6 +312,7 @@ def test_non_finite_numbers_become_null(tmp_path):
 def test_truncated_csv_is_named(tmp_path):
     f = tmp_path / "sil.csv"
     f.write_text("t_s,a,b\n0,1,2\n1,3,4\n2,5")
-    cols, note = sil_run.load_csv(f)
+    cols, note = sil_run.load_csv_whole(f)
+    assert list(sil_run.load_csv(f)) == ["t_s", "a", "b"]
     assert list(cols["t_s"]) == [0.0, 1.0]
     assert "truncated" in note and "2 of 3 fields" in note and "2 whole rows" in note
