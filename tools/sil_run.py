@@ -418,6 +418,9 @@ def check_scenario(args, bins, scn, ground=()):
         env = pil_env(args, bins, Path(tmp)) if args.pil else None
         for cmd in checks:
             r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+            if Stop.sig:  # the check saw the terminal's Ctrl-C too: not a scenario fault
+                raise SilError(f"interrupted by {signal.Signals(Stop.sig).name} while "
+                               "checking the scenario; nothing run", Stop.status())
             if r.returncode != 0:
                 msg = r.stderr.strip() or f"exit {r.returncode}"
                 raise SilError(("scenario or options rejected: " if ground else
