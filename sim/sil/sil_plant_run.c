@@ -2,6 +2,7 @@
 #include "sil/sil_plant_run.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -16,6 +17,22 @@
  * scaled: four clock reads per cycle were 3 % of a single-process run.  Cycle 0 (which in a
  * two-process run includes the firmware process start-up) is never one of them. */
 #define SIL_TIMING_EVERY 8
+
+/* SIGINT/SIGTERM are blocked while the cycles run and looked for (sigpending) at every
+ * SIL_SIGNAL_EVERY-th cycle boundary: a signal never interrupts a lockstep wait or a write
+ * (the run stops between two whole cycles, its outputs complete), and the look costs one
+ * system call per SIL_SIGNAL_EVERY cycles.  The handler of the caller runs once the run has
+ * finished and the mask is restored. */
+#define SIL_SIGNAL_EVERY 64
+
+static int pending_stop_signal(void)
+{
+    sigset_t p;
+    if (sigpending(&p) != 0) return 0;
+    if (sigismember(&p, SIGINT) == 1) return SIGINT;
+    if (sigismember(&p, SIGTERM) == 1) return SIGTERM;
+    return 0;
+}
 
 typedef struct {
     SilLog  *log;
@@ -40,6 +57,15 @@ static void on_can(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     if (f.sender == ADCS_CAN_FRAME_T_SENDER_ADCS) sil_lockstep_note_frame(ls, ls->want_seq);
 }
 
+/* One "key": value line; a value that is not finite is written as null (JSON has no NaN). */
+static void json_num(FILE *f, const char *key, const char *fmt, double v)
+{
+    fprintf(f, "  \"%s\": ", key);
+    if (isfinite(v)) fprintf(f, fmt, v);
+    else fputs("null", f);
+    fputs(",\n", f);
+}
+
 static int write_stats(const char *dir, const SilRunOptions *o, const SilRunParams *run,
                        const SilRunStats *st, int status, const char *err)
 {
@@ -56,21 +82,24 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
         if (*p == '"' || *p == '\\') fputc('\\', f);
         fputc(*p >= 0x20 ? *p : ' ', f);
     }
+    fputs("\",\n", f);
+    json_num(f, "fw_period_s", "%.9g", run->fw_period_s);
+    json_num(f, "plant_dt_s", "%.9g", run->plant_dt_s);
+    json_num(f, "duration_s", "%.9g", run->duration_s);
+    json_num(f, "detumble_threshold_rad_s", "%.9g", run->detumble_threshold_rad_s);
+    json_num(f, "sim_time_s", "%.6f", st->sim_time_s);
+    json_num(f, "wall_time_s", "%.6f", st->wall_time_s);
+    json_num(f, "real_time_factor", "%.3f", st->real_time_factor);
     fprintf(f,
-            "\",\n  \"fw_period_s\": %.9g,\n  \"plant_dt_s\": %.9g,\n  \"duration_s\": %.9g,\n"
-            "  \"detumble_threshold_rad_s\": %.9g,\n"
-            "  \"sim_time_s\": %.6f,\n  \"wall_time_s\": %.6f,\n  \"real_time_factor\": %.3f,\n"
             "  \"cycles\": %llu,\n  \"plant_steps\": %llu,\n  \"republish\": %llu,\n"
-            "  \"duplicate_answers\": %llu,\n  \"wall_exchange_s\": %.6f,\n"
-            "  \"wall_plant_s\": %.6f,\n",
-            run->fw_period_s, run->plant_dt_s, run->duration_s, run->detumble_threshold_rad_s,
-            st->sim_time_s, st->wall_time_s, st->real_time_factor,
+            "  \"duplicate_answers\": %llu,\n",
             (unsigned long long)st->cycles, (unsigned long long)st->plant_steps,
-            (unsigned long long)st->republish, (unsigned long long)st->duplicate,
-            st->wall_exchange_s, st->wall_plant_s);
-    if (o->fw_wall_s) fprintf(f, "  \"wall_fw_s\": %.6f,\n", *o->fw_wall_s);
-    fprintf(f, "  \"max_abs_pwm\": %.9g,\n  \"max_abs_voltage_V\": %.9g,\n",
-            st->max_abs_pwm, st->max_abs_voltage_V);
+            (unsigned long long)st->republish, (unsigned long long)st->duplicate);
+    json_num(f, "wall_exchange_s", "%.6f", st->wall_exchange_s);
+    json_num(f, "wall_plant_s", "%.6f", st->wall_plant_s);
+    if (o->fw_wall_s) json_num(f, "wall_fw_s", "%.6f", *o->fw_wall_s);
+    json_num(f, "max_abs_pwm", "%.9g", st->max_abs_pwm);
+    json_num(f, "max_abs_voltage_V", "%.9g", st->max_abs_voltage_V);
     fprintf(f, "  \"n_mode_transitions\": %d,\n  \"mode_transitions\": [", st->n_mode_transitions);
     for (int i = 0; i < st->n_mode_transitions && i < SIL_MAX_TRANSITIONS; i++)
         fprintf(f, "%s\n    {\"t_s\": %.3f, \"from\": %d, \"to\": %d}", i ? "," : "",
@@ -357,12 +386,20 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
 
     int status = run_setup(&c, lp, err, errlen);
     if (!c.ready) return status;
+    sigset_t stop_sigs, old_mask;
+    sigemptyset(&stop_sigs);
+    sigaddset(&stop_sigs, SIGINT);
+    sigaddset(&stop_sigs, SIGTERM);
+    const int masked = stop && sigprocmask(SIG_BLOCK, &stop_sigs, &old_mask) == 0;
     const double t0 = sil_wall_s();
     double t_next_progress = t0 + 1.0;
     long k;
     for (k = 0; k < c.n_cycles_run && status == SIL_EXIT_OK; k++) {
+        if (masked && !*stop && k % SIL_SIGNAL_EVERY == 0) *stop = pending_stop_signal();
         if (stop && *stop) {
-            snprintf(err, errlen, "stopped by signal at t = %.1f s", 1e-6 * (double)c.t_now_us);
+            snprintf(err, errlen, "stopped by %s at t = %.1f s (after %ld whole cycles)",
+                     *stop == SIGINT ? "SIGINT" : *stop == SIGTERM ? "SIGTERM" : "a signal",
+                     1e-6 * (double)(k * c.period_us), k);
             status = SIL_EXIT_SIGNAL;
             break;
         }
@@ -374,5 +411,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         }
         if (opt->progress && (k & 1023) == 0) progress_line(run, c.t_now_us + c.period_us, t0, &t_next_progress);
     }
-    return run_finish(&c, k, status, t0, err, errlen);
+    status = run_finish(&c, k, status, t0, err, errlen);
+    if (masked) sigprocmask(SIG_SETMASK, &old_mask, NULL); /* a pending signal runs its handler */
+    return status;
 }
