@@ -194,7 +194,13 @@ int plant_config_check(const PlantConfig *c, char *err, int err_len)
     if (mag_params_check(&c->mag, err, err_len) != 0 ||
         gyro_params_check(&c->gyro, err, err_len) != 0 ||
         sun_params_check(&c->sun, err, err_len) != 0 ||
-        tach_params_check(&c->tach, err, err_len) != 0) {
+        tach_params_check(&c->tach, err, err_len) != 0 ||
+        fault_list_check_kinds(&c->coil_faults, "coil", SENSOR_FAULT_OPEN, SENSOR_FAULT_OPEN, err,
+                               err_len) != 0 ||
+        fault_list_check_kinds(&c->wheel_faults, "wheel", SENSOR_FAULT_DEAD, SENSOR_FAULT_DEAD, err,
+                               err_len) != 0 ||
+        fault_list_check_kinds(&c->tcu_faults, "tcu", SENSOR_FAULT_SILENT, SENSOR_FAULT_RESET, err,
+                               err_len) != 0) {
         return -1;
     }
     if (!(isfinite(c->coil_sense.noise_A) && c->coil_sense.noise_A >= 0.0 &&
@@ -638,7 +644,19 @@ int plant_step(Plant *p)
     /* No per-step PhysicsOutputs: nothing reads them between steps, and filling them costs a
      * fifth RK4-stage evaluation (13 % of the step); plant_truth() computes the observables
      * of the current state when asked.  p->out keeps those of plant_init. */
-    PhysStatus s = physics_step(&p->st, &p->cfg.physics, &p->in, dt, NULL);
+    /* Actuator faults act on this step's inputs only (the held commands are unchanged). */
+    PhysicsInputs in = p->in;
+    for (int k = 0; k < 3; k++) {
+        if (actuator_fault_on(&p->cfg.coil_faults, SENSOR_FAULT_OPEN, k, t0)) {
+            in.coil_duty[k] = 0.0; /* open circuit: no current flows */
+            p->st.coil_current[k] = 0.0;
+        }
+        if (actuator_fault_on(&p->cfg.wheel_faults, SENSOR_FAULT_DEAD, k, t0)) {
+            in.wheel_coast[k] = true; /* the motor does not respond: the wheel coasts */
+            in.wheel_voltage[k] = 0.0;
+        }
+    }
+    PhysStatus s = physics_step(&p->st, &p->cfg.physics, &in, dt, NULL);
     if (s != PHYS_OK) {
         p->step_errors++;
         return -1;

@@ -53,6 +53,10 @@ struct PlantConfig {
     SunParams       sun;
     TachParams      tach;
     CoilSenseParams coil_sense;
+    /* actuator faults (sensors.h: OPEN coils, DEAD wheels, SILENT/RESET control unit) */
+    SensorFaultList coil_faults;
+    SensorFaultList wheel_faults;
+    SensorFaultList tcu_faults;
 
     /* Ground test stand (paper 000, eq. 10-12) instead of the orbiting body.  The stand takes
      * its inertia from physics.inertia_B (J_yz must be 0), its coil from physics.coils[0]

@@ -130,12 +130,18 @@ void coil_sense_params_defaults(CoilSenseParams *p)
 
 int fault_list_check(const SensorFaultList *f, const char *who, char *err, int err_len)
 {
+    return fault_list_check_kinds(f, who, SENSOR_FAULT_STUCK, SENSOR_FAULT_DRIFT, err, err_len);
+}
+
+int fault_list_check_kinds(const SensorFaultList *f, const char *who, int kind_lo, int kind_hi,
+                           char *err, int err_len)
+{
     CHECK(f->n >= 0 && f->n <= SENSOR_MAX_FAULTS, "%s: %d faults (max %d)", who, f->n,
           SENSOR_MAX_FAULTS);
     for (int k = 0; k < f->n; k++) {
         const SensorFault *x = &f->f[k];
-        CHECK(x->kind >= SENSOR_FAULT_STUCK && x->kind <= SENSOR_FAULT_BIAS_JUMP,
-              "%s fault %d: unknown kind %d", who, k, (int)x->kind);
+        CHECK((int)x->kind >= kind_lo && (int)x->kind <= kind_hi,
+              "%s fault %d: kind %d not allowed here", who, k, (int)x->kind);
         CHECK(isfinite(x->t_start_s) && x->t_start_s >= 0.0, "%s fault %d: bad start time", who,
               k);
         CHECK(x->duration_s > 0.0 && !isnan(x->duration_s), "%s fault %d: duration must be > 0",
@@ -258,6 +264,18 @@ static bool fault_active(const SensorFault *f, double t)
     return t >= f->t_start_s && t < f->t_start_s + f->duration_s;
 }
 
+bool sensor_fault_active(const SensorFault *f, double t) { return fault_active(f, t); }
+
+bool actuator_fault_on(const SensorFaultList *fl, int kind, int k, double t)
+{
+    for (int j = 0; j < fl->n; j++) {
+        if ((int)fl->f[j].kind == kind && fl->f[j].value[k] != 0.0 && fault_active(&fl->f[j], t)) {
+            return true;
+        }
+    }
+    return false;
+}
+
 static void faults_bias(const SensorFaultList *fl, double t, double add[3])
 {
     add[0] = add[1] = add[2] = 0.0;
@@ -265,6 +283,10 @@ static void faults_bias(const SensorFaultList *fl, double t, double add[3])
         if (fl->f[k].kind == SENSOR_FAULT_BIAS_JUMP && fault_active(&fl->f[k], t)) {
             for (int i = 0; i < 3; i++) {
                 add[i] += fl->f[k].value[i];
+            }
+        } else if (fl->f[k].kind == SENSOR_FAULT_DRIFT && fault_active(&fl->f[k], t)) {
+            for (int i = 0; i < 3; i++) {
+                add[i] += fl->f[k].value[i] * (t - fl->f[k].t_start_s);
             }
         }
     }

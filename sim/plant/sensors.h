@@ -17,7 +17,17 @@
  *              must catch it, not the driver);
  *    SPIKE     one sample only (the first at or after t_start): value[] added to the output,
  *              after saturation (a bus glitch, not a physical reading); duration ignored;
- *    BIAS_JUMP value[] added to the bias for the duration (physical: quantized, saturated).
+ *    BIAS_JUMP value[] added to the bias for the duration (physical: quantized, saturated);
+ *    DRIFT     value[] (output unit per second) times the time since t_start added to the
+ *              bias for the duration (a slowly growing bias: ageing, a magnetized part).
+ *  Actuator faults (PlantConfig.coil_faults / wheel_faults / tcu_faults, same struct; value[k]
+ *  != 0 selects axis k):
+ *    OPEN      coil k open circuit: no current, no dipole (coil_faults);
+ *    DEAD      wheel k motor stops responding: its drive is open, the wheel coasts
+ *              (wheel_faults);
+ *    SILENT    the torquer control unit sends nothing and drops every command (tcu_faults,
+ *              value ignored; the SIL's CAN path);
+ *    RESET     the unit reboots at t_start and is silent for the duration (tcu_faults).
  *  Several faults may overlap; precedence: dropout > NaN > stuck > spike.
  */
 #ifndef SIM_SENSORS_H
@@ -40,7 +50,12 @@ typedef enum {
     SENSOR_FAULT_DROPOUT = 2,
     SENSOR_FAULT_NAN = 3,
     SENSOR_FAULT_SPIKE = 4,
-    SENSOR_FAULT_BIAS_JUMP = 5
+    SENSOR_FAULT_BIAS_JUMP = 5,
+    SENSOR_FAULT_DRIFT = 6,
+    SENSOR_FAULT_OPEN = 7,
+    SENSOR_FAULT_DEAD = 8,
+    SENSOR_FAULT_SILENT = 9,
+    SENSOR_FAULT_RESET = 10
 } SensorFaultKind;
 
 typedef struct {
@@ -149,6 +164,13 @@ int gyro_params_check(const GyroParams *p, char *err, int err_len);
 int sun_params_check(const SunParams *p, char *err, int err_len);
 int tach_params_check(const TachParams *p, char *err, int err_len);
 int fault_list_check(const SensorFaultList *f, const char *who, char *err, int err_len);
+/** The same for a list whose kinds must lie in [kind_lo, kind_hi] (actuator lists). */
+int fault_list_check_kinds(const SensorFaultList *f, const char *who, int kind_lo, int kind_hi,
+                           char *err, int err_len);
+/** True if fault f is active at t (t_start <= t < t_start + duration). */
+bool sensor_fault_active(const SensorFault *f, double t);
+/** Axis k of an actuator fault list: is a fault of `kind` active on it at t? */
+bool actuator_fault_on(const SensorFaultList *fl, int kind, int k, double t);
 
 void mag_reset(MagState *s, uint64_t seed);
 void gyro_reset(GyroState *s, uint64_t seed);

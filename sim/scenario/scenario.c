@@ -102,6 +102,7 @@ static const char *const W_FIELD[] = {"paper_dipole", "tilted_dipole", "igrf", N
 static const char *const W_HOLD[] = {"midpoint", "start", NULL};
 static const char *const W_STAND[] = {"exact", "paper", NULL};
 static const char *const W_FAULT[] = {"none", "stuck", "dropout", "nan", "spike", "bias_jump",
+                                   "drift", "open", "dead", "silent", "reset",
                                       NULL};
 
 #define PC(f) D_PC, offsetof(PlantConfig, f)
@@ -229,8 +230,11 @@ static const FaultSensor FAULT_SENSORS[] = {
     {"gyro", U_RATE, offsetof(PlantConfig, gyro.faults)},
     {"sun", U_DIMLESS, offsetof(PlantConfig, sun.faults)},
     {"tach", U_RATE, offsetof(PlantConfig, tach.faults)},
+    {"coil", U_DIMLESS, offsetof(PlantConfig, coil_faults)},
+    {"wheel", U_DIMLESS, offsetof(PlantConfig, wheel_faults)},
+    {"tcu", U_DIMLESS, offsetof(PlantConfig, tcu_faults)},
 };
-#define N_FAULT_SENSORS 4
+#define N_FAULT_SENSORS 7
 
 /* ---------------------------------------------------------------- parse context */
 typedef struct {
@@ -707,7 +711,7 @@ static int apply_fault_key(Ctx *c, const Where *w, const char *key, char *tok[],
     int k = -1, used = 0;
     if (sscanf(key, "fault.%15[a-z].%d.%15[a-z_]%n", sensor, &k, field, &used) != 3 ||
         key[used] != '\0') {
-        return fail(c, w, "unknown key (faults are fault.<mag|gyro|sun|tach>.<0..%d>."
+        return fail(c, w, "unknown key (faults are fault.<mag|gyro|sun|tach|coil|wheel|tcu>.<0..%d>."
                           "<kind|start|duration|value>)", SENSOR_MAX_FAULTS - 1);
     }
     int si = -1;
@@ -717,7 +721,7 @@ static int apply_fault_key(Ctx *c, const Where *w, const char *key, char *tok[],
         }
     }
     if (si < 0) {
-        return fail(c, w, "unknown sensor '%s' (mag, gyro, sun, tach)", sensor);
+        return fail(c, w, "unknown sensor '%s' (mag, gyro, sun, tach, coil, wheel, tcu)", sensor);
     }
     if (k < 0 || k >= SENSOR_MAX_FAULTS) {
         return fail(c, w, "fault index %d outside 0..%d", k, SENSOR_MAX_FAULTS - 1);
@@ -1093,10 +1097,10 @@ void scenario_list_keys(FILE *f)
             fprintf(f, "%-28s %-5d %-40s\n", k->key, 1, what);
         }
     }
-    fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.kind", "1", "stuck | dropout | nan | spike | bias_jump");
+    fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.kind", "1", "stuck | dropout | nan | spike | bias_jump | drift (sensors); open (coil), dead (wheel), silent | reset (tcu)");
     fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.start", "1", "s (time units)");
     fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.duration", "1", "s (default: to the end)");
-    fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.value", "3", "mag: T, gyro: rad/s, sun: -, tach: rad/s");
+    fprintf(f, "%-28s %-5s %s\n", "fault.<s>.<0..3>.value", "3", "mag: T, gyro: rad/s, sun: -, tach: rad/s (drift: per s); coil/wheel: axis mask (nonzero = affected)");
     fprintf(f, "%-28s %-5s %s\n", "fw.<name>", "-", "verbatim text for the firmware's parameter table");
     fprintf(f, "%-28s %-5s %s\n", "include", "1", "path relative to the including file");
 }

@@ -93,9 +93,37 @@ void silp_coils_off(void)
     plant_set_coil_duty(&g_plant, off);
 }
 
+/* The unit's own faults (PlantConfig.tcu_faults): SILENT sends nothing and drops every
+ * command (its state is cleared at each step: coils off, wheel drives open); RESET reboots
+ * it once at the fault's start (boot counter + 1) and keeps it silent for the duration. */
+static bool g_tcu_reset_done[SENSOR_MAX_FAULTS];
+static bool tcu_silent(double t_s)
+{
+    bool silent = false;
+    const SensorFaultList *fl = &g_pc.tcu_faults;
+    for (int k = 0; k < fl->n; k++) {
+        if (!sensor_fault_active(&fl->f[k], t_s)) {
+            continue;
+        }
+        if (fl->f[k].kind == SENSOR_FAULT_RESET && !g_tcu_reset_done[k]) {
+            g_tcu_reset_done[k] = true;
+            g_tcu.boot_count++;
+        }
+        silent = true;
+    }
+    if (silent) {
+        TcuModelParams mp = g_tcu.p;
+        tcu_model_init(&g_tcu, &mp, t_s); /* nothing it received counts */
+    }
+    return silent;
+}
+
 int silp_step(char *err, size_t errlen)
 {
-    if (g_can) tcu_plant_apply(&g_tcu, &g_plant); /* duty and on-time at plant resolution */
+    if (g_can) {
+        (void)tcu_silent(plant_time(&g_plant));
+        tcu_plant_apply(&g_tcu, &g_plant); /* duty and on-time at plant resolution */
+    }
     if (plant_step(&g_plant) == 0) return 0;
     snprintf(err, errlen, "plant: the physics refused the step at t = %.3f s (state non-finite?)",
              plant_time(&g_plant));
@@ -141,6 +169,7 @@ int silp_can_attach(lcm_t *lcm, char *err, size_t errlen)
     TcuModelParams mp;
     tcu_model_params_default(&mp);
     tcu_model_init(&g_tcu, &mp, plant_time(&g_plant));
+    memset(g_tcu_reset_done, 0, sizeof g_tcu_reset_done);
     if (tcu_lcm_attach(&g_tcu_lcm, lcm, SIL_CH_CAN, &g_tcu) != 0) {
         snprintf(err, errlen, "TCU model: cannot attach to LCM channel %s", SIL_CH_CAN);
         return -1;
@@ -154,7 +183,7 @@ void silp_can_cycle(double t_s, int telemetry)
     TcuModelMeas meas;
     TcuSimFrame out[8];
     tcu_lcm_set_time(&g_tcu_lcm, t_s); /* frames the firmware sends this cycle get t_s */
-    if (!telemetry) return;
+    if (!telemetry || tcu_silent(t_s)) return;
     tcu_plant_meas(&g_last_ps, &meas);
     size_t n = tcu_model_step(&g_tcu, t_s, &meas, out, sizeof out / sizeof out[0]);
     tcu_lcm_publish(&g_tcu_lcm, out, n);
