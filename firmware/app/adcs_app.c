@@ -269,6 +269,8 @@ void adcs_app_clear_faults(AdcsApp *app)
 {
     app->act_fault = false;
     app->mismatch_active = false;
+    app->wheel_fault = false;
+    app->wchk_active = false;
 }
 
 /* Every control-law module's refusal lands here: one counter, one fault bit. */
@@ -325,6 +327,8 @@ static void mag_step(AdcsApp *a, const AdcsSensorInput *in, uint64_t t)
     }
 }
 
+static void wheel_check(AdcsApp *a, const AdcsSensorInput *in, uint64_t t, bool wok);
+
 /* The tachometers: wheel momentum h_B, zero when the sample is absent or not physical. */
 static void wheel_step(AdcsApp *a, const AdcsSensorInput *in, uint64_t t, Vec3f *h_B, bool *wheels_ok)
 {
@@ -343,6 +347,92 @@ static void wheel_step(AdcsApp *a, const AdcsSensorInput *in, uint64_t t, Vec3f 
         *h_B = v3_zero();
     }
     *wheels_ok = a->wheel_seen && secs(t, a->t_wheel_ok_us) < a->active.sens_loss_s;
+    wheel_check(a, in, t, wok);
+}
+
+/* Wheel response check (wheel.fault_*): over each window of wheel.fault_s, every tachometer
+ * reading against a model started from the window's first reading and driven by the commands
+ * of the cycles since -- the first-order motor Omega' = (mu U - Omega) / T_g when the drive is
+ * on, the speed held when it coasts.  A stuck or dead tachometer, or a motor that does not
+ * respond, leaves the reading where the model does not go; the window then raises
+ * wheel_fault, a good window clears it.  A missing sample restarts the window. */
+static void wheel_check(AdcsApp *a, const AdcsSensorInput *in, uint64_t t, bool wok)
+{
+    const AdcsParams *p = &a->active;
+    if (!(p->wheel_fault_s > 0.0f) || !wok) {
+        a->wchk_active = false;
+        return;
+    }
+    if (!a->wchk_active) {
+        a->wchk_active = true;
+        a->wchk_t0_us = a->wchk_t_prev_us = t;
+        a->wchk_model = in->wheel_speed;
+        a->wchk_change = v3_zero();
+        return;
+    }
+    /* this cycle's interval ran on the previous cycle's command (a->wheel, not yet updated) */
+    float dt = secs(t, a->wchk_t_prev_us);
+    a->wchk_t_prev_us = t;
+    if (a->wheel.enable != 0u && a->wheel.valid != 0u) {
+        float e = expf(-dt / p->wheel_t_g);
+        for (int i = 0; i < 3; i++) {
+            float target = p->wheel_mu * a->wheel.voltage[i];
+            float next = target + (a->wchk_model.v[i] - target) * e;
+            a->wchk_change.v[i] += adcs_fabsf(next - a->wchk_model.v[i]);
+            a->wchk_model.v[i] = next;
+        }
+    }
+    if (secs(t, a->wchk_t0_us) < p->wheel_fault_s) {
+        return;
+    }
+    bool bad = false;
+    for (int i = 0; i < 3; i++) {
+        float tol = p->wheel_fault_tol + p->wheel_fault_frac * a->wchk_change.v[i];
+        bad = bad || adcs_fabsf(in->wheel_speed.v[i] - a->wchk_model.v[i]) > tol;
+    }
+    a->wheel_fault = bad;
+    a->wchk_t0_us = t; /* the next window starts from this reading */
+    a->wchk_model = in->wheel_speed;
+    a->wchk_change = v3_zero();
+}
+
+/* Magnetometer norm check (mag.norm_*): the calibrated field's norm against the on-board
+ * model's (attitude-free, so it works in every mode and does not trust the estimator the
+ * bias corrupts); the state changes after the residual has been on the other side of
+ * mag.norm_tol_T for mag.norm_s. */
+static void mag_norm_check(AdcsApp *a, uint64_t t)
+{
+    const AdcsParams *p = &a->active;
+    if (!(p->mag_norm_tol_T > 0.0f)) {
+        a->mnorm_bad = false;
+        return;
+    }
+    float model = v3_norm(a->estOut.b_N_T);
+    if (!a->mag_fresh || !adcs_isfinitef(model) || model < p->est_mag_min_T) {
+        return;
+    }
+    bool bad = adcs_fabsf(v3_norm(a->mag.b_B) - model) > p->mag_norm_tol_T;
+    if (bad == a->mnorm_bad) {
+        a->mnorm_run = false;
+    } else if (!a->mnorm_run) {
+        a->mnorm_run = true;
+        a->t_mnorm_us = t;
+    } else if (secs(t, a->t_mnorm_us) >= p->mag_norm_s) {
+        a->mnorm_bad = bad;
+        a->mnorm_run = false;
+    }
+}
+
+/* TCU check: the sample's ADCS_IN_TCU bit (the unit's telemetry, fresh) absent for
+ * tcu.loss_s after it was once present. */
+static bool tcu_lost(AdcsApp *a, const AdcsSensorInput *in, uint64_t t)
+{
+    if ((in->valid & ADCS_IN_TCU) != 0u) {
+        a->tcu_seen = true;
+        a->t_tcu_ok_us = t;
+        return false;
+    }
+    return a->tcu_seen && secs(t, a->t_tcu_ok_us) >= a->active.tcu_loss_s;
 }
 
 /* Actuator check: the TCU-measured mean current of the last on-time against the command;
@@ -447,9 +537,10 @@ static void stale_time_output(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOu
  * accepted sample; the magnetometer is given loss_s from boot to deliver its first). */
 typedef struct {
     bool mag_ok, gyro_ok, wheels_ok;
+    bool mag_norm_bad, wheel_fault, tcu_lost;
 } SensorHealth;
 
-static SensorHealth sensor_health(AdcsApp *a, uint64_t t, bool wheels_ok)
+static SensorHealth sensor_health(AdcsApp *a, const AdcsSensorInput *in, uint64_t t, bool wheels_ok)
 {
     float loss = a->active.sens_loss_s;
     SensorHealth h;
@@ -461,6 +552,11 @@ static SensorHealth sensor_health(AdcsApp *a, uint64_t t, bool wheels_ok)
     if (!h.gyro_ok) a->faults |= ADCS_FAULT_GYRO_LOST;
     if (!h.wheels_ok) a->faults |= ADCS_FAULT_WHEELS_LOST;
     if (a->act_fault) a->faults |= ADCS_FAULT_ACTUATOR;
+    h.wheel_fault = a->wheel_fault;
+    h.tcu_lost = tcu_lost(a, in, t);
+    h.mag_norm_bad = false; /* filled after the attitude step (needs the model field) */
+    if (h.wheel_fault) a->faults |= ADCS_FAULT_WHEEL_RESP;
+    if (h.tcu_lost) a->faults |= ADCS_FAULT_TCU_LOST;
     return h;
 }
 
@@ -488,7 +584,7 @@ static uint8_t mode_step(AdcsApp *a, uint64_t t, const SensorHealth *h, bool att
     bool slew_done = a->modes.mode == ADCS_MODE_SLEW && a->slew.started && a->slewOut.done;
     AdcsModeInputs mi = {t,         a->gyro.valid ? v3_norm(a->gyro.omega_B) : -1.0f,
                          h->mag_ok, h->gyro_ok, h->wheels_ok, att_valid, diverged, a->act_fault, slew_done,
-                         a->slew_failed, a->cmd_mode};
+                         a->slew_failed, a->cmd_mode, h->mag_norm_bad, h->wheel_fault, h->tcu_lost};
     uint32_t nev = a->modes.n_events;
     const AdcsModeParams *mp = &a->d.modeP;
     AdcsModeParams held;
@@ -741,10 +837,13 @@ void adcs_app_cycle(AdcsApp *a, const AdcsSensorInput *in, AdcsCycleOutput *out)
     li.wheel_speed = in->wheel_speed;
     bool wheels_ok, diverged;
     sensors_step(a, in, &li.h_B, &wheels_ok);
-    SensorHealth h = sensor_health(a, t, wheels_ok);
+    SensorHealth h = sensor_health(a, in, t, wheels_ok);
     li.wheels_ok = h.wheels_ok;
     attitude_step(a, in, &li.dcm_BO, &li.w_BO, &li.q_BO, &li.w0_O, &li.att_valid, &diverged);
     if (!li.att_valid || diverged) a->faults |= ADCS_FAULT_EST;
+    mag_norm_check(a, t);
+    h.mag_norm_bad = a->mnorm_bad;
+    if (h.mag_norm_bad) a->faults |= ADCS_FAULT_MAG_NORM;
     li.fresh = a->mag_fresh;
 
     uint8_t mode = mode_step(a, t, &h, li.att_valid, diverged);

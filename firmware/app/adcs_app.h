@@ -52,6 +52,9 @@
                                               SAFE (see adcs_app_init); cleared by a valid set */
 #define ADCS_FAULT_TCU         (1u << 8) /**< TCU link not healthy: the all-off command went out
                                               (only when the HAL runs the TCU port) */
+#define ADCS_FAULT_WHEEL_RESP  (1u << 9)  /**< a wheel does not follow its command (wheel.fault_*) */
+#define ADCS_FAULT_MAG_NORM    (1u << 10) /**< |B| off the on-board field model (mag.norm_*) */
+#define ADCS_FAULT_TCU_LOST    (1u << 11) /**< no TCU telemetry in the sample for tcu.loss_s */
 
 typedef struct {
     uint32_t cycles;
@@ -133,6 +136,18 @@ typedef struct {
     bool     coils_ever_on;
     bool     mag_fresh;        /**< this cycle's magnetometer sample was clean and accepted */
     Vec3f    m_hold_B;         /**< [A*m^2] the period's dipole (law output), held over its cycles */
+    /* FDIR (adcs_app.c: wheel_check, mag_norm_check, tcu_check) */
+    bool     wchk_active;      /**< a wheel response window is running */
+    uint64_t wchk_t0_us;       /**< [us] its start */
+    uint64_t wchk_t_prev_us;   /**< [us] the model's time */
+    Vec3f    wchk_model;       /**< [rad/s] model wheel speed, from the window's first reading */
+    Vec3f    wchk_change;      /**< [rad/s] sum of the model's |speed change| over the window */
+    bool     wheel_fault;      /**< last window failed (cleared by a good one / ground) */
+    bool     mnorm_bad;        /**< magnetometer norm residual out of tolerance (debounced) */
+    bool     mnorm_run;        /**< the residual's state differs from mnorm_bad since t_mnorm_us */
+    uint64_t t_mnorm_us;
+    bool     tcu_seen;         /**< ADCS_IN_TCU was present once */
+    uint64_t t_tcu_ok_us;      /**< [us] last sample with ADCS_IN_TCU */
     uint8_t  cmd_mode;         /**< pending ground mode command, ADCS_MODE_NONE if none */
     uint8_t  tt_tries;         /**< time-tagged command attempts made (mode.tt_*) */
     bool     tt_done;          /**< time-tagged command accepted or given up */

@@ -3,7 +3,8 @@
 
 static const char *const k_reason_names[] = {
     "none", "boot", "ground_cmd", "cmd_refused", "safe_hold_done", "rate_low", "rate_high",
-    "mag_lost", "gyro_lost", "est_invalid", "act_fault", "wheels_lost", "slew_done", "slew_failed", "params"};
+    "mag_lost", "gyro_lost", "est_invalid", "act_fault", "wheels_lost", "slew_done", "slew_failed", "params",
+    "mag_norm", "wheel_fault", "tcu_lost"};
 
 const char *adcs_mode_name(uint8_t mode)
 {
@@ -108,8 +109,9 @@ static bool preconditions(uint8_t mode, const AdcsModeInputs *in)
     }
     const AdcsModeSpec *sp = &k_mode_spec[mode];
     return (!sp->needs_mag || in->mag_ok) && (!sp->needs_gyro || in->gyro_ok) &&
-           (!sp->needs_att || in->att_valid) && (!sp->needs_wheels || in->wheels_ok) &&
-           (!drives_actuators(sp) || !in->act_fault);
+           (!sp->needs_att || (in->att_valid && !in->mag_norm_bad)) &&
+           (!sp->needs_wheels || (in->wheels_ok && !in->wheel_fault)) &&
+           (!drives_actuators(sp) || (!in->act_fault && !in->tcu_lost));
 }
 
 /* Start of a cycle: nothing entered yet; the first call's time is the boot mode's entry. */
@@ -149,15 +151,24 @@ static bool fault_fallback(AdcsModeState *s, const AdcsModeParams *p, const Adcs
     if (drives_actuators(sp) && in->act_fault) {
         to = ADCS_MODE_SAFE;
         reason = ADCS_REASON_ACT_FAULT;
+    } else if (drives_actuators(sp) && in->tcu_lost) {
+        to = ADCS_MODE_SAFE;
+        reason = ADCS_REASON_TCU_LOST;
     } else if (sp->needs_mag && !in->mag_ok) {
         to = ADCS_MODE_SAFE;
         reason = ADCS_REASON_MAG_LOST;
     } else if (sp->needs_gyro && !in->gyro_ok) {
         to = ADCS_MODE_DETUMBLE;
         reason = ADCS_REASON_GYRO_LOST;
+    } else if (sp->needs_att && in->mag_norm_bad) {
+        to = ADCS_MODE_DETUMBLE;
+        reason = ADCS_REASON_MAG_NORM;
     } else if (sp->needs_att && estimate_lost(s, p, in, t)) {
         to = ADCS_MODE_DETUMBLE;
         reason = ADCS_REASON_EST_INVALID;
+    } else if (sp->needs_wheels && in->wheel_fault) {
+        to = in->att_valid ? ADCS_MODE_STABILIZE : ADCS_MODE_DETUMBLE;
+        reason = ADCS_REASON_WHEEL_FAULT;
     } else if (sp->needs_wheels && !in->wheels_ok) {
         to = in->att_valid ? ADCS_MODE_STABILIZE : ADCS_MODE_DETUMBLE;
         reason = ADCS_REASON_WHEELS_LOST;

@@ -9,11 +9,16 @@
  *   POINT     -> DETUMBLE   |omega| > rate_high for dwell_s
  *   SLEW      -> POINT      when the slew reports done
  *  Fallbacks (always):
- *   actuator fault                           -> SAFE
+ *   actuator fault, or TCU lost (modes that drive actuators) -> SAFE
  *   magnetometer lost (any active mode)      -> SAFE (nothing works without B)
  *   gyro lost in STABILIZE/SLEW/POINT        -> DETUMBLE (B-dot needs only the field)
+ *   magnetometer norm off the field model in STABILIZE/SLEW/POINT -> DETUMBLE (B-dot only
+ *                                            uses dB/dt, which a slowly growing bias leaves alone)
  *   attitude invalid > est_loss_s, or estimator diverged, in STABILIZE/SLEW/POINT -> DETUMBLE
- *   wheels lost in SLEW/POINT                -> STABILIZE if attitude valid, else DETUMBLE
+ *   wheel fault (no response to its command) or wheels lost in SLEW/POINT
+ *                                            -> STABILIZE if attitude valid, else DETUMBLE
+ *  A precondition of a mode is the absence of its fallbacks' faults (so SAFE stays SAFE while
+ *  the TCU is lost, DETUMBLE does not go on to STABILIZE while the norm check fails).
  *  Ground commands: any mode; refused (and logged) when its preconditions do not hold.
  */
 #ifndef ADCS_MODES_H
@@ -39,7 +44,11 @@ typedef enum {
     ADCS_REASON_WHEELS_LOST = 11,
     ADCS_REASON_SLEW_DONE = 12,
     ADCS_REASON_SLEW_FAILED = 13,  /**< planner refused: hold with wheels */
-    ADCS_REASON_PARAMS = 14        /**< new parameter set swapped in (not a transition) */
+    ADCS_REASON_PARAMS = 14,       /**< new parameter set swapped in (not a transition) */
+    ADCS_REASON_MAG_NORM = 15,     /**< magnetometer norm off the on-board field model */
+    ADCS_REASON_WHEEL_FAULT = 16,  /**< a wheel does not follow its command (tachometer stuck
+                                        or dead, motor not responding) */
+    ADCS_REASON_TCU_LOST = 17      /**< no TCU telemetry for tcu.loss_s (silent or rebooting unit) */
 } AdcsModeReason;
 
 #define ADCS_MODE_EVENTS 16 /**< ring size (fixed) */
@@ -66,6 +75,9 @@ typedef struct {
     float    rate;        /**< [rad/s] |omega| from the gyro (or < 0 if unknown) */
     bool     mag_ok, gyro_ok, wheels_ok, att_valid, est_diverged, act_fault, slew_done, slew_failed;
     uint8_t  cmd_mode;    /**< AdcsMode requested by ground, or ADCS_MODE_NONE */
+    bool     mag_norm_bad; /**< magnetometer norm check failed (FDIR; false = healthy) */
+    bool     wheel_fault;  /**< wheel response check failed */
+    bool     tcu_lost;     /**< TCU telemetry lost */
 } AdcsModeInputs;
 
 typedef struct {

@@ -154,7 +154,13 @@
     X(est_diverge_sigma_rad, "est.diverge_sigma_rad", "rad",         REAL, 1e-3f, 3.2f, (45.0f * ADCS_PI_F / 180.0f), "an attitude sigma above this is a divergence (45 deg)") \
     X(est_diverge_rejects, "est.diverge_rejects", "-",           INT,  1.0f, 65535.0f, 100.0f, "consecutive gated-out measurements that are a divergence") \
     X(slew_rate_mean,    "slew.rate_mean",      "-",           BOOL, 0.0f, 1.0f, 1.0f, "1: the gyro rate is the mean over the last cycle (integrating gyro, the plant's); the slew loop compares it with the reference's mean") \
-    X(slew_rotor_coupling, "slew.rotor_coupling", "-",           BOOL, 0.0f, 1.0f, 1.0f, "1: the motor torque drives the rotor absolute rate (body rate couples into the wheel equation; the plant model); 0: the paper eq. 2.3 relative-speed model")
+    X(slew_rotor_coupling, "slew.rotor_coupling", "-",           BOOL, 0.0f, 1.0f, 1.0f, "1: the motor torque drives the rotor absolute rate (body rate couples into the wheel equation; the plant model); 0: the paper eq. 2.3 relative-speed model") \
+    X(wheel_fault_s,     "wheel.fault_s",       "s",           REAL, 0.0f, 600.0f, 2.0f, "wheel response check window: each tachometer against the motor model driven by the commanded voltage (coasting: speed held) over this long (0 = off)") \
+    X(wheel_fault_tol,   "wheel.fault_tol",     "rad/s",       REAL, 0.01f, 1e4f, 10.0f, "... a window whose |measured - model| exceeds this plus wheel.fault_frac of the model's own change is a wheel fault (a good window clears it)") \
+    X(wheel_fault_frac,  "wheel.fault_frac",    "-",           REAL, 0.0f, 10.0f, 0.5f, "... fraction of the model's speed change tolerated (motor-model error, telemetry latency)") \
+    X(tcu_loss_s,        "tcu.loss_s",          "s",           REAL, 0.05f, 3600.0f, 1.0f, "TCU telemetry (ADCS_IN_TCU) absent this long, after it was once present, = TCU lost: SAFE until it is back") \
+    X(mag_norm_tol_T,    "mag.norm_tol_T",      "T",           REAL, 0.0f, 1e-4f, 0.0f, "magnetometer norm against the on-board field model: | |B_meas| - |B_model| | above this for mag.norm_s = magnetometer bias (0 = off)") \
+    X(mag_norm_s,        "mag.norm_s",          "s",           REAL, 0.0f, 36000.0f, 30.0f, "... persistence of the norm residual to raise, and of its absence to clear")
 
 typedef struct {
 #define ADCS_PARAM_FIELD(f, n, u, k, lo, hi, d, doc) float f;
