@@ -57,7 +57,7 @@
     X(gyro_bias_y,       "gyro.bias_y",         "rad/s",       REAL, -0.1f, 0.1f, 0.0f, "gyro bias y") \
     X(gyro_bias_z,       "gyro.bias_z",         "rad/s",       REAL, -0.1f, 0.1f, 0.0f, "gyro bias z") \
     X(gyro_tau_s,        "gyro.tau_s",          "s",           REAL, 0.0f, 100.0f, 0.0f, "gyro low-pass time constant (0 = off)") \
-    X(gyro_max_repeats,  "gyro.max_repeats",    "-",           INT,  0.0f, 1e6f, 0.0f, "the same for the gyro (off: a quiet gyro at rest may repeat its LSB)") \
+    X(gyro_max_repeats,  "gyro.max_repeats",    "-",           INT,  0.0f, 1e6f, 300.0f, "the same for the gyro: 300 cycles = 30 s.  A real gyro at rest repeats all three axes bit for bit with p ~ 1e-4 a cycle (noise 6 LSB); the noise-free paper000_fig2 gyro repeats up to 10-15 s at rest: 2x margin (0 = off)") \
     X(gyro_range_rad_s,  "gyro.range_rad_s",    "rad/s",       REAL, 0.01f, 20.0f, 2.0f, "largest accepted |rate component|") \
     X(mtq_period_s,      "mtq.period_s",        "s",           REAL, 0.01f, 60.0f, 1.0f, "magnetic period: clean magnetometer sample, coils on, coils off (>= cycle.period_s)") \
     X(mtq_settle_s,      "mtq.settle_s",        "s",           REAL, 0.0f, 10.0f, 0.1f, "coils-off time before the magnetometer sample (>= 5 L/R of the rods: 20 ms)") \
