@@ -28,6 +28,9 @@ static void init(AdcsApp *a)
 {
     AdcsParams p;
     adcs_params_default(&p);
+    /* sample()'s gyro is exactly constant: the default stuck check (gyro.max_repeats) would
+     * call it frozen after 30 s; test_fdir.c and tests/py/test_fdir.py fly that check. */
+    p.gyro_max_repeats = 0.0f;
     ck_assert_int_eq(adcs_app_init(a, &p), ADCS_OK);
 }
 
@@ -256,14 +259,20 @@ START_TEST(test_actuator_fault_latches_safe)
     ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
     ck_assert_uint_eq(out.mode_reason, ADCS_REASON_ACT_FAULT);
     ck_assert(out.faults & ADCS_FAULT_ACTUATOR);
+    /* From here the unit keeps reporting (its telemetry absent for tcu.loss_s would be a TCU
+     * loss, ADCS_REASON_TCU_LOST), with the currents the coils were commanded. */
     for (; k < 400; k++) { /* latched: SAFE hold does not leave */
         AdcsSensorInput in = sample(k);
+        in.valid |= ADCS_IN_TCU;
+        in.coil_current = app.i_cmd_prev;
         adcs_app_cycle(&app, &in, &out);
     }
     ck_assert_uint_eq(out.mode, ADCS_MODE_SAFE);
     adcs_app_clear_faults(&app);
     for (; k < 520; k++) {
         AdcsSensorInput in = sample(k);
+        in.valid |= ADCS_IN_TCU;
+        in.coil_current = app.i_cmd_prev;
         adcs_app_cycle(&app, &in, &out);
     }
     ck_assert_uint_eq(out.mode, ADCS_MODE_DETUMBLE);
