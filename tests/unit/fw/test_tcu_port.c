@@ -519,7 +519,11 @@ START_TEST(test_step_hal_wheel_voltages_and_speeds)
         ck_assert_int_eq(adcs_app_step_hal(&app, &k_hal), ADCS_OK);
     }
     ck_assert_uint_ne(B.out.mode, ADCS_MODE_POINT);
-    ck_assert_uint_eq(B.out.mode_reason, ADCS_REASON_WHEELS_LOST);
+    /* The unit's current telemetry stopped too (status and heartbeat only): after tcu.loss_s
+     * (1 s) that is a TCU loss, which falls back before the wheels' sens.loss_s (5 s). */
+    ck_assert_uint_eq(B.out.mode, ADCS_MODE_SAFE);
+    ck_assert_uint_eq(B.out.mode_reason, ADCS_REASON_TCU_LOST);
+    ck_assert(B.out.faults & ADCS_FAULT_TCU_LOST);
 }
 END_TEST
 
