@@ -242,6 +242,10 @@ def test_full_disk(tmp_path):
                        timeout=300)
     if "mount" in r.stderr and r.returncode == 32:
         pytest.skip("cannot mount a tmpfs here")
+    if "cannot change root filesystem propagation" in r.stderr:
+        # a chroot whose root is not a mount point (the fresh-root check): no private mount
+        # namespace can be made without the tmpfs leaking into the host's mount table
+        pytest.skip("no private mount namespace here (root is not a mount point)")
     assert_clean(r.stderr)
     assert r.returncode == sil_run.EXIT_IO, r.stderr
     line = runner_lines(r.stderr)[-1]
