@@ -105,6 +105,51 @@ static void cmd_rejected(TcuModel *m)
     m->cmd_rejected++;
 }
 
+/* Every signal of a received frame inside its DBC range (the generated is_in_range of each
+ * signal), checked before the counter is tracked, as hil/tcu_emulator.py does: a frame out
+ * of range is refused whole and does not move the counter. */
+#define IN_RANGE(msg, v, sig) tcu_sim_dbc_##msg##_##sig##_is_in_range((v).sig)
+static bool frame_in_range(int idx, const uint8_t d[8])
+{
+    switch (idx) {
+    case RX_SYNC: {
+        struct tcu_sim_dbc_adcs_sync_t v;
+        tcu_sim_dbc_adcs_sync_unpack(&v, d, 8u);
+        return IN_RANGE(adcs_sync, v, sync_seq) && IN_RANGE(adcs_sync, v, sync_meas_win_delay) &&
+               IN_RANGE(adcs_sync, v, sync_meas_win_len);
+    }
+    case RX_COIL: {
+        struct tcu_sim_dbc_tcu_coil_cmd_t v;
+        tcu_sim_dbc_tcu_coil_cmd_unpack(&v, d, 8u);
+        return IN_RANGE(tcu_coil_cmd, v, coil_enable_x) && IN_RANGE(tcu_coil_cmd, v, coil_enable_y) &&
+               IN_RANGE(tcu_coil_cmd, v, coil_enable_z) && IN_RANGE(tcu_coil_cmd, v, coil_duty_x) &&
+               IN_RANGE(tcu_coil_cmd, v, coil_duty_y) && IN_RANGE(tcu_coil_cmd, v, coil_duty_z) &&
+               IN_RANGE(tcu_coil_cmd, v, coil_on_time);
+    }
+    case RX_CTL: {
+        struct tcu_sim_dbc_tcu_control_t v;
+        tcu_sim_dbc_tcu_control_unpack(&v, d, 8u);
+        return IN_RANGE(tcu_control, v, ctl_command) && IN_RANGE(tcu_control, v, ctl_key);
+    }
+    case RX_WHEEL: {
+        struct tcu_sim_dbc_whl_voltage_cmd_t v;
+        tcu_sim_dbc_whl_voltage_cmd_unpack(&v, d, 8u);
+        return IN_RANGE(whl_voltage_cmd, v, whl_enable_x) && IN_RANGE(whl_voltage_cmd, v, whl_enable_y) &&
+               IN_RANGE(whl_voltage_cmd, v, whl_enable_z) && IN_RANGE(whl_voltage_cmd, v, whl_volt_x) &&
+               IN_RANGE(whl_voltage_cmd, v, whl_volt_y) && IN_RANGE(whl_voltage_cmd, v, whl_volt_z);
+    }
+    case RX_HB: {
+        struct tcu_sim_dbc_adcs_heartbeat_t v;
+        tcu_sim_dbc_adcs_heartbeat_unpack(&v, d, 8u);
+        return IN_RANGE(adcs_heartbeat, v, a_hb_mode) && IN_RANGE(adcs_heartbeat, v, a_hb_link_faults) &&
+               IN_RANGE(adcs_heartbeat, v, a_hb_uptime);
+    }
+    default:
+        return false;
+    }
+}
+#undef IN_RANGE
+
 TcuSimRx tcu_model_rx(TcuModel *m, const TcuSimFrame *f, double t_s)
 {
     int idx;
@@ -125,6 +170,8 @@ TcuSimRx tcu_model_rx(TcuModel *m, const TcuSimFrame *f, double t_s)
         r = TCU_SIM_BAD_DLC;
     } else if (f->data[0] != e2e_crc(did_of(f->id), f->data)) {
         r = TCU_SIM_BAD_CRC;
+    } else if (!frame_in_range(idx, f->data)) {
+        r = TCU_SIM_BAD_RANGE;
     } else {
         uint8_t ctr = (uint8_t)(f->data[1] & 0x0Fu);
         if (m->seen[idx]) {
@@ -143,6 +190,7 @@ TcuSimRx tcu_model_rx(TcuModel *m, const TcuSimFrame *f, double t_s)
     }
     if (r != TCU_SIM_OK) {
         m->rx_bad++;
+        m->rx_errors[r]++;
         if (idx == RX_COIL || r == TCU_SIM_BAD_CRC) {
             cmd_rejected(m);
         }
@@ -161,12 +209,6 @@ TcuSimRx tcu_model_rx(TcuModel *m, const TcuSimFrame *f, double t_s)
         double dx = tcu_sim_dbc_tcu_coil_cmd_coil_duty_x_decode(c.coil_duty_x);
         double dy = tcu_sim_dbc_tcu_coil_cmd_coil_duty_y_decode(c.coil_duty_y);
         double dz = tcu_sim_dbc_tcu_coil_cmd_coil_duty_z_decode(c.coil_duty_z);
-        if (fabs(dx) > 1.0 + 1e-9 || fabs(dy) > 1.0 + 1e-9 || fabs(dz) > 1.0 + 1e-9) {
-            m->rx_bad++;
-            cmd_rejected(m);
-            m->seen[idx] = true;
-            return TCU_SIM_BAD_RANGE;
-        }
         m->have_cmd = true;
         m->t_cmd_s = t_s;
         m->duty[0] = dx;

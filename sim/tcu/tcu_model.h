@@ -85,6 +85,7 @@ typedef struct {
     double   next_tlm_s, next_slow_s;
     bool     started;
     uint32_t rx_ok, rx_bad;    /**< frame totals (all kinds) */
+    uint32_t rx_errors[TCU_SIM_STALE + 1]; /**< refused frames by TcuSimRx reason (hil/tcu_emulator.py's rx_errors) */
     uint32_t resets;
 } TcuModel;
 

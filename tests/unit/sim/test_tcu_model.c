@@ -6,7 +6,9 @@
 #include <string.h>
 
 #include "golden_can.h"
+#include "proto/tcu_e2e.h"
 #include "proto/tcu_link.h"
+#include "tcu/tcu_sim_dbc.h"
 #include "plant/plant.h"
 #include "plant/plant_config.h"
 #include "tcu/tcu_model.h"
@@ -156,6 +158,98 @@ START_TEST(test_bad_frames_rejected)
     ck_assert(sm.faults & TCU_FAULT_CMD_E2E);
     ck_assert_uint_eq(sm.cmd_rejected, 5u);
     ck_assert_uint_eq(sm.ack_counter, 0u);
+}
+END_TEST
+
+/* A frame with one signal's raw value just outside its tcu.dbc range and a valid CRC and
+ * counter (the values written out from the DBC by hand: duty [-1, 1] at 0.0005 -> raw 2000,
+ * voltage [-30, 30] at 0.001 -> raw 30000, Ctl_Command [0, 3], AHb_Mode [0, 4]); the other
+ * signals of these messages fill their bits exactly, so they cannot leave their ranges. */
+static TcuSimFrame sealed(uint32_t id, const uint8_t d[8], uint8_t ctr)
+{
+    TcuSimFrame f;
+    memset(&f, 0, sizeof f);
+    f.id = id;
+    f.dlc = 8u;
+    memcpy(f.data, d, 8u);
+    uint16_t did = 0;
+    ck_assert(tcu_data_id(id, &did));
+    tcu_e2e_protect(did, ctr, f.data);
+    return f;
+}
+
+START_TEST(test_every_out_of_range_field_refused)
+{
+    struct { const char *what; uint32_t id; int field; int32_t raw; } cases[] = {
+        {"Coil_DutyX", TCU_SIM_DBC_TCU_COIL_CMD_FRAME_ID, 0, 2001},
+        {"Coil_DutyY", TCU_SIM_DBC_TCU_COIL_CMD_FRAME_ID, 1, -2001},
+        {"Coil_DutyZ", TCU_SIM_DBC_TCU_COIL_CMD_FRAME_ID, 2, 2047},
+        {"Whl_VoltX", TCU_SIM_DBC_WHL_VOLTAGE_CMD_FRAME_ID, 0, 30001},
+        {"Whl_VoltY", TCU_SIM_DBC_WHL_VOLTAGE_CMD_FRAME_ID, 1, -30001},
+        {"Whl_VoltZ", TCU_SIM_DBC_WHL_VOLTAGE_CMD_FRAME_ID, 2, 32767},
+        {"Ctl_Command", TCU_SIM_DBC_TCU_CONTROL_FRAME_ID, 0, 4},
+        {"AHb_Mode", TCU_SIM_DBC_ADCS_HEARTBEAT_FRAME_ID, 0, 5},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        memset(&M, 0, sizeof M);
+        tcu_model_init(&M, &P, 0.0);
+        uint8_t d[8] = {0};
+        if (cases[i].id == TCU_SIM_DBC_TCU_COIL_CMD_FRAME_ID) {
+            struct tcu_sim_dbc_tcu_coil_cmd_t c;
+            memset(&c, 0, sizeof c);
+            c.coil_enable_x = c.coil_enable_y = c.coil_enable_z = 1u;
+            c.coil_on_time = 50u;
+            int16_t *duty[3] = {&c.coil_duty_x, &c.coil_duty_y, &c.coil_duty_z};
+            *duty[cases[i].field] = (int16_t)cases[i].raw;
+            tcu_sim_dbc_tcu_coil_cmd_pack(d, &c, 8u);
+        } else if (cases[i].id == TCU_SIM_DBC_WHL_VOLTAGE_CMD_FRAME_ID) {
+            struct tcu_sim_dbc_whl_voltage_cmd_t w;
+            memset(&w, 0, sizeof w);
+            w.whl_enable_x = w.whl_enable_y = w.whl_enable_z = 1u;
+            int16_t *v[3] = {&w.whl_volt_x, &w.whl_volt_y, &w.whl_volt_z};
+            *v[cases[i].field] = (int16_t)cases[i].raw;
+            tcu_sim_dbc_whl_voltage_cmd_pack(d, &w, 8u);
+        } else if (cases[i].id == TCU_SIM_DBC_TCU_CONTROL_FRAME_ID) {
+            struct tcu_sim_dbc_tcu_control_t c;
+            memset(&c, 0, sizeof c);
+            c.ctl_command = (uint8_t)cases[i].raw;
+            tcu_sim_dbc_tcu_control_pack(d, &c, 8u);
+        } else {
+            struct tcu_sim_dbc_adcs_heartbeat_t h;
+            memset(&h, 0, sizeof h);
+            h.a_hb_mode = (uint8_t)cases[i].raw;
+            tcu_sim_dbc_adcs_heartbeat_pack(d, &h, 8u);
+        }
+        TcuSimFrame f = sealed(cases[i].id, d, 1u);
+        ck_assert_msg(tcu_model_rx(&M, &f, 1.0) == TCU_SIM_BAD_RANGE, "%s raw %d accepted", cases[i].what,
+                      (int)cases[i].raw);
+        ck_assert_uint_eq(M.rx_errors[TCU_SIM_BAD_RANGE], 1u);
+        ck_assert_uint_eq(M.rx_ok, 0u);
+        /* nothing of it reaches the plant: no coil duty, no wheel voltage */
+        double duty[3], volt[3];
+        tcu_model_coil_duty(&M, 1.01, duty);
+        tcu_model_wheel_voltage(&M, 1.01, volt);
+        for (int k = 0; k < 3; k++) {
+            ck_assert(duty[k] == 0.0 && volt[k] == 0.0);
+        }
+        /* a refused frame does not move the counter (as hil/tcu_emulator.py): the same
+         * counter with in-range values is taken next */
+        uint8_t ok[8] = {0};
+        memcpy(ok, d, 8u);
+        if (cases[i].id == TCU_SIM_DBC_WHL_VOLTAGE_CMD_FRAME_ID) {
+            struct tcu_sim_dbc_whl_voltage_cmd_t w;
+            memset(&w, 0, sizeof w);
+            w.whl_enable_x = 1u;
+            w.whl_volt_x = 12000; /* 12 V */
+            tcu_sim_dbc_whl_voltage_cmd_pack(ok, &w, 8u);
+            TcuSimFrame g = sealed(cases[i].id, ok, 1u);
+            ck_assert_int_eq(tcu_model_rx(&M, &g, 1.02), TCU_SIM_OK);
+            tcu_model_wheel_voltage(&M, 1.03, volt);
+            ck_near(volt[0], 12.0, 1e-9);
+        }
+    }
+    /* the 24 V limit of the drive stays the model's, beyond the DBC's 30 V frame range */
+    ck_near(P.wheel_v_max, 24.0, 1e-12);
 }
 END_TEST
 
@@ -384,6 +478,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_on_time_and_command_timeout_stop);
     tcase_add_test(tc, test_measurement_window);
     tcase_add_test(tc, test_bad_frames_rejected);
+    tcase_add_test(tc, test_every_out_of_range_field_refused);
     tcase_add_test(tc, test_telemetry_decoded_by_firmware_codec);
     tcase_add_test(tc, test_overcurrent_latches_until_clear);
     tcase_add_test(tc, test_wheel_voltage_saturates_and_times_out);
