@@ -69,6 +69,7 @@ def main(argv=None):
     def done():
         return (args.count and n >= args.count) or (t_end and time.monotonic() >= t_end)
 
+    bus = None
     if args.lcm:
         import lcm
         lc = lcm.LCM(args.lcm_url) if args.lcm_url else lcm.LCM()
@@ -93,7 +94,9 @@ def main(argv=None):
             pass
         finally:
             bus.shutdown()
-    print(f"monitor: {n} frames, {bad} failed checks", file=sys.stderr)
+    malformed = getattr(bus, "rx_malformed", 0)
+    print(f"monitor: {n} frames, {bad} failed checks" +
+          (f", {malformed} malformed lines from the device skipped" if malformed else ""), file=sys.stderr)
     return 0
 
 

@@ -184,7 +184,8 @@ class TcuEmulator:
         return {"accepted": self.accepted, "rejected": self.rejected, "answers": self.answers,
                 "rx_errors": self.rx_errors, "last_command": last,
                 "commands": len(self.history), "inject": self.inject,
-                "self_test_pass": self.self_test_pass, "boot_count": self.boot_count}
+                "self_test_pass": self.self_test_pass, "boot_count": self.boot_count,
+                "rx_malformed": getattr(self.bus, "rx_malformed", 0)}
 
 
 def main(argv=None):

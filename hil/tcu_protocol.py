@@ -7,6 +7,7 @@ rolling counter.  Used by the emulator, monitor, bridge and HIL runner alike.
 from __future__ import annotations
 
 import os
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -122,6 +123,41 @@ class Protocol:
         return Decoded(msg.name, True, None, ctr, sig)
 
 
+class TolerantBus:
+    """A python-can bus whose recv() survives malformed input from the device: python-can's
+    slcan reader raises ValueError/IndexError on a line it cannot parse (a garbled byte on a
+    serial line), after it has consumed that line.  Here such a line is counted in
+    rx_malformed (the last reason in last_error) and recv goes on until its timeout; every
+    other call goes to the wrapped bus."""
+
+    def __init__(self, bus):
+        self._bus = bus
+        self.rx_malformed = 0
+        self.last_error = None
+
+    def recv(self, timeout=None):
+        t_end = None if timeout is None else time.monotonic() + timeout
+        while True:
+            left = None if t_end is None else max(0.0, t_end - time.monotonic())
+            try:
+                return self._bus.recv(left)
+            except (ValueError, IndexError) as e:
+                self.rx_malformed += 1
+                self.last_error = f"{type(e).__name__}: {e}"
+                if t_end is not None and time.monotonic() >= t_end:
+                    return None
+
+    def __getattr__(self, name):
+        return getattr(self._bus, name)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self._bus.shutdown()
+        return False
+
+
 def open_bus(interface: str, channel: str, bitrate: int | None = None, **kw):
     """python-can bus from CLI options, with a clear message when it cannot be opened.
     interface "lcm" is the SIL's LCM-carried CAN channel (channel = CHANNEL[@lcm-url])."""
@@ -138,7 +174,7 @@ def open_bus(interface: str, channel: str, bitrate: int | None = None, **kw):
     if interface == "slcan":
         opts.setdefault("sleep_after_open", 0.0)  # a pty or a ready adapter needs no wait
     try:
-        return can.Bus(interface=interface, channel=channel, **opts)
+        return TolerantBus(can.Bus(interface=interface, channel=channel, **opts))
     except (can.CanError, OSError, ValueError, ImportError) as e:
         raise SystemExit(f"cannot open CAN bus {interface}:{channel}: {e}") from e
 
