@@ -11,7 +11,6 @@
 
 #include "app/adcs_app.h"
 #include "hal/adcs_hal.h"
-#include "scenario/scenario.h"
 #include "bsp/host/fw_ground.h"
 #include "bsp/host/fw_scenario_params.h"
 
@@ -61,29 +60,10 @@ static const AdcsHal k_host_hal = {
     NULL, NULL, NULL, host_write_output,
 };
 
-static RunConfig g_rc;
-
-static int apply_fw_params(AdcsParams *p, const char *path, char *err, size_t errlen)
-{
-    int n = errlen > 0x7fffffff ? 0x7fffffff : (int)errlen;
-    run_config_defaults(&g_rc);
-    /* no plant: the firmware reads its fw.* lines, the plant process checks the rest */
-    if (scenario_load_with(NULL, path, NULL, &g_rc, err, n) != 0) return -1;
-    return fw_scenario_apply_params(p, &g_rc, err, errlen);
-}
-
 int fwb_open(const char *scenario_path, char *err, size_t errlen)
 {
     static AdcsParams params;
-    AdcsParamError pe;
-    adcs_params_default(&params);
-    if (scenario_path && apply_fw_params(&params, scenario_path, err, errlen) != 0) return -1;
-    if (adcs_params_validate(&params, &pe) != ADCS_OK) {
-        snprintf(err, errlen, "%s: firmware parameter set refused: %s = %g: %s",
-                 scenario_path ? scenario_path : "defaults", pe.name ? pe.name : "?",
-                 (double)pe.value, pe.why ? pe.why : "invalid");
-        return -1;
-    }
+    if (fw_scenario_load_params(&params, scenario_path, err, errlen) != 0) return -1;
     if (adcs_app_init(&g_app, &params) != ADCS_OK) {
         snprintf(err, errlen, "firmware init refused the parameter set");
         return -1;

@@ -29,7 +29,6 @@
 
 #include "app/adcs_params.h"
 #include "bsp/host/fw_scenario_params.h"
-#include "scenario/scenario.h"
 
 static PilSerial g_link;
 static int g_open, g_failed;
@@ -74,21 +73,7 @@ static int upload_params(char *err, size_t errlen)
 
 int fwb_open(const char *scenario_path, char *err, size_t errlen)
 {
-    AdcsParamError pe;
-    adcs_params_default(&g_params);
-    if (scenario_path) {
-        static RunConfig rc;
-        int n = errlen > 0x7fffffff ? 0x7fffffff : (int)errlen;
-        run_config_defaults(&rc);
-        if (scenario_load_with(NULL, scenario_path, NULL, &rc, err, n) != 0) return -1;
-        if (fw_scenario_apply_params(&g_params, &rc, err, errlen) != 0) return -1;
-    }
-    if (adcs_params_validate(&g_params, &pe) != ADCS_OK) {
-        snprintf(err, errlen, "%s: firmware parameter set refused: %s = %g: %s",
-                 scenario_path ? scenario_path : "defaults", pe.name ? pe.name : "?", (double)pe.value,
-                 pe.why ? pe.why : "invalid");
-        return -1;
-    }
+    if (fw_scenario_load_params(&g_params, scenario_path, err, errlen) != 0) return -1;
     PilSerialParams p;
     p.elf = getenv("ADCS_PIL_ELF");
     p.qemu = getenv("ADCS_PIL_QEMU") ? getenv("ADCS_PIL_QEMU") : "qemu-system-arm";

@@ -39,3 +39,24 @@ int fw_scenario_apply_params(AdcsParams *p, const RunConfig *rc, char *err, size
     }
     return 0;
 }
+
+int fw_scenario_load_params(AdcsParams *p, const char *scenario_path, char *err, size_t errlen)
+{
+    adcs_params_default(p);
+    if (scenario_path) {
+        static RunConfig rc;
+        int n = errlen > 0x7fffffff ? 0x7fffffff : (int)errlen;
+        run_config_defaults(&rc);
+        /* no plant: the firmware reads its fw.* lines, the plant process checks the rest */
+        if (scenario_load_with(NULL, scenario_path, NULL, &rc, err, n) != 0) return -1;
+        if (fw_scenario_apply_params(p, &rc, err, errlen) != 0) return -1;
+    }
+    AdcsParamError pe;
+    if (adcs_params_validate(p, &pe) != ADCS_OK) {
+        snprintf(err, errlen, "%s: firmware parameter set refused: %s = %g: %s",
+                 scenario_path ? scenario_path : "defaults", pe.name ? pe.name : "?", (double)pe.value,
+                 pe.why ? pe.why : "invalid");
+        return -1;
+    }
+    return 0;
+}

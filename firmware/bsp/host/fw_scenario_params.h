@@ -13,5 +13,9 @@
  *  table's, value accepted by the table).  Returns 0, or -1 with a message naming file, line
  *  and parameter in err.  The whole set still has to be validated by the caller. */
 int fw_scenario_apply_params(AdcsParams *p, const RunConfig *rc, char *err, size_t errlen);
+/** The set a host firmware backend flies: the defaults, then scenario_path's fw.* lines
+ *  (NULL: defaults only), validated as a whole.  0, or -1 with a message naming the file,
+ *  line or parameter in err. */
+int fw_scenario_load_params(AdcsParams *p, const char *scenario_path, char *err, size_t errlen);
 
 #endif

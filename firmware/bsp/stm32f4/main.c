@@ -15,15 +15,12 @@ static AdcsApp app;
 static AdcsParams params;
 static AdcsHal hal;
 
-/* The refused parameter's index in the table (adcs_params_info order), 0xFFFF if none. */
-static uint16_t refused_param_index(AdcsStatus st, const AdcsParamError *err)
+/* The refused boot set's parameter as the BOOT frame carries it: its table index, 0xFFFF if
+ * none (adcs_app_refused_param: -1 accepted, -2 no set given). */
+static uint16_t refused_param_index(const AdcsApp *a)
 {
-    const AdcsParamInfo *bad = st != ADCS_OK ? adcs_params_find(err->name) : NULL;
-    const AdcsParamInfo *first = adcs_params_info(0);
-    if (bad == NULL || first == NULL) {
-        return 0xFFFFu;
-    }
-    return (uint16_t)(bad - first);
+    int k = adcs_app_refused_param(a);
+    return k >= 0 ? (uint16_t)k : 0xFFFFu;
 }
 
 int main(void)
@@ -37,7 +34,7 @@ int main(void)
     board_init(&hal);
     adcs_params_default(&params);
     boot.init_status = adcs_app_init(&app, &params);
-    boot.param_index = refused_param_index(boot.init_status, &app.last_param_error);
+    boot.param_index = refused_param_index(&app);
     iwdg_init(WATCHDOG_MS);
     supervisor_init(WATCHDOG_MS);
     cycle_timer_init(CYCLE_HZ);
@@ -47,7 +44,7 @@ int main(void)
         while (!board_cycle_due()) {
             if (board_take_stored_params(&params)) {
                 boot.init_status = adcs_app_init(&app, &params);
-                boot.param_index = refused_param_index(boot.init_status, &app.last_param_error);
+                boot.param_index = refused_param_index(&app);
                 board_started(&boot);
             }
             board_idle();
