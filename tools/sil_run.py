@@ -449,35 +449,38 @@ def load_csv(path):
 
 def load_csv_whole(path):
     """sil.csv -> ({column: array} or None, note or None).  Whole rows only: a last row cut
-    short (the process writing it was killed) is left out and the note says so.  Streamed:
-    the runner's memory does not grow with the text of a long run's CSV."""
+    short (the process writing it was killed) is left out and the note says so.  The whole
+    file in memory: the runner itself uses read_run_csv."""
     import numpy as np
-    with open(path, "rb") as f:
-        header = f.readline().decode("utf-8", errors="replace").strip().split(",")
-        n_lines = 0
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            n_lines += chunk.count(b"\n")
-        size = f.tell()
-        f.seek(max(0, size - 65536))
-        tail = f.read()
-    if header == [""]:
-        return None, ("sil.csv is empty" if size == 0 else None)
-    n_rows = n_lines  # lines ended by a newline, after the header's
-    cut = tail.rsplit(b"\n", 1)[-1] if size and not tail.endswith(b"\n") else b""
-    note = None
-    if cut:
-        note = (f"sil.csv is truncated: its last row has {cut.count(b',') + 1} of "
-                f"{len(header)} fields and no line end (the process writing it stopped "
-                f"mid-row); the summary uses the {n_rows} whole rows")
-    if n_rows == 0:
+    import sil_csv
+    header, n_rows, note = sil_csv.scan(path)
+    if header is None or n_rows == 0:
         return None, note
     try:
-        data = np.loadtxt(path, delimiter=",", skiprows=1, max_rows=n_rows, ndmin=2)
-    except ValueError as e:
-        return None, f"sil.csv has a damaged row ({e})"
-    if data.shape[1] != len(header):
-        return None, f"sil.csv rows have {data.shape[1]} fields, its header {len(header)}"
-    return {h: data[:, i] for i, h in enumerate(header)}, note
+        parts = list(sil_csv.chunks(path, header, n_rows))
+    except sil_csv.DamagedCsv as e:
+        return None, str(e)
+    return {h: np.concatenate([p[h] for p in parts]) for h in header}, note
+
+
+def read_run_csv(path, figures, plot):
+    """One pass over sil.csv in bounded memory: the rows fed to figures (sil_csv.Figures)
+    and, if plot, reduced for the plots -> (plot data or None, note or None)."""
+    import sil_csv
+    header, n_rows, note = sil_csv.scan(path)
+    if header is None or n_rows == 0:
+        return None, note
+    env = sil_csv.Envelope(n_rows) if plot else None
+    try:
+        for c in sil_csv.chunks(path, header, n_rows):
+            figures.feed(c)
+            if env is not None:
+                env.feed(c)
+    except (sil_csv.DamagedCsv, KeyError) as e:
+        figures.__init__(figures.thr, figures.dwell, figures.q_target)  # no figures
+        return None, (str(e) if isinstance(e, sil_csv.DamagedCsv)
+                      else f"sil.csv has no column {e}")
+    return (env.result() if env is not None else None), note
 
 
 _NONFINITE_TOKEN = re.compile(r"(?<![\w.])-?(nan|inf|infinity)(?![\w.])", re.IGNORECASE)
@@ -562,9 +565,35 @@ def live_log_coverage(path, stats, build):
     return round(min(len(seqs), stats["cycles"]) / stats["cycles"], 4)
 
 
-def summarize(csv, stats, name, transport, wall_total_s, modes):
-    """modes: AdcsMode value -> name (tools/adcs_io.py, from firmware/hal/adcs_io.h)."""
+def attitude_target(stats):
+    """-> (q_TO as (w, x, y, z) or None, label).  Wheel scenarios point at the firmware's
+    slew target q_TO (slew.axis_*, slew.angle_deg) once SLEW/POINT is entered; magnetic ones
+    at the orbital frame (the CSV's att_err_deg)."""
     import numpy as np
+    tgt = stats.get("slew_target") or [None]
+    wheel_modes = any(m["to"] in (3, 4) for m in stats.get("mode_transitions", []))
+    if wheel_modes and None not in tgt and any(tgt[:3]):
+        e = np.array(tgt[:3], dtype=float)
+        e /= np.linalg.norm(e)
+        half = math.radians(tgt[3]) / 2
+        q_to = np.array([math.cos(half), *(math.sin(half) * e)])
+        return q_to, (f"slew target: {tgt[3]:g} deg about "
+                      f"({e[0]:.3f}, {e[1]:.3f}, {e[2]:.3f}) from the orbital frame")
+    return None, "orbital frame"
+
+
+def run_figures(stats):
+    """The accumulator of the run's figures from sil.csv (sil_csv.Figures) for this run's
+    detumble switch and attitude target."""
+    import sil_csv
+    thr = math.degrees(stats.get("detumble_threshold_rad_s") or 0.0)
+    dwell = float(stats.get("detumble_dwell_s") or 0.0)
+    return sil_csv.Figures(thr, dwell, attitude_target(stats)[0])
+
+
+def summarize(figs, stats, name, transport, wall_total_s, modes):
+    """figs: run_figures(stats).result() (None without rows); modes: AdcsMode value -> name
+    (tools/adcs_io.py, from firmware/hal/adcs_io.h)."""
     s = {
         "scenario": name,
         "seed": stats.get("seed"),
@@ -585,58 +614,21 @@ def summarize(csv, stats, name, transport, wall_total_s, modes):
              "to": modes.get(m["to"], m["to"])} for m in stats.get("mode_transitions", [])],
         "n_mode_transitions": stats.get("n_mode_transitions"),
     }
-    if csv is None or len(csv["t_s"]) == 0:
+    if figs is None:
         s.update(detumble_time_s=None, final_attitude_error_deg=None,
                  max_attitude_error_last_orbit_deg=None, final_rate_deg_s=None)
         return s
-    t = csv["t_s"]
-    rate = csv["rate_BO_deg_s"]
-    thr = math.degrees(stats.get("detumble_threshold_rad_s") or 0.0)
-    dwell = float(stats.get("detumble_dwell_s") or 0.0)
-    below = rate < thr
-    # First time |omega_rel| stays below the firmware's switch threshold for its dwell time
-    # (mode.rate_low_deg_s, mode.dwell_s): when the DETUMBLE exit condition is first met.
-    s["detumble_time_s"] = None
-    if thr > 0:
-        # run[i] = index of the first row >= i that is not below (len(t) if none)
-        nxt = np.full(len(t) + 1, len(t))
-        for i in range(len(t) - 1, -1, -1):
-            nxt[i] = nxt[i + 1] if below[i] else i
-        for i in np.nonzero(below)[0]:
-            end = t[nxt[i]] if nxt[i] < len(t) else None
-            if end is None or end - t[i] >= dwell:
-                if end is not None or t[-1] - t[i] >= dwell:
-                    s["detumble_time_s"] = float(t[i])
-                    break
-    s["detumble_threshold_deg_s"] = thr
-    s["detumble_dwell_s"] = dwell
-    u = np.unwrap(csv["u_rad"])
-    period = None
-    if len(t) > 2 and u[-1] != u[0]:
-        period = 2 * math.pi * (t[-1] - t[0]) / (u[-1] - u[0])
-    s["orbit_period_s"] = period
-    s["orbits"] = (t[-1] - t[0]) / period if period else None
-    att = csv["att_err_deg"]
-    # Wheel scenarios point at the firmware's slew target q_TO (slew.axis_*, slew.angle_deg)
-    # once SLEW/POINT is entered; magnetic ones at the orbital frame.
-    tgt = stats.get("slew_target") or [None]
-    wheel_modes = any(m["to"] in (3, 4) for m in stats.get("mode_transitions", []))
-    s["attitude_target"] = "orbital frame"
-    if wheel_modes and None not in tgt and any(tgt[:3]):
-        e = np.array(tgt[:3], dtype=float)
-        e /= np.linalg.norm(e)
-        half = math.radians(tgt[3]) / 2
-        q_to = np.array([math.cos(half), *(math.sin(half) * e)])
-        q_bo = np.stack([csv[f"q_BO_{c}"] for c in "wxyz"], axis=1)
-        dot = np.clip(np.abs(q_bo @ q_to), 0.0, 1.0)
-        att = np.degrees(2 * np.arccos(dot))
-        s["attitude_target"] = (f"slew target: {tgt[3]:g} deg about "
-                                f"({e[0]:.3f}, {e[1]:.3f}, {e[2]:.3f}) from the orbital frame")
-    s["final_attitude_error_deg"] = float(att[-1])
-    last = t >= (t[-1] - period) if period else np.ones_like(t, dtype=bool)
-    s["max_attitude_error_last_orbit_deg"] = float(att[last].max())
-    s["final_rate_deg_s"] = float(rate[-1])
-    s["initial_rate_deg_s"] = float(rate[0])
+    # detumble: the first time |omega_rel| stays below the firmware's switch threshold for
+    # its dwell time (mode.rate_low_deg_s, mode.dwell_s), when DETUMBLE's exit is first met
+    s["detumble_time_s"] = figs["detumble_time_s"]
+    s["detumble_threshold_deg_s"] = math.degrees(stats.get("detumble_threshold_rad_s") or 0.0)
+    s["detumble_dwell_s"] = float(stats.get("detumble_dwell_s") or 0.0)
+    s["orbit_period_s"] = figs["orbit_period_s"]
+    s["orbits"] = figs["orbits"]
+    s["attitude_target"] = attitude_target(stats)[1]
+    for k in ("final_attitude_error_deg", "max_attitude_error_last_orbit_deg",
+              "final_rate_deg_s", "initial_rate_deg_s"):
+        s[k] = figs[k]
     return s
 
 
@@ -950,7 +942,10 @@ def run_into(args, name, scn, bins, io, out, work, transport):
         stats["detumble_dwell_s"] = fw_param(bins, scn, "mode.dwell_s") or 0.0
         stats["slew_target"] = [fw_param(bins, scn, f"slew.{k}")
                                 for k in ("axis_x", "axis_y", "axis_z", "angle_deg")]
-    csv, csv_note = load_csv_whole(work / "sil.csv") if (work / "sil.csv").exists() else (None, None)
+    figures = run_figures(stats or {})
+    want_plots = not args.no_plots
+    csv, csv_note = (read_run_csv(work / "sil.csv", figures, want_plots)
+                     if (work / "sil.csv").exists() else (None, None))
 
     interrupted = bool(Stop.sig) and (fail is None or fail.status == Stop.status()) and \
         plant_rc in (None, 5, 128 + Stop.sig, -Stop.sig)
@@ -982,7 +977,7 @@ def run_into(args, name, scn, bins, io, out, work, transport):
             status, code, error = "failed", EXIT_IO, csv_note
 
     if stats:
-        summary = summarize(csv, stats, name, transport, wall, io.modes)
+        summary = summarize(figures.result(), stats, name, transport, wall, io.modes)
         summary["live_log_coverage"] = live_log_coverage(work / "sil_live.lcmlog", stats,
                                                          args.build)
         if args.pil:
@@ -990,7 +985,7 @@ def run_into(args, name, scn, bins, io, out, work, transport):
     else:
         # No run_stats.json (the plant was killed): the time reached is the CSV's last row.
         summary = {"scenario": name, "seed": None, "transport": transport,
-                   "sim_time_s": float(csv["t_s"][-1]) if csv is not None else None,
+                   "sim_time_s": figures.t_last,
                    "wall_time_total_s": round(wall, 3)}
     summary["status"] = status
     summary["error"] = error
