@@ -17,6 +17,11 @@ SCENARIO ?= default
 # Default: the firmware commands coils and wheels only through CAN frames to the TCU model
 # (sim/tcu), as on the flight board; SIL_ARGS= applies its commands to the plant directly.
 SIL_ARGS ?= --can
+# The sim log of `make sil` holds the lockstep exchange (sample, CAN frames, answer) of every
+# SIL_LOG_EVERY-th cycle -- the cycles of sil.csv's rows -- beside all telemetry, events and
+# truth: the default run's outputs 215 MB -> 47 MB.  SIL_LOG_EVERY=1 records every cycle
+# (what tools/sil_run.py does unless told otherwise, and what a firmware replay needs).
+SIL_LOG_EVERY ?= 10
 
 SIL_LCM_SRC   := $(sort $(wildcard sim/lcmtypes/*.lcm))
 SIL_GEN       := $(BUILD)/gen/lcm
@@ -125,7 +130,7 @@ ALL_TARGETS     += $(SIL_BINS)
 EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR)
 
 _sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR) $(IO_JSON)
-	@$(VENV_PY) tools/sil_run.py --build $(BUILD) $(SIL_ARGS) $(SCENARIO)
+	@$(VENV_PY) tools/sil_run.py --build $(BUILD) --sim-log-every $(SIL_LOG_EVERY) $(SIL_ARGS) $(SCENARIO)
 
 bench-sil: $(SIL_BINS) $(SIL_GEN_STAMP) $(IO_JSON)
 	@$(VENV_PY) tools/bench_sil.py --build $(BUILD)

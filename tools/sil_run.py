@@ -295,7 +295,8 @@ def ground_args(args, out):
 def run_processes(args, name, scn, out, bins):
     """Start the processes, wait, return (plant_rc, fw_rc, wall_s)."""
     common = ["--scenario", str(scn), "--out", str(out), "--name", name,
-              "--csv-every", str(args.csv_every), "--timeout-s", str(args.timeout_s)]
+              "--csv-every", str(args.csv_every), "--sim-log-every", str(args.sim_log_every),
+              "--timeout-s", str(args.timeout_s)]
     if args.seed is not None:
         common += ["--seed", str(args.seed)]
     if args.duration_s is not None:
@@ -643,6 +644,10 @@ def main(argv=None):
     ap.add_argument("--duration-s", type=float, help="override the scenario's run length")
     ap.add_argument("--csv-every", type=int, default=10,
                     help="CSV row every N firmware cycles (default 10 = 1 Hz)")
+    ap.add_argument("--sim-log-every", type=int, default=1, metavar="N",
+                    help="the lockstep exchange (sample, CAN frames, answer) of every N-th "
+                         "cycle in sil_sim.lcmlog; telemetry, events and truth always "
+                         "(default 1: every cycle; make sil uses 10)")
     ap.add_argument("--timeout-s", type=float, default=5.0,
                     help="fail when the firmware does not answer within S s (default 5)")
     ap.add_argument("--single-process", action="store_true",
@@ -825,6 +830,8 @@ def write_rejected(out, args, e):
 def run_checked(args, argv):
     if args.csv_every < 1:
         raise SilError("--csv-every must be >= 1", 2)
+    if args.sim_log_every < 1:
+        raise SilError("--sim-log-every must be >= 1", 2)
     name, scn = resolve_scenario(args.scenario)
     if args.pil_reset_at_s is not None and not args.pil:
         raise SilError("--pil-reset-at-s needs --pil", 2)

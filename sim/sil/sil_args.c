@@ -20,6 +20,8 @@ static void usage(FILE *f, const char *prog, int single)
             "  --duration-s S     override the scenario's run length\n"
             "  --csv-every N      CSV row and truth message every N firmware cycles (10)\n"
             "  --no-sim-log       do not write the sim-time LCM log\n"
+            "  --sim-log-every N  the sample, CAN frames and answer of every N-th cycle\n"
+            "                     in the sim log (1: all; telemetry, events, truth as ever)\n"
             "  --truth-attitude   give the firmware the true q_BO (controller-only run)\n"
             "  --can              coils and wheels only through CAN frames (TCU model)\n"
             "  --check            load and validate the scenario, then exit (0 = valid)\n"
@@ -103,6 +105,7 @@ static const OptDef OPTS[] = {
     {"--seed", FOR_ALL, A_SEED, 0, 0, 0},
     {"--duration-s", FOR_ALL, A_DOUBLE, F(ov.duration_s), 1e-3, 1e9},
     {"--csv-every", FOR_ALL, A_INT, F(opt.csv_every), 1, 1e9},
+    {"--sim-log-every", FOR_ALL, A_INT, F(opt.sim_log_every), 1, 1e9},
     {"--tlm-every", FOR_SINGLE, A_INT, F(tlm_every), 0, 1e9},
     {"--retry-ms", FOR_ALL, A_INT, F(lp.retry_ms), 1, 60000},
     {"--timeout-s", FOR_ALL, A_DOUBLE, F(lp.timeout_s), 1e-3, 3600},
@@ -135,6 +138,7 @@ static void set_defaults(SilArgs *a, int single)
     sil_lockstep_params_default(&a->lp);
     a->opt.csv_every = 10;
     a->opt.sim_log = 1;
+    a->opt.sim_log_every = 1;
     a->opt.transport = single ? "memq" : "udpm";
     a->lp.memq = single;
     a->opt.offload_records = single;

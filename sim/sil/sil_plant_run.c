@@ -37,13 +37,15 @@ static int pending_stop_signal(void)
 typedef struct {
     SilLog  *log;
     int64_t *t_us;
+    const int *exchange; /* this cycle's exchange is recorded (--sim-log-every) */
 } RecordCtx;
 
 /* Firmware events, telemetry and CAN frames: into the sim-time log, stamped with the
- * simulated time of the cycle they belong to. */
+ * simulated time of the cycle they belong to (CAN frames only in a recorded exchange). */
 static void on_record(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     RecordCtx *rc = user;
+    if (!*rc->exchange && strcmp(channel, SIL_CH_CAN) == 0) return;
     sil_log_write(rc->log, *rc->t_us, channel, rbuf->data, (int)rbuf->data_size);
 }
 
@@ -239,6 +241,8 @@ typedef struct {
     long                n_sub, n_cycles_run;
     int64_t             period_us;
     int                 csv_every;
+    int                 sim_log_every;
+    int                 log_exchange; /* the current cycle's exchange goes into the log */
     int                 ready;     /**< outputs open and lockstep up: run_finish must close them */
     int                 last_mode;
     SilCoilMean         coil;
@@ -262,6 +266,8 @@ static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t e
     c->n_sub = plan.n_sub;
     c->period_us = plan.period_us;
     c->csv_every = c->opt->csv_every > 0 ? c->opt->csv_every : 10;
+    c->sim_log_every = c->opt->sim_log_every > 0 ? c->opt->sim_log_every : 1;
+    c->log_exchange = 1;
     c->n_cycles_run = plan.n_cycles;
     int status = open_outputs(c->opt, &c->csv, &c->log, err, errlen);
     if (status != SIL_EXIT_OK) return status;
@@ -271,7 +277,7 @@ static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t e
         return SIL_EXIT_FAIL;
     }
     c->ready = 1;
-    c->rctx = (RecordCtx){&c->log, &c->t_now_us};
+    c->rctx = (RecordCtx){&c->log, &c->t_now_us, &c->log_exchange};
     c->rsub = c->log.f ? lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx) : NULL;
     if (c->opt->can) {
         if (silp_can_attach(c->lcm, err, errlen) != 0) {
@@ -311,17 +317,20 @@ static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errle
     *done_cycle = 0;
     make_sample(c->opt, k, c->period_us, &c->coil, &s);
     c->t_now_us = s.t_us;
+    c->log_exchange = k % c->sim_log_every == 0;
 
     const int timed = k % SIL_TIMING_EVERY == 1;
     const double w0 = timed ? sil_wall_s() : 0.0;
     /* Log order = lockstep order: sample, the cycle's frames/events, answer. */
     int status = sil_lockstep_publish(c->ls, &s, err, errlen);
     if (status != SIL_EXIT_OK) return status;
-    sil_log_write(&c->log, s.t_us, SIL_CH_SENSORS, c->ls->sample_raw, c->ls->sample_len);
+    if (c->log_exchange)
+        sil_log_write(&c->log, s.t_us, SIL_CH_SENSORS, c->ls->sample_raw, c->ls->sample_len);
     status = sil_lockstep_wait(c->ls, &s, &out, err, errlen);
     if (timed) c->st->wall_exchange_s += SIL_TIMING_EVERY * (sil_wall_s() - w0);
     if (status != SIL_EXIT_OK) return status;
-    sil_log_write(&c->log, s.t_us, SIL_CH_CYCLE, c->ls->answer_raw, c->ls->answer_len);
+    if (c->log_exchange)
+        sil_log_write(&c->log, s.t_us, SIL_CH_CYCLE, c->ls->answer_raw, c->ls->answer_len);
     silp_apply(&out);
     note_output(c->st, k, s.t_us, &out, &c->last_mode);
     if (k % c->csv_every == 0) record_truth(c->lcm, c->opt, &c->log, k, s.t_us, &c->truth);

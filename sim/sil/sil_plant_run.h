@@ -20,6 +20,9 @@ typedef struct {
     int         csv_every;   /**< CSV row (and truth message) every N cycles */
     int         progress;    /**< progress lines on stderr */
     int         sim_log;     /**< write the sim-time LCM log */
+    int         sim_log_every; /**< the lockstep exchange (sample, CAN frames, answer) of
+                                    every N-th cycle in the sim log; telemetry, events and
+                                    truth at their own rates; 1 = every cycle */
     int         can;         /**< coils and wheels through CAN frames and the TCU model */
     int         truth_att;   /**< give the firmware the true q_BO (ADCS_IN_ATT_EXT) */
     const double *fw_wall_s; /**< single process: the firmware's wall time, for the stats */

@@ -229,3 +229,31 @@ def test_default_full_run_through_can_detumbles_within_1_5_orbits(tmp_path):
     assert s["detumble_time_s"] is not None
     assert s["detumble_time_s"] <= 1.5 * s["orbit_period_s"]
     assert [m["to"] for m in s["mode_transitions"]][:2] == ["DETUMBLE", "STABILIZE"]
+
+
+def test_sim_log_every_keeps_every_nth_exchange_and_all_else(tmp_path):
+    """--sim-log-every 10 (make sil's default): the sample, CAN frames and answer of every
+    10th cycle, and every telemetry, event and truth message of the full record; the CSV
+    and the run itself are untouched."""
+    full, thin = tmp_path / "full", tmp_path / "thin"
+    for out, extra in ((full, []), (thin, ["--sim-log-every", "10"])):
+        r = su.sil_run("--can", "--single-process", "--out", out, "--duration-s", 30,
+                       "--no-plots", *extra, "default")
+        assert r.returncode == 0, r.stderr
+    assert (thin / "sil.csv").read_bytes() == (full / "sil.csv").read_bytes()
+    ev_full, ev_thin = su.read_log(full / "sil_sim.lcmlog"), su.read_log(thin / "sil_sim.lcmlog")
+    exchange = ("ADCS_SENSORS", "ADCS_CYCLE", "CAN_TCU")
+    cycle_of = {}  # t_us -> seq of the exchange, from the full log's samples
+    for t, ch, m in ev_full:
+        if ch == "ADCS_SENSORS":
+            cycle_of[t] = m.seq
+    def raw(m):
+        return m if isinstance(m, bytes) else m.encode()
+    want = [(t, ch, raw(m)) for t, ch, m in ev_full
+            if ch not in exchange or cycle_of.get(t, -1) % 10 == 0]
+    got = [(t, ch, raw(m)) for t, ch, m in ev_thin]
+    assert got == want
+    seqs = [m.seq for _, ch, m in ev_thin if ch == "ADCS_SENSORS"]
+    assert seqs == list(range(0, 300, 10))
+    assert sum(ch == "CAN_TCU" for _, ch, _ in ev_thin) > 50
+    assert (thin / "sil_sim.lcmlog").stat().st_size < 0.3 * (full / "sil_sim.lcmlog").stat().st_size
