@@ -460,6 +460,7 @@ static void sensors_step(AdcsApp *a, const AdcsSensorInput *in, Vec3f *h_B, bool
 {
     uint64_t t = in->t_us;
     /* The gyro first: the magnetometer's spike check carries its last reading by this rate. */
+    gyro_proc_torqued(&a->gyro, a->torqued);
     (void)gyro_proc_update(&a->gyro, &a->d.gyroP, in->gyro_B, (in->valid & ADCS_IN_GYRO) != 0u, t);
     mag_step(a, in, t);
     if (a->mag.valid) {
@@ -779,6 +780,16 @@ static void command_actuators(AdcsApp *a, uint8_t mode, const LawInput *li, cons
         (void)wheel_command(&a->act, &a->d.wheelP, li->h_B, lo->hdot, wheels, &a->wheel);
     }
     a->coils_were_on = a->coil.enable != 0u;
+    /* Our own torques: coils driven or a wheel voltage within the last magnetic period (the
+     * coils-off window included).  Without them the gyro's repeats are no frozen evidence. */
+    if (a->coil.enable != 0u ||
+        (a->wheel.enable != 0u &&
+         v3_norm(v3_make(a->wheel.voltage[0], a->wheel.voltage[1], a->wheel.voltage[2])) > 0.0f)) {
+        a->t_torque_us = li->t;
+        a->torque_seen = true;
+    }
+    a->torqued = a->torque_seen &&
+                 secs(li->t, a->t_torque_us) <= a->d.winP.period_s + a->active.cycle_period_s;
     for (int i = 0; i < 3; i++) {
         a->i_cmd_prev.v[i] = a->coil.enable ? a->coil.duty[i] * a->d.coilP.v_supply / a->d.coilP.res_ohm[i] : 0.0f;
     }

@@ -129,6 +129,10 @@ typedef struct {
     bool     mismatch_active;
     uint64_t t_mismatch_us;
     Vec3f    i_cmd_prev;       /**< [A] coil currents commanded last cycle */
+    bool     torqued;          /**< our actuators torqued the body within the last magnetic
+                                    period (the gyro's frozen check counts only then) */
+    bool     torque_seen;
+    uint64_t t_torque_us;      /**< last cycle with coils driven or a wheel voltage */
     bool     coils_were_on;
     /* magnetic period (coils-off window): see firmware/core/sensors/sensors.h */
     uint32_t mtq_phase;        /**< firmware cycles since the period's clean sample */

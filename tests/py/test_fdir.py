@@ -69,6 +69,9 @@ def test_coil_open_can(tmp_path):
     assert t is not None and t - 30.0 <= 3.0 + 2.0  # coil.fault_s + one magnetic period
     assert mode_at(rows, t) == SAFE
     assert all(m == SAFE and f & F_ACT for tt, m, f in rows if tt >= t)  # latched until ground
+    # the coils off, paper000_fig2's noise-free gyro reads a torque-free spin bit for bit:
+    # no torque acted, so its repeats are no frozen evidence (it was declared lost at ~65 s)
+    assert first(rows, lambda m, f: f & F_GYRO_LOST) is None
 
 
 def test_tcu_silent_and_reboot_can(tmp_path):

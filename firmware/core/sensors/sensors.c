@@ -31,7 +31,7 @@ AdcsStatus sens_check_vec(const SensCheckParams *p, SensCounters *c, Vec3f x, bo
     if (rep != NULL && p->max_repeats > 0u) {
         /* bitwise comparison: exact repeats only (no float ==) */
         if (rep->have && memcmp(&rep->last, &x, sizeof x) == 0) {
-            if (++rep->repeats > p->max_repeats) {
+            if (!rep->hold && ++rep->repeats > p->max_repeats) {
                 c->frozen++;
                 return ADCS_E_RANGE;
             }
@@ -170,6 +170,11 @@ void gyro_proc_reset(GyroProcState *s)
     SensCounters keep = s->cnt;
     *s = (GyroProcState){0};
     s->cnt = keep;
+}
+
+void gyro_proc_torqued(GyroProcState *s, bool torqued)
+{
+    s->rep.hold = !torqued;
 }
 
 AdcsStatus gyro_proc_update(GyroProcState *s, const GyroProcParams *p, Vec3f raw_B, bool flag,

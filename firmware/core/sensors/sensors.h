@@ -57,6 +57,9 @@ typedef struct {
     Vec3f    last;
     uint32_t repeats;
     bool     have;
+    bool     hold;   /**< the caller's word that nothing could change the next reading (a
+                          rate with no torque acting): a repeat then neither counts nor
+                          resets -- it is no evidence of a frozen sensor */
 } SensRepeat;
 
 /** Validate one vector sample; counts the reason and returns ADCS_OK / ADCS_E_INVALID /
@@ -130,6 +133,10 @@ AdcsStatus gyro_proc_params_check(const GyroProcParams *p);
 void       gyro_proc_reset(GyroProcState *s);
 AdcsStatus gyro_proc_update(GyroProcState *s, const GyroProcParams *p, Vec3f raw_B, bool flag,
                             uint64_t t_us);
+/** Whether a torque acted on the body since the last reading (the caller's actuators): without
+ *  one a torque-free spin's rate may stay bit-identical, so repeats do not count as frozen
+ *  (a noise-free gyro in SAFE would otherwise be declared lost). */
+void       gyro_proc_torqued(GyroProcState *s, bool torqued);
 
 /* ---------------------------------------------------------------- coils-off window */
 typedef struct {

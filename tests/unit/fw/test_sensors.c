@@ -139,6 +139,33 @@ START_TEST(test_frozen_reading_rejected)
 }
 END_TEST
 
+/* A torque-free body may hold its rate bit for bit: while the caller says no torque acted,
+ * repeats neither count nor reset; once torqued, the count goes on from where it was. */
+START_TEST(test_gyro_repeats_count_only_when_torqued)
+{
+    GyroProcParams p = {{1.0f, 0.0f, 2.0f, 5u}, v3_zero(), 1.0f};
+    GyroProcState s = {0};
+    gyro_proc_reset(&s);
+    Vec3f w = v3_make(0.01f, -0.02f, 0.03f);
+    uint64_t t = 1000000u;
+    gyro_proc_torqued(&s, true);
+    for (uint32_t k = 0; k < 3; k++, t += 100000u) { /* first + 2 repeats */
+        ck_assert_int_eq(gyro_proc_update(&s, &p, w, true, t), ADCS_OK);
+    }
+    gyro_proc_torqued(&s, false);
+    for (uint32_t k = 0; k < 1000; k++, t += 100000u) { /* a torque-free spin: never frozen */
+        ck_assert_int_eq(gyro_proc_update(&s, &p, w, true, t), ADCS_OK);
+    }
+    ck_assert_uint_eq(s.cnt.frozen, 0);
+    gyro_proc_torqued(&s, true);
+    for (uint32_t k = 0; k < 3; k++, t += 100000u) { /* repeats 3, 4, 5: still tolerated */
+        ck_assert_int_eq(gyro_proc_update(&s, &p, w, true, t), ADCS_OK);
+    }
+    ck_assert_int_eq(gyro_proc_update(&s, &p, w, true, t), ADCS_E_RANGE); /* the 6th */
+    ck_assert_uint_eq(s.cnt.frozen, 1);
+}
+END_TEST
+
 /* The field seen by a body turning at constant rate w about a fixed axis, exactly (Rodrigues,
  * double): b_B(t) = R(-|w| t) b0, the truth the spike check's second-order carry is held to. */
 static Vec3f rotating_field(const double b0[3], const double axis[3], double rate, double t)
@@ -251,6 +278,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_gyro_lpf_frequency_response);
     tcase_add_test(tc, test_gap_reprimes);
     tcase_add_test(tc, test_frozen_reading_rejected);
+    tcase_add_test(tc, test_gyro_repeats_count_only_when_torqued);
     tcase_add_test(tc, test_coil_window);
     tcase_add_test(tc, test_mag_spike_refused_by_rate_carry);
     suite_add_tcase(s, tc);
