@@ -22,6 +22,7 @@ void sil_lockstep_params_default(SilLockstepParams *p)
     p->first_timeout_s = 20.0;
     p->memq = 0;
     p->answers_published = NULL;
+    p->stop_pending = NULL;
 }
 
 /* memq: our own sample came through the queue, so everything queued before it has too. */
@@ -168,6 +169,11 @@ int sil_lockstep_wait(SilLockstep *ls, const adcs_sensor_sample_t *s,
             return SIL_EXIT_PROTOCOL;
         }
         if (answer_complete(ls)) break;
+        if (ls->p.stop_pending && (ls->stop_signal = ls->p.stop_pending()) != 0) {
+            snprintf(err, errlen, "while waiting for the firmware's answer to seq %d",
+                     (int)s->seq);
+            return SIL_EXIT_SIGNAL;
+        }
         double now = sil_wall_s();
         if (t_start < 0.0) {
             t_start = now;

@@ -26,6 +26,9 @@ typedef struct {
     const uint32_t *answers_published; /**< memq, optional: the in-process firmware's
                                  count of answers it published; while it is ahead of the
                                  answers dispatched to us, one is queued: no poll() either */
+    int  (*stop_pending)(void); /**< optional: the stop signal pending (0 = none), asked
+                                 while an answer is late -- a hung firmware must not keep a
+                                 Ctrl-C waiting for the timeout (the caller blocks SIGINT) */
 } SilLockstepParams;
 
 typedef struct {
@@ -42,6 +45,7 @@ typedef struct {
     /* statistics */
     uint64_t n_exchanges, n_republish, n_duplicate, n_bad;
     int32_t  protocol_error_seq;      /**< >= 0: an answer from the future arrived */
+    int      stop_signal;             /**< the signal that ended a wait (SIL_EXIT_SIGNAL) */
     int      sample_delivered;        /**< memq: the sample in flight was dispatched */
     uint32_t answers_seen;            /**< every message dispatched on the answer channel */
     lcm_subscription_t *sub, *sub_self;

@@ -400,6 +400,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
     sigaddset(&stop_sigs, SIGINT);
     sigaddset(&stop_sigs, SIGTERM);
     const int masked = stop && sigprocmask(SIG_BLOCK, &stop_sigs, &old_mask) == 0;
+    if (masked) ls.p.stop_pending = pending_stop_signal;
     const double t0 = sil_wall_s();
     double t_next_progress = t0 + 1.0;
     long k;
@@ -414,6 +415,15 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         }
         int done;
         status = run_cycle(&c, k, &done, err, errlen);
+        if (status == SIL_EXIT_SIGNAL) { /* during a late answer: cycle k is not whole */
+            *stop = ls.stop_signal;
+            char during[128];
+            snprintf(during, sizeof during, "%s", err);
+            snprintf(err, errlen, "stopped by %s at t = %.1f s (after %ld whole cycles), %s",
+                     *stop == SIGINT ? "SIGINT" : "SIGTERM", 1e-6 * (double)(k * c.period_us),
+                     k, during);
+            break;
+        }
         if (status != SIL_EXIT_OK) {
             k += done; /* a failed integration still counts its cycle */
             break;

@@ -34,6 +34,8 @@ int fwb_open(const char *scenario_path, char *err, size_t errlen)
 int fwb_cycle(const AdcsSensorInput *in, AdcsCycleOutput *out)
 {
     if (g.hang_at >= 0 && (long)in->seq >= g.hang_at) {
+        fprintf(stderr, "standin_fw: hung at seq %ld\n", (long)in->seq); /* tests wait for it */
+        fflush(stderr);
         for (;;) pause(); /* a hung firmware: never answers */
     }
     const float kgain = 1.0e5f; /* [A m^2 s / T] */

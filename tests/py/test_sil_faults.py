@@ -145,6 +145,45 @@ def test_interrupt_two_process_sigterm(tmp_path):
     interrupt(tmp_path, signal.SIGTERM)
 
 
+def test_ctrl_c_while_the_firmware_hangs_ends_the_run_now(tmp_path):
+    """The plant blocks SIGINT while its cycles run; waiting on a hung firmware it still asks
+    for the signal, so Ctrl-C ends the run at once (exit 130, the wait named), not after the
+    lockstep's timeout (600 s here: the test's own bound is 120 s)."""
+    import threading
+    out = tmp_path / "o"
+    env = dict(os.environ, ADCS_STANDIN_FW_HANG_AT="57")
+    cmd = [su.PY, str(su.RUNNER), "--build", str(su.BUILD), "--no-plots", "--standin",
+           "--out", str(out), "--duration-s", "60", "--timeout-s", "600", str(su.STANDIN_SCN)]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=env, start_new_session=True)
+    lines, hung = [], threading.Event()
+
+    def read():
+        for ln in p.stderr:
+            lines.append(ln)
+            if "standin_fw: hung at seq 57" in ln:
+                hung.set()
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    try:
+        assert hung.wait(120), "".join(lines)
+        os.killpg(p.pid, signal.SIGINT)
+        p.wait(timeout=120)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+    reader.join(10)
+    err = "".join(lines)
+    assert_clean(err)
+    assert p.returncode == 130, err
+    s = su.summary(out)
+    assert s["status"] == "interrupted", s
+    assert "waiting for the firmware's answer to seq 57" in s["error"], s
+    assert "after 57 whole cycles" in s["error"], s
+    check_whole_outputs(out, s)
+
+
 @needs_real
 def test_second_run_into_the_same_out_is_refused(tmp_path):
     out = tmp_path / "o"
