@@ -16,3 +16,11 @@ $(BUILD)/$(1)/lib/libscenario.a: $(patsubst %.c,$(BUILD)/$(1)/obj/%.o,$(SIM_SCEN
 	rm -f $$@ && ar rcs $$@ $$^
 endef
 $(foreach v,$(VARIANTS),$(eval $(call SIM_LIB_RULE,$(v))))
+
+# The plant's SGP4 as a command-line printer, for the test against the python sgp4 oracle
+# (tests/py/test_sgp4_oracle.py).
+SGP4_PRINT := $(BUILD)/host/tools/sgp4_print
+$(SGP4_PRINT): $(BUILD)/host/obj/tools/sgp4_print.o $(BUILD)/host/lib/libplant.a
+	@mkdir -p $(@D)
+	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
+ALL_TARGETS += $(SGP4_PRINT)

@@ -75,6 +75,16 @@ struct PlantConfig {
     double          stand_phi0_rad;  /**< [rad] initial turn angle */
     double          stand_phidot0_rad_s; /**< [rad/s] initial turn rate */
 
+    /* Orbit from a TLE (scenario orbit.tle / orbit.tle_file): the two lines as given and
+     * SGP4's state at the TLE epoch in N (sgp4.h: the TEME -> N treatment and its error).
+     * orbit then holds that state's osculating elements (orbit_rv.h) and orbit.epoch_jd the
+     * TLE epoch, so the element-based orbit starts from exactly orbit_r0_N, orbit_v0_N (its
+     * velocity too when orbit.j2 is false; with J2 the secular rates add ~1 m/s). */
+    bool            tle_given;
+    char            tle_line[2][72];
+    double          orbit_r0_N[3];   /**< [m] position at the epoch (tle_given) */
+    double          orbit_v0_N[3];   /**< [m/s] velocity at the epoch (tle_given) */
+
     /* initial state */
     PlantAttInit    att_init;
     double          q_BO0[4];        /**< scalar-first, used when att_init = QUAT_BO */

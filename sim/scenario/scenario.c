@@ -77,12 +77,12 @@ static const Unit *const UNITS[U_COUNT] = {
     UN_VISC};
 
 /* ---------------------------------------------------------------- key table */
-typedef enum { T_NUM, T_INT, T_BOOL, T_WORD, T_PATH } KType;
+typedef enum { T_NUM, T_INT, T_BOOL, T_WORD, T_PATH, T_TLE } KType;
 typedef enum { D_PC, D_RC } KDest;
 typedef enum {
     SP_NONE, SP_ALTITUDE, SP_DURATION, SP_EULER, SP_QBO, SP_OMEGA_BO, SP_OMEGA_BN,
     SP_INERTIA_DIAG, SP_INERTIA_PROD, SP_FIELD_MODEL, SP_FIELD_HOLD, SP_SEED, SP_NMAX,
-    SP_FAULT_KIND, SP_STAND_MODEL
+    SP_FAULT_KIND, SP_STAND_MODEL, SP_TLE, SP_TLE_FILE, SP_ORBIT_EL
 } KSpecial;
 
 typedef struct {
@@ -118,15 +118,20 @@ static const KeyDef KEYS[] = {
     {"run.seed", T_INT, U_DIMLESS, 1, 0, 18446744073709551615.0, RC(seed), 0, SP_SEED, NULL},
 
     {"orbit.altitude", T_NUM, U_LENGTH, 1, 100e3, 100000e3, PC(orbit.a_m), 0, SP_ALTITUDE, NULL},
-    {"orbit.eccentricity", T_NUM, U_DIMLESS, 1, 0.0, 0.99, PC(orbit.e), 0, SP_NONE, NULL},
-    {"orbit.inclination", T_NUM, U_ANGLE, 1, 0.0, SCN_PI, PC(orbit.i_rad), 0, SP_NONE, NULL},
-    {"orbit.raan", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(orbit.raan_rad), 0, SP_NONE, NULL},
-    {"orbit.arg_perigee", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(orbit.argp_rad), 0, SP_NONE,
+    {"orbit.eccentricity", T_NUM, U_DIMLESS, 1, 0.0, 0.99, PC(orbit.e), 0, SP_ORBIT_EL, NULL},
+    {"orbit.inclination", T_NUM, U_ANGLE, 1, 0.0, SCN_PI, PC(orbit.i_rad), 0, SP_ORBIT_EL, NULL},
+    {"orbit.raan", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(orbit.raan_rad), 0, SP_ORBIT_EL,
      NULL},
-    {"orbit.mean_anomaly", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(orbit.m0_rad), 0, SP_NONE,
-     NULL},
+    {"orbit.arg_perigee", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(orbit.argp_rad), 0,
+     SP_ORBIT_EL, NULL},
+    {"orbit.mean_anomaly", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(orbit.m0_rad), 0,
+     SP_ORBIT_EL, NULL},
     {"orbit.j2", T_BOOL, U_NONE, 1, 0, 0, PC(orbit.j2), 0, SP_NONE, NULL},
-    {"orbit.epoch", T_NUM, U_JD, 1, 2415020.5, 2488069.5, PC(orbit.epoch_jd), 0, SP_NONE, NULL},
+    {"orbit.epoch", T_NUM, U_JD, 1, 2415020.5, 2488069.5, PC(orbit.epoch_jd), 0, SP_ORBIT_EL, NULL},
+    /* The whole orbit and its epoch from a TLE (SGP4 at the TLE epoch, sgp4.h): either the
+     * two lines separated by '|' or a file holding them (an optional name line first). */
+    {"orbit.tle", T_TLE, U_NONE, 1, 0, 0, PC(tle_line), 0, SP_TLE, "orbit.tle"},
+    {"orbit.tle_file", T_PATH, U_NONE, 1, 0, 0, PC(tle_line), 0, SP_TLE_FILE, "orbit.tle"},
 
     {"field.model", T_WORD, U_NONE, 1, 0, 0, PC(field_model), 0, SP_FIELD_MODEL, NULL},
     {"field.igrf_file", T_PATH, U_NONE, 1, 0, 0, PC(igrf_path), 0, SP_NONE, NULL},
@@ -652,8 +657,70 @@ static int apply_bool(Ctx *c, const Where *w, const KeyDef *k, const char *word)
     return 0;
 }
 
+/* The two lines of a TLE into the configuration (the orbit from them in finish(): it wins
+ * over elements an included file set, wherever the include line is). */
+static int apply_tle_lines(Ctx *c, const Where *w, char *l1, char *l2)
+{
+    char *ln[2] = {trim(l1), trim(l2)};
+    for (int k = 0; k < 2; k++) {
+        if (strlen(ln[k]) >= sizeof c->pc.tle_line[k]) {
+            return fail(c, w, "TLE line %d: bad length (a TLE line has 69 columns)", k + 1);
+        }
+        snprintf(c->pc.tle_line[k], sizeof c->pc.tle_line[k], "%s", ln[k]);
+    }
+    c->pc.tle_given = true;
+    return 0;
+}
+
+/* orbit.tle = <line 1> | <line 2> (the value untokenized: the lines hold blanks) */
+static int apply_tle_text(Ctx *c, const Where *w, char *val)
+{
+    char *bar = strchr(val, '|');
+    if (bar == NULL || strchr(bar + 1, '|') != NULL) {
+        return fail(c, w, "expected '<line 1> | <line 2>'");
+    }
+    *bar = '\0';
+    return apply_tle_lines(c, w, val, bar + 1);
+}
+
+/* orbit.tle_file: the lines starting "1 " and "2 ", an optional name line before them. */
+static int apply_tle_file(Ctx *c, const Where *w, const char *word)
+{
+    char path[PLANT_PATH_MAX], buf[3][SCN_LINE_MAX];
+    if (resolve_path(w->file, word, path, sizeof path) != 0) {
+        return fail(c, w, "path too long");
+    }
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        return fail(c, w, "cannot open %s: %s", path, strerror(errno));
+    }
+    int n = 0;
+    char line[SCN_LINE_MAX];
+    while (fgets(line, sizeof line, fp) != NULL) {
+        char *t = trim(line);
+        if (*t == '\0') {
+            continue;
+        }
+        if (n == 3) {
+            n = 4;
+            break;
+        }
+        snprintf(buf[n++], sizeof buf[0], "%s", t);
+    }
+    fclose(fp);
+    int first = n == 3 ? 1 : 0; /* three lines: the first is the satellite's name */
+    if (n != 2 && n != 3) {
+        return fail(c, w, "%s: expected a TLE (two lines, or a name line and two lines), got %s",
+                    path, n > 3 ? "more than three lines" : "fewer than two lines");
+    }
+    return apply_tle_lines(c, w, buf[first], buf[first + 1]);
+}
+
 static int apply_path(Ctx *c, const Where *w, const KeyDef *k, const char *word)
 {
+    if (k->sp == SP_TLE_FILE) {
+        return apply_tle_file(c, w, word);
+    }
     if (resolve_path(w->file, word, (char *)dest_ptr(c, k), PLANT_PATH_MAX) != 0) {
         return fail(c, w, "path too long");
     }
@@ -883,6 +950,14 @@ static int parse_line(Ctx *c, char *line, const char *fname, int lineno, int dep
         p->line = lineno;
         return 0;
     }
+    for (int i = 0; i < N_KEYS; i++) {
+        if (KEYS[i].type == T_TLE && strcmp(KEYS[i].key, key) == 0) {
+            if (note_seen(c, &w, KEYS[i].group) != 0) {
+                return -1;
+            }
+            return apply_tle_text(c, &w, val);
+        }
+    }
     char *tok[SCN_TOK_MAX + 1];
     int ntok = tokenize(val, tok, SCN_TOK_MAX);
     if (ntok > SCN_TOK_MAX) {
@@ -964,6 +1039,40 @@ static void name_from_path(const char *path, char *out, size_t n)
     out[len] = '\0';
 }
 
+static const Seen *find_seen(const Ctx *c, const char *name)
+{
+    for (int i = 0; i < c->n_seen; i++) {
+        if (strcmp(c->seen[i].key, name) == 0) {
+            return &c->seen[i];
+        }
+    }
+    return NULL;
+}
+
+/* A TLE sets the whole orbit and its epoch: it overrides the elements of an included file,
+ * an element key in the TLE's own file (or one including it) contradicts it.  Then the
+ * orbit from the TLE, through the plant. */
+static int apply_tle_orbit(Ctx *c)
+{
+    const Seen *t = find_seen(c, "orbit.tle");
+    Where wt = {t ? t->file : "?", t ? t->line : 0, "orbit.tle", 0};
+    for (int i = 0; i < N_KEYS; i++) {
+        const Seen *s = find_seen(c, KEYS[i].key);
+        if (s != NULL && t != NULL && s->depth <= t->depth &&
+            (KEYS[i].sp == SP_ORBIT_EL || KEYS[i].sp == SP_ALTITUDE)) {
+            Where w = {s->file, s->line, KEYS[i].key, 0};
+            return fail(c, &w, "conflicts with the TLE at %s:%d (it sets the whole orbit and "
+                               "its epoch)", t->file, t->line);
+        }
+    }
+    char e2[SCN_ERR_MAX];
+    if (c->plant != NULL && c->plant->orbit_from_tle(c->pc.tle_line[0], c->pc.tle_line[1], &c->pc,
+                                                     e2, (int)sizeof e2) != 0) {
+        return fail(c, &wt, "%s", e2);
+    }
+    return 0;
+}
+
 static int finish(Ctx *c, const char *fname, PlantConfig *pc, RunConfig *rc)
 {
     Where w = {fname, 0, "", 0};
@@ -980,6 +1089,9 @@ static int finish(Ctx *c, const char *fname, PlantConfig *pc, RunConfig *rc)
                 fl->f[k].duration_s = 1e12; /* not given: to the end of the run */
             }
         }
+    }
+    if (c->pc.tle_given && apply_tle_orbit(c) != 0) {
+        return -1;
     }
     if (c->plant != NULL) {
         double period = 2.0 * SCN_PI / c->plant->mean_motion(c->pc.orbit.a_m);
@@ -1089,7 +1201,10 @@ void scenario_list_keys(FILE *f)
             unit_list(k->uc, ul, sizeof ul);
             fprintf(f, "%-28s %-5d %-40s [%g, %g]\n", k->key, k->count, ul, k->min, k->max);
         } else {
-            const char *what = k->type == T_BOOL ? "true | false" : (k->type == T_PATH ? "path" : "");
+            const char *what = k->type == T_BOOL ? "true | false"
+                               : k->type == T_PATH ? "path"
+                               : k->type == T_TLE  ? "<TLE line 1> | <TLE line 2>"
+                                                   : "";
             if (k->type == T_WORD) {
                 word_list(words_of(k), ul, sizeof ul);
                 what = ul;
@@ -1131,6 +1246,13 @@ static bool not_the_form_in_use(const PlantConfig *pc, const KeyDef *k)
     case SP_OMEGA_BO:
     case SP_OMEGA_BN:
         return (k->sp == SP_OMEGA_BN) != (pc->rate_frame == PLANT_RATE_INERTIAL);
+    case SP_ALTITUDE: /* a TLE is written as the TLE, not as the elements it gave */
+    case SP_ORBIT_EL:
+        return pc->tle_given;
+    case SP_TLE:
+        return !pc->tle_given;
+    case SP_TLE_FILE: /* its lines are written as orbit.tle */
+        return true;
     default:
         return false;
     }
@@ -1199,7 +1321,9 @@ static int write_words_and_ints(FILE *f, const PlantConfig *pc, const RunConfig 
 static void write_plain(FILE *f, const PlantConfig *pc, const RunConfig *rc, const KeyDef *k)
 {
     const void *d = cdest(pc, rc, k);
-    if (k->type == T_BOOL) {
+    if (k->type == T_TLE) {
+        fprintf(f, "%s = %s | %s\n", k->key, pc->tle_line[0], pc->tle_line[1]);
+    } else if (k->type == T_BOOL) {
         bool b;
         memcpy(&b, d, sizeof b);
         fprintf(f, "%s = %s\n", k->key, b ? "true" : "false");

@@ -65,6 +65,10 @@ typedef struct {
     void (*defaults)(PlantConfig *pc);                          /**< values before the file */
     int (*check)(const PlantConfig *pc, char *err, int err_len); /**< cross-key check, 0 = ok */
     double (*mean_motion)(double a_m); /**< [rad/s] of semi-major axis a_m [m]: `orbit` durations */
+    /** The orbit from a TLE's two lines: pc's orbit elements (all but j2), epoch and
+     *  orbit_r0_N/orbit_v0_N; 0, or -1 with the reason in err. */
+    int (*orbit_from_tle)(const char *line1, const char *line2, PlantConfig *pc, char *err,
+                          int err_len);
 } ScnPlantOps;
 
 /** The parser over `plant`.  plant = NULL: every line is still checked against the key

@@ -1,6 +1,6 @@
 /* Check suite for sim/scenario/scenario: every error path names file, line and key and leaves
  * the outputs untouched; unit conversions; fw.* pass-through; includes and overrides; the
- * four shipped scenarios load, carry the papers' numbers and round-trip through
+ * shipped scenarios load, carry the papers' numbers and round-trip through
  * scenario_write. */
 #include <check.h>
 #include <math.h>
@@ -257,7 +257,9 @@ START_TEST(test_include_and_override)
 END_TEST
 
 /* ---------------------------------------------------------------- shipped scenarios */
-static const char *const SHIPPED[] = {"default", "paper000_fig2", "stand", "paper001_slew"};
+static const char *const SHIPPED[] = {"default", "paper000_fig2", "stand", "paper001_slew",
+                                      "tle_sso"};
+#define N_SHIPPED ((int)(sizeof SHIPPED / sizeof SHIPPED[0]))
 
 static void load_shipped(const char *name)
 {
@@ -281,7 +283,7 @@ static char *slurp(const char *path)
 
 START_TEST(test_shipped_round_trip)
 {
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i < N_SHIPPED; i++) {
         load_shipped(SHIPPED[i]);
         static PlantConfig pc1, pc2;
         static RunConfig rc1, rc2;
