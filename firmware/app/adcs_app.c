@@ -263,6 +263,32 @@ AdcsStatus adcs_app_set_param(AdcsApp *app, const char *name, float value, AdcsP
     return st;
 }
 
+AdcsStatus adcs_app_set_params(AdcsApp *app, const char *const names[], const float values[],
+                               int n, AdcsParamError *err)
+{
+    AdcsParamError local;
+    if (err == NULL) {
+        err = &local;
+    }
+    AdcsParams cand = app->staged_ready ? app->staged : app->active;
+    AdcsStatus st = (names != NULL && values != NULL && n > 0) ? ADCS_OK : ADCS_E_PARAM;
+    if (st != ADCS_OK) {
+        err->code = st;
+        err->name = "";
+        err->value = 0.0f;
+        err->why = "empty command";
+    }
+    for (int i = 0; st == ADCS_OK && i < n; i++) {
+        st = adcs_params_set(&cand, names[i], values[i], err);
+    }
+    if (st == ADCS_OK) {
+        return adcs_app_load_params(app, &cand, err);
+    }
+    app->cnt.param_rejects++;
+    app->last_param_error = *err;
+    return st;
+}
+
 void adcs_app_command_mode(AdcsApp *app, uint8_t mode) { app->cmd_mode = mode; }
 
 void adcs_app_clear_faults(AdcsApp *app)

@@ -196,6 +196,12 @@ AdcsStatus adcs_app_step_hal(AdcsApp *app, const AdcsHal *hal);
 AdcsStatus adcs_app_set_param(AdcsApp *app, const char *name, float value, AdcsParamError *err);
 /** Ground: stage a complete set (validated whole). */
 AdcsStatus adcs_app_load_params(AdcsApp *app, const AdcsParams *params, AdcsParamError *err);
+/** Ground: set n parameters by name as one command, all or nothing (e.g. an orbit's elements,
+ *  whose cross-checks hold only together).  Each value is range-checked, then the whole set;
+ *  a refusal changes nothing, counts one cnt.param_rejects and names the offending parameter
+ *  in *err; an accepted command is staged and swapped in at the next cycle boundary. */
+AdcsStatus adcs_app_set_params(AdcsApp *app, const char *const names[], const float values[],
+                               int n, AdcsParamError *err);
 /** Ground: request a mode (AdcsMode); evaluated next cycle, refused if its preconditions fail. */
 void adcs_app_command_mode(AdcsApp *app, uint8_t mode);
 /** Ground: clear the latched actuator fault. */

@@ -16,6 +16,10 @@
  *    not in the key's class, a value out of range, a wrong count of numbers, an unknown key
  *    or a key given twice in one file is an error naming file, line and key.  A file may
  *    override (once) a key that one of its includes set.
+ *  - `orbit.tle = <line 1> | <line 2>` (or `orbit.tle_file = path`, two lines or a name line
+ *    and two) sets the whole orbit and its epoch from SGP4 at the TLE epoch (plant/sgp4.h):
+ *    the checksums and fields are checked, an orbit.* element key beside it is an error
+ *    (one in an included file is overridden), orbit.j2 stays its own key.
  *  - `fw.<name> = <text>` lines are not interpreted: they are kept, with file and line, for
  *    the SIL harness to hand to the firmware's parameter table, which validates them.
  *  Parsing fills temporaries and copies to the caller only when everything (including

@@ -4,6 +4,7 @@
 #include "scenario/scenario.h"
 
 #include <stdio.h>
+#include <string.h>
 
 #include "plant/orbit.h"
 #include "plant/orbit_rv.h"
@@ -26,6 +27,7 @@ static int orbit_from_tle(const char *l1, const char *l2, PlantConfig *pc, char 
         return -1;
     }
     OrbitElements el;
+    memset(&el, 0, sizeof el); /* its padding is copied into pc: compared bytewise */
     if (orbit_elements_from_rv(EARTH_MU_M3_S2, r, v, jd, &el) != 0) {
         snprintf(err, (size_t)err_len, "TLE: the state at the epoch is not a bound orbit");
         return -1;

@@ -39,6 +39,10 @@ static void usage(FILE *f, const char *prog, int single)
                    "                     DETUMBLE, STABILIZE, SLEW, POINT) at the first cycle\n"
                    "                     at or after T s, once more next cycle if refused\n"
                    "                     (repeatable, up to 8)\n"
+                   "  --command-params T:NAME=V[,NAME=V...]  ground-command a parameter set\n"
+                   "                     (names as firmware/app/adcs_params.h) at the first cycle\n"
+                   "                     at or after T s, all or nothing (repeatable, up to 8;\n"
+                   "                     tools/tle_uplink.py writes the orbit's)\n"
                    "  --plan FILE        the slew plan the firmware made on entering SLEW (JSON)\n"
                    "  --through-end      also fly and record the cycle at t = duration (a run of\n"
                    "                     D s otherwise ends with the cycle at D - one cycle)\n"
@@ -69,6 +73,7 @@ typedef enum {
     A_NO_HELPERS, /* flag: no helper processes, so no offloaded records either */
     A_STR,        /* the value itself */
     A_GROUND_CMD, /* appended to ground_cmd[] */
+    A_GROUND_PARAMS, /* appended to ground_params[] */
     A_SEED,       /* non-negative integer: the seed override */
     A_DOUBLE,     /* number in [lo, hi] into a double field */
     A_INT         /* number in [lo, hi] into an int field (truncated) */
@@ -100,6 +105,7 @@ static const OptDef OPTS[] = {
     {"--plan", FOR_SINGLE, A_STR, F(plan_path), 0, 0},
     {"--fw-stats", FOR_SINGLE, A_STR, F(fw_stats_path), 0, 0},
     {"--command-mode", FOR_SINGLE, A_GROUND_CMD, 0, 0, 0},
+    {"--command-params", FOR_SINGLE, A_GROUND_PARAMS, 0, 0, 0},
     {"--seed", FOR_ALL, A_SEED, 0, 0, 0},
     {"--duration-s", FOR_ALL, A_DOUBLE, F(ov.duration_s), 1e-3, 1e9},
     {"--csv-every", FOR_ALL, A_INT, F(opt.csv_every), 1, 1e9},
@@ -190,6 +196,14 @@ static int apply_opt(SilArgs *a, const OptDef *d, const char *v, const char *pro
         return 0;
     case A_GROUND_CMD:
         return add_ground_cmd(a, prog, v);
+    case A_GROUND_PARAMS:
+        if (a->n_ground_params >= SIL_MAX_GROUND_CMDS) {
+            fprintf(stderr, "%s: --command-params: at most %d commands\n", prog,
+                    SIL_MAX_GROUND_CMDS);
+            return -1;
+        }
+        a->ground_params[a->n_ground_params++] = v;
+        return 0;
     case A_SEED:
         return parse_seed(a, prog, v);
     case A_DOUBLE:

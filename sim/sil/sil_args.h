@@ -17,6 +17,8 @@ typedef struct {
     /* single process, ground segment (firmware/bsp/host/fw_ground.h): checked there */
     const char *ground_cmd[SIL_MAX_GROUND_CMDS]; /**< --command-mode T:MODE */
     int         n_ground_cmd;
+    const char *ground_params[SIL_MAX_GROUND_CMDS]; /**< --command-params T:NAME=V,... */
+    int         n_ground_params;
     const char *plan_path;     /**< --plan FILE */
     const char *fw_stats_path; /**< --fw-stats FILE */
     int         through_end;   /**< --through-end: also the cycle at t = duration */

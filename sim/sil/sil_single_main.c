@@ -51,9 +51,18 @@ int main(int argc, char **argv)
             return SIL_EXIT_USAGE;
         }
     }
-    if ((a.n_ground_cmd || a.plan_path || a.fw_stats_path) && fwb_set_ground(&ground) != 0) {
-        fprintf(stderr, "adcs_sil1: --command-mode, --plan and --fw-stats need the firmware "
-                        "app (this is the %s backend)\n", fwb_name());
+    for (int i = 0; i < a.n_ground_params; i++) {
+        if (fw_ground_add_params(&ground, a.ground_params[i], err, sizeof err) != 0) {
+            fprintf(stderr, "adcs_sil1: %s\n", err);
+            fwb_close();
+            silp_close();
+            return SIL_EXIT_USAGE;
+        }
+    }
+    if ((a.n_ground_cmd || a.n_ground_params || a.plan_path || a.fw_stats_path) &&
+        fwb_set_ground(&ground) != 0) {
+        fprintf(stderr, "adcs_sil1: --command-mode, --command-params, --plan and --fw-stats "
+                        "need the firmware app (this is the %s backend)\n", fwb_name());
         fwb_close();
         silp_close();
         return SIL_EXIT_USAGE;

@@ -59,8 +59,76 @@ int fw_ground_add_command(FwGround *g, const char *spec, char *err, size_t errle
     return 0;
 }
 
+int fw_ground_add_params(FwGround *g, const char *spec, char *err, size_t errlen)
+{
+    const char *colon = spec ? strchr(spec, ':') : NULL;
+    char *end = NULL;
+    double t_s = colon && colon != spec ? strtod(spec, &end) : -1.0;
+    if (!colon || end != colon || !(t_s >= 0.0 && t_s <= 1e9)) {
+        snprintf(err, errlen, "--command-params wants T:NAME=VALUE[,NAME=VALUE...] with T in "
+                 "[0, 1e9] s, got '%s'", spec ? spec : "(nothing)");
+        return -1;
+    }
+    if (g->n_pcmd >= FW_GROUND_MAX_PCMDS) {
+        snprintf(err, errlen, "--command-params: at most %d commands", FW_GROUND_MAX_PCMDS);
+        return -1;
+    }
+    FwGroundParamCmd *c = &g->pcmd[g->n_pcmd];
+    memset(c, 0, sizeof *c);
+    const char *p = colon + 1;
+    while (1) {
+        const char *eq = strchr(p, '='), *comma = strchr(p, ',');
+        if (!comma) comma = p + strlen(p);
+        size_t nl = eq ? (size_t)(eq - p) : 0;
+        if (!eq || eq > comma || nl == 0 || nl >= FW_GROUND_NAME_MAX) {
+            snprintf(err, errlen, "--command-params '%s': wants NAME=VALUE pairs", spec);
+            return -1;
+        }
+        if (c->n >= FW_GROUND_MAX_PSET) {
+            snprintf(err, errlen, "--command-params '%s': at most %d parameters", spec,
+                     FW_GROUND_MAX_PSET);
+            return -1;
+        }
+        char num[64];
+        size_t vl = (size_t)(comma - eq - 1);
+        double v = 0.0;
+        end = NULL;
+        if (vl > 0 && vl < sizeof num) {
+            memcpy(num, eq + 1, vl);
+            num[vl] = '\0';
+            v = strtod(num, &end);
+        }
+        if (end == NULL || *end != '\0' || !isfinite(v)) {
+            snprintf(err, errlen, "--command-params '%s': the value of %.*s wants a number", spec,
+                     (int)nl, p);
+            return -1;
+        }
+        memcpy(c->name[c->n], p, nl);
+        c->name[c->n][nl] = '\0';
+        c->value[c->n] = (float)v;
+        c->n++;
+        if (*comma == '\0') break;
+        p = comma + 1;
+    }
+    c->t_us = (uint64_t)llround(t_s * 1e6);
+    g->n_pcmd++;
+    return 0;
+}
+
 void fw_ground_before(FwGround *g, AdcsApp *app, const AdcsSensorInput *in)
 {
+    for (int i = 0; i < g->n_pcmd; i++) {
+        FwGroundParamCmd *c = &g->pcmd[i];
+        if (!c->sent && in->t_us >= c->t_us) {
+            const char *names[FW_GROUND_MAX_PSET];
+            for (int k = 0; k < c->n; k++) names[k] = c->name[k];
+            AdcsParamError e;
+            c->status = (int)adcs_app_set_params(app, names, c->value, c->n, &e);
+            if (c->status != (int)ADCS_OK)
+                snprintf(c->refused, sizeof c->refused, "%s", e.name ? e.name : "");
+            c->sent = 1;
+        }
+    }
     for (int i = 0; i < g->n_cmd; i++) {
         FwGroundCmd *c = &g->cmd[i];
         if (c->tries == 0 && in->t_us >= c->t_us) {
@@ -169,7 +237,25 @@ int fw_ground_write_stats(const FwGround *g, const AdcsApp *app, const char *pat
         fprintf(f, "%s\n    {\"t_s\": %.6f, \"from\": %u, \"to\": %u, \"reason\": %u, "
                    "\"faults\": %lu}", i ? "," : "", g->ev[i].t_s, (unsigned)g->ev[i].from,
                 (unsigned)g->ev[i].to, (unsigned)g->ev[i].reason, (unsigned long)g->ev[i].faults);
-    fprintf(f, "%s]\n}\n", g->n_events ? "\n  " : "");
+    fprintf(f, "%s],\n  \"param_swaps\": %lu,\n  \"param_rejects\": %lu,\n  \"param_commands\": [",
+            g->n_events ? "\n  " : "", (unsigned long)app->cnt.param_swaps,
+            (unsigned long)app->cnt.param_rejects);
+    for (int i = 0; i < g->n_pcmd; i++)
+        fprintf(f, "%s\n    {\"t_s\": %.6f, \"sent\": %d, \"status\": %d, \"refused\": \"%s\"}",
+                i ? "," : "", (double)g->pcmd[i].t_us * 1e-6, g->pcmd[i].sent, g->pcmd[i].status,
+                g->pcmd[i].refused);
+    fprintf(f, "%s],\n  \"orbit\": {", g->n_pcmd ? "\n  " : "");
+    /* the active set's orbit.* rows, as the table names them */
+    int first = 1;
+    for (int k = 0; k < adcs_params_count(); k++) {
+        const AdcsParamInfo *pi = adcs_params_info(k);
+        if (strncmp(pi->name, "orbit.", 6) != 0) continue;
+        float v = 0.0f;
+        (void)adcs_params_get(&app->active, pi->name, &v);
+        fprintf(f, "%s\"%s\": %.9g", first ? "" : ", ", pi->name + 6, (double)v);
+        first = 0;
+    }
+    fprintf(f, "}\n}\n");
     if (fclose(f) != 0) {
         snprintf(err, errlen, "writing %s failed", path);
         return -1;

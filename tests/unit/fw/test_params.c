@@ -120,6 +120,48 @@ static AdcsSensorInput sample(uint64_t t_us)
     return in;
 }
 
+/* A ground set of several parameters is one command: all taken or none, one count. */
+START_TEST(test_app_set_params_all_or_nothing)
+{
+    static AdcsApp app;
+    AdcsParams p;
+    adcs_params_default(&p);
+    ck_assert_int_eq(adcs_app_init(&app, &p), ADCS_OK);
+    AdcsParamError e;
+    /* the second value out of range: the first (valid alone) is not taken either */
+    const char *const n1[] = {"orbit.inc_deg", "orbit.ecc"};
+    const float v1[] = {45.0f, 0.95f};
+    ck_assert_int_eq(adcs_app_set_params(&app, n1, v1, 2, &e), ADCS_E_RANGE);
+    ck_assert_str_eq(e.name, "orbit.ecc");
+    ck_assert(!app.staged_ready);
+    ck_assert_uint_eq(app.cnt.param_rejects, 1);
+    /* each in range, together a perigee at 3500 km: the cross-check refuses the set */
+    const char *const n2[] = {"orbit.sma_m", "orbit.ecc"};
+    const float v2[] = {7.0e6f, 0.5f};
+    ck_assert_int_ne(adcs_app_set_params(&app, n2, v2, 2, &e), ADCS_OK);
+    ck_assert_str_eq(e.name, "orbit.ecc");
+    ck_assert_uint_eq(app.cnt.param_rejects, 2);
+    /* unknown name, empty command */
+    const char *const n3[] = {"orbit.sma_m", "orbit.nope"};
+    ck_assert_int_eq(adcs_app_set_params(&app, n3, v2, 2, &e), ADCS_E_PARAM);
+    ck_assert_int_eq(adcs_app_set_params(&app, n3, v2, 0, &e), ADCS_E_PARAM);
+    ck_assert_uint_eq(app.cnt.param_rejects, 4);
+    ck_assert(!app.staged_ready);
+    /* a set valid only together (a higher orbit first makes room for e): taken whole */
+    const float v4[] = {8.0e6f, 0.15f};
+    ck_assert_int_eq(adcs_app_set_params(&app, n2, v4, 2, &e), ADCS_OK);
+    ck_assert(app.staged_ready);
+    AdcsSensorInput in = sample(1000000u);
+    AdcsCycleOutput out;
+    adcs_app_cycle(&app, &in, &out);
+    ck_near(app.active.orbit_sma_m, 8.0e6, 0.0);
+    ck_near(app.active.orbit_ecc, 0.15f, 0.0);
+    ck_near(app.active.orbit_inc_deg, 90.0, 0.0);
+    ck_assert_uint_eq(app.cnt.param_swaps, 1);
+    ck_assert_uint_eq(app.cnt.param_rejects, 4);
+}
+END_TEST
+
 START_TEST(test_app_staged_swap_and_rejection_keeps_old)
 {
     static AdcsApp app;
@@ -232,6 +274,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_cross_checks_named);
     tcase_add_test(tc, test_derived_orbit_rate_and_bdot_gain);
     tcase_add_test(tc, test_app_staged_swap_and_rejection_keeps_old);
+    tcase_add_test(tc, test_app_set_params_all_or_nothing);
     tcase_add_test(tc, test_kinds_enforced);
     tcase_add_test(tc, test_module_refusal_names_the_changed_parameter);
     suite_add_tcase(s, tc);
