@@ -208,3 +208,17 @@ def test_ground_command_syntax(spec, msg):
     p = subprocess.run([str(SIL1), "--scenario", str(ROOT / "sim" / "scenarios" / "default.scn"),
                         "--command-params", spec], capture_output=True, text=True, timeout=60)
     assert p.returncode == 2 and msg in p.stderr, p.stderr
+
+
+def test_epoch_moved_is_the_same_on_board_orbit():
+    """--epoch-jd a day and a bit later: the on-board model from those elements is, at its
+    epoch, where the model from the TLE-epoch elements is then (the same orbit re-epoched)."""
+    l1, l2 = TLES["iss"]
+    v0 = scn_values(tool(l1, l2).stdout)
+    jd0 = v0["epoch_jd_day"] + v0["epoch_jd_frac"] - 0.5 / 86400
+    v1 = scn_values(tool(l1, l2, "--epoch-jd", jd0 + 1.25, "--epoch-t-s", 3600).stdout)
+    jd1 = v1["epoch_jd_day"] + v1["epoch_jd_frac"] - 0.5 / 86400
+    assert (jd1 - jd0) * 86400.0 == pytest.approx(1.25 * 86400.0, abs=1e-3)
+    assert v1["epoch_t_s"] == 3600
+    d = np.linalg.norm(kepler_j2_secular(v1, 0.0) - kepler_j2_secular(v0, (jd1 - jd0) * 86400.0))
+    assert d < 5.0  # metres: 9 printed digits of the angles (1e-6 deg ~ 0.1 m)
