@@ -78,8 +78,10 @@ struct PlantConfig {
     /* Orbit from a TLE (scenario orbit.tle / orbit.tle_file): the two lines as given and
      * SGP4's state at the TLE epoch in N (sgp4.h: the TEME -> N treatment and its error).
      * orbit then holds that state's osculating elements (orbit_rv.h) and orbit.epoch_jd the
-     * TLE epoch, so the element-based orbit starts from exactly orbit_r0_N, orbit_v0_N (its
-     * velocity too when orbit.j2 is false; with J2 the secular rates add ~1 m/s). */
+     * TLE epoch, so the element-based orbit starts from exactly orbit_r0_N, orbit_v0_N (the
+     * velocity too when orbit.j2 is false; with J2 its secular rates on osculating elements
+     * add 10 m/s).  Two-body from that state leaves SGP4's track by 33 km an orbit for the
+     * 550 km tle_sso (J2 on: 88 km): a propagator that integrates the state will not. */
     bool            tle_given;
     char            tle_line[2][72];
     double          orbit_r0_N[3];   /**< [m] position at the epoch (tle_given) */
