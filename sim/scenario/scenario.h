@@ -16,6 +16,10 @@
  *    not in the key's class, a value out of range, a wrong count of numbers, an unknown key
  *    or a key given twice in one file is an error naming file, line and key.  A file may
  *    override (once) a key that one of its includes set.
+ *  - `orbit.tle = <line 1> | <line 2>` (or `orbit.tle_file = path`, two lines or a name line
+ *    and two) sets the whole orbit and its epoch from SGP4 at the TLE epoch (plant/sgp4.h):
+ *    the checksums and fields are checked, an orbit.* element key beside it is an error
+ *    (one in an included file is overridden), orbit.j2 stays its own key.
  *  - `fw.<name> = <text>` lines are not interpreted: they are kept, with file and line, for
  *    the SIL harness to hand to the firmware's parameter table, which validates them.
  *  Parsing fills temporaries and copies to the caller only when everything (including
@@ -65,6 +69,10 @@ typedef struct {
     void (*defaults)(PlantConfig *pc);                          /**< values before the file */
     int (*check)(const PlantConfig *pc, char *err, int err_len); /**< cross-key check, 0 = ok */
     double (*mean_motion)(double a_m); /**< [rad/s] of semi-major axis a_m [m]: `orbit` durations */
+    /** The orbit from a TLE's two lines: pc's orbit elements (all but j2), epoch and
+     *  orbit_r0_N/orbit_v0_N; 0, or -1 with the reason in err. */
+    int (*orbit_from_tle)(const char *line1, const char *line2, PlantConfig *pc, char *err,
+                          int err_len);
 } ScnPlantOps;
 
 /** The parser over `plant`.  plant = NULL: every line is still checked against the key
