@@ -53,6 +53,7 @@ import math
 import os
 import re
 import shutil
+import secrets
 import signal
 import subprocess
 import sys
@@ -296,6 +297,12 @@ def run_processes(args, name, scn, out, bins):
     """Start the processes, wait, return (plant_rc, fw_rc, wall_s)."""
     common = ["--scenario", str(scn), "--out", str(out), "--name", name,
               "--csv-every", str(args.csv_every), "--timeout-s", str(args.timeout_s)]
+    # The run identifier in every lockstep message: random per two-process run (another run
+    # or a forger on the same network is rejected), fixed 0 in one process (memq reaches no
+    # other process; the logs stay byte-identical run to run) unless given.
+    run_id = args.run_id if args.run_id is not None else (
+        0 if args.single_process else secrets.randbits(62) + 1)
+    common += ["--run-id", str(run_id)]
     if args.seed is not None:
         common += ["--seed", str(args.seed)]
     if args.duration_s is not None:
@@ -353,7 +360,7 @@ def run_processes(args, name, scn, out, bins):
                 raise SilError("lcm-logger did not start recording within 10 s "
                                f"({describe_rc('lcm-logger', logger.poll())})")
         fw_cmd = [str(bins["fw"]), "--scenario", str(scn), *(["--can"] if args.can else []),
-                  *args.fw_arg]
+                  "--run-id", str(run_id), *args.fw_arg]
         # Own process groups: a Ctrl-C reaches the plant only through Stop (the plant stops
         # at a cycle boundary and sends the end-of-run sample; the firmware ends on it).
         fw = subprocess.Popen(fw_cmd, env=dict(os.environ), process_group=0)
@@ -578,6 +585,10 @@ def summarize(csv, stats, name, transport, wall_total_s, modes):
         "wall_time_total_s": round(wall_total_s, 3),
         "cycles": stats.get("cycles"),
         "republish": stats.get("republish"),
+        "run_id": stats.get("run_id"),
+        "rejected_foreign": stats.get("rejected_foreign"),
+        "rejected_undecodable": stats.get("rejected_undecodable"),
+        "rejected_by_firmware": stats.get("rejected_by_firmware"),
         "max_abs_pwm": stats.get("max_abs_pwm"),
         "max_abs_voltage_V": stats.get("max_abs_voltage_V"),
         "mode_transitions": [
@@ -685,6 +696,9 @@ def main(argv=None):
                          "400 MB on a default run, and it is best effort)")
     ap.add_argument("--no-live-log", action="store_true",
                     help="the default (kept for old command lines): no lcm-logger")
+    ap.add_argument("--run-id", type=int, metavar="N",
+                    help="the run identifier carried and checked in every lockstep message "
+                         "(default: random per two-process run, 0 in one process)")
     ap.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     ap.add_argument("--standin", action="store_true",
                     help="TEST ONLY: use the stand-in plant/firmware of tests/e2e")

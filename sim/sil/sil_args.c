@@ -2,6 +2,7 @@
 #include "sil/sil_args.h"
 
 #include <stddef.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,10 @@ static void usage(FILE *f, const char *prog, int single)
             "  --out DIR          write sil.csv, sil_sim.lcmlog, run_stats.json into DIR\n"
             "  --name NAME        scenario name for run_stats.json\n"
             "  --seed N           override the scenario's noise seed\n"
+            "  --run-id N         the run's identifier, in every lockstep message (default 0;\n"
+            "                     tools/sil_run.py draws a random one per two-process run):\n"
+            "                     messages of another run, forged or undecodable ones are\n"
+            "                     rejected, counted in run_stats.json, and the run fails\n"
             "  --duration-s S     override the scenario's run length\n"
             "  --csv-every N      CSV row and truth message every N firmware cycles (10)\n"
             "  --no-sim-log       do not write the sim-time LCM log\n"
@@ -70,6 +75,7 @@ typedef enum {
     A_STR,        /* the value itself */
     A_GROUND_CMD, /* appended to ground_cmd[] */
     A_SEED,       /* non-negative integer: the seed override */
+    A_RUN_ID,     /* integer 0..2^63-2: the run's identifier */
     A_DOUBLE,     /* number in [lo, hi] into a double field */
     A_INT         /* number in [lo, hi] into an int field (truncated) */
 } OptAction;
@@ -101,6 +107,7 @@ static const OptDef OPTS[] = {
     {"--fw-stats", FOR_SINGLE, A_STR, F(fw_stats_path), 0, 0},
     {"--command-mode", FOR_SINGLE, A_GROUND_CMD, 0, 0, 0},
     {"--seed", FOR_ALL, A_SEED, 0, 0, 0},
+    {"--run-id", FOR_ALL, A_RUN_ID, 0, 0, 0},
     {"--duration-s", FOR_ALL, A_DOUBLE, F(ov.duration_s), 1e-3, 1e9},
     {"--csv-every", FOR_ALL, A_INT, F(opt.csv_every), 1, 1e9},
     {"--tlm-every", FOR_SINGLE, A_INT, F(tlm_every), 0, 1e9},
@@ -159,6 +166,18 @@ static int parse_seed(SilArgs *a, const char *prog, const char *v)
     return 0;
 }
 
+static int parse_run_id(SilArgs *a, const char *prog, const char *v)
+{
+    char *end = NULL;
+    long long id = strtoll(v, &end, 10);
+    if (!v[0] || *end || id < 0 || id == LLONG_MAX) {
+        fprintf(stderr, "%s: --run-id wants an integer 0..2^63-2, got '%s'\n", prog, v);
+        return -1;
+    }
+    a->lp.run_id = (int64_t)id;
+    return 0;
+}
+
 static int add_ground_cmd(SilArgs *a, const char *prog, const char *v)
 {
     if (a->n_ground_cmd >= SIL_MAX_GROUND_CMDS) {
@@ -192,6 +211,8 @@ static int apply_opt(SilArgs *a, const OptDef *d, const char *v, const char *pro
         return add_ground_cmd(a, prog, v);
     case A_SEED:
         return parse_seed(a, prog, v);
+    case A_RUN_ID:
+        return parse_run_id(a, prog, v);
     case A_DOUBLE:
         if (num(prog, d->name, v, d->lo, d->hi, &x)) return -1;
         memcpy((char *)a + d->off, &x, sizeof x);

@@ -22,6 +22,7 @@ void sil_lockstep_params_default(SilLockstepParams *p)
     p->first_timeout_s = 20.0;
     p->memq = 0;
     p->answers_published = NULL;
+    p->run_id = 0;
 }
 
 /* memq: our own sample came through the queue, so everything queued before it has too. */
@@ -40,9 +41,14 @@ static void on_answer(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     (void)channel;
     ls->answers_seen++;
     if (adcs_cycle_output_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
-        ls->n_bad++;
+        ls->n_bad++; /* undecodable: rejected, counted (run_stats.json) */
         return;
     }
+    if (msg.run_id != ls->p.run_id) {
+        ls->n_foreign++; /* another run's firmware, or forged: never flown */
+        return;
+    }
+    if (msg.n_rejected > ls->fw_rejected) ls->fw_rejected = msg.n_rejected;
     if (msg.seq == ls->want_seq && !ls->have_answer) {
         ls->answer = msg;
         ls->have_answer = 1;
@@ -103,9 +109,12 @@ static int answer_complete(const SilLockstep *ls)
     return ls->have_answer && ls->aux_seen >= ls->answer.n_can_frames;
 }
 
-int sil_lockstep_publish(SilLockstep *ls, const adcs_sensor_sample_t *s, char *err,
+int sil_lockstep_publish(SilLockstep *ls, const adcs_sensor_sample_t *s_in, char *err,
                          size_t errlen)
 {
+    adcs_sensor_sample_t s_id = *s_in;
+    const adcs_sensor_sample_t *s = &s_id;
+    s_id.run_id = ls->p.run_id;
     ls->sample_len = adcs_sensor_sample_t_encode(ls->sample_raw, 0, (int)sizeof ls->sample_raw, s);
     if (ls->sample_len < 0) {
         snprintf(err, errlen, "lockstep: cannot encode sample seq %d", (int)s->seq);
@@ -205,6 +214,7 @@ void sil_lockstep_send_end(SilLockstep *ls, int64_t t_us, int32_t seq)
     s.t_us = t_us;
     s.seq = seq;
     s.flags = ADCS_SENSOR_SAMPLE_T_FLAG_END;
+    s.run_id = ls->p.run_id;
     int n = adcs_sensor_sample_t_encode(ls->sample_raw, 0, (int)sizeof ls->sample_raw, &s);
     /* UDP may drop one; the firmware also has its own silence watchdog. */
     for (int i = 0; i < 3 && n > 0; i++)

@@ -23,6 +23,8 @@ typedef struct {
     int    memq;            /**< 1: LCM memq:// in one process.  The lockstep subscribes to
                                  its own sample, so the sample is always queued and the
                                  handle calls until it is delivered need no select(). */
+    int64_t run_id;         /**< the run's identifier: in every sample; an answer without it
+                                 (another run's, forged) is rejected and counted */
     const uint32_t *answers_published; /**< memq, optional: the in-process firmware's
                                  count of answers it published; while it is ahead of the
                                  answers dispatched to us, one is queued: no poll() either */
@@ -41,6 +43,8 @@ typedef struct {
     int     sample_len;
     /* statistics */
     uint64_t n_exchanges, n_republish, n_duplicate, n_bad;
+    uint64_t n_foreign;               /**< answers with another run's identifier: rejected */
+    int32_t  fw_rejected;             /**< the firmware's own count (last answer's n_rejected) */
     int32_t  protocol_error_seq;      /**< >= 0: an answer from the future arrived */
     int      sample_delivered;        /**< memq: the sample in flight was dispatched */
     uint32_t answers_seen;            /**< every message dispatched on the answer channel */

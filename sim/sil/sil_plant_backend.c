@@ -164,7 +164,7 @@ void silp_truth(adcs_truth_t *t)
     t->eclipse = (int8_t)pt.eclipse;
 }
 
-int silp_can_attach(lcm_t *lcm, char *err, size_t errlen)
+int silp_can_attach(lcm_t *lcm, int64_t run_id, char *err, size_t errlen)
 {
     TcuModelParams mp;
     tcu_model_params_default(&mp);
@@ -174,6 +174,7 @@ int silp_can_attach(lcm_t *lcm, char *err, size_t errlen)
         snprintf(err, errlen, "TCU model: cannot attach to LCM channel %s", SIL_CH_CAN);
         return -1;
     }
+    g_tcu_lcm.run_id = run_id;
     g_can = 1;
     return 0;
 }

@@ -49,7 +49,7 @@ void silp_truth(adcs_truth_t *t);
 /** CAN path: the TCU model on channel SIL_CH_CAN of lcm decodes the firmware's frames and
  *  drives coils and wheels (silp_apply/silp_coils_off then leave them alone).  0, or -1
  *  with a message (the stand-in plant has no TCU). */
-int  silp_can_attach(lcm_t *lcm, char *err, size_t errlen);
+int  silp_can_attach(lcm_t *lcm, int64_t run_id, char *err, size_t errlen);
 /** Per firmware cycle at t_s, after silp_sample and before the sample goes out: frames the
  *  firmware sends this cycle are stamped t_s, and with telemetry != 0 the TCU model steps and
  *  sends its telemetry frames for this cycle (stamped t_s). */

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include "adcs_can_frame_t.h"
+#include "adcs_event_t.h"
+#include "adcs_telemetry_t.h"
 #include "hal/adcs_io.h"
 #include "sil/sil_cycle.h"
 #include "sil/sil_proto.h"
@@ -37,13 +39,49 @@ static int pending_stop_signal(void)
 typedef struct {
     SilLog  *log;
     int64_t *t_us;
+    int64_t  run_id;
+    SilRunStats *st;
 } RecordCtx;
 
+/* The run identifier of a message on a recorded channel: 0 and *id, or -1 (undecodable). */
+static int record_run_id(int ch, const lcm_recv_buf_t *rbuf, int64_t *id)
+{
+    const int n = (int)rbuf->data_size;
+    if (ch == SIL_REJ_EVENT) {
+        adcs_event_t m;
+        if (adcs_event_t_decode(rbuf->data, 0, n, &m) < 0) return -1;
+        *id = m.run_id;
+        adcs_event_t_decode_cleanup(&m);
+    } else if (ch == SIL_REJ_TLM) {
+        adcs_telemetry_t m;
+        if (adcs_telemetry_t_decode(rbuf->data, 0, n, &m) < 0) return -1;
+        *id = m.run_id;
+    } else {
+        adcs_can_frame_t m;
+        if (adcs_can_frame_t_decode(rbuf->data, 0, n, &m) < 0) return -1;
+        *id = m.run_id;
+    }
+    return 0;
+}
+
 /* Firmware events, telemetry and CAN frames: into the sim-time log, stamped with the
- * simulated time of the cycle they belong to. */
+ * simulated time of the cycle they belong to.  Only this run's: a message that does not
+ * decode, or carries another run identifier, is counted and left out. */
 static void on_record(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     RecordCtx *rc = user;
+    const int ch = !strcmp(channel, SIL_CH_EVENT) ? SIL_REJ_EVENT
+                 : !strcmp(channel, SIL_CH_TLM)   ? SIL_REJ_TLM
+                                                  : SIL_REJ_CAN;
+    int64_t id = 0;
+    if (record_run_id(ch, rbuf, &id) != 0) {
+        rc->st->undecodable[ch]++;
+        return;
+    }
+    if (id != rc->run_id) {
+        rc->st->foreign[ch]++;
+        return;
+    }
     sil_log_write(rc->log, *rc->t_us, channel, rbuf->data, (int)rbuf->data_size);
 }
 
@@ -54,6 +92,7 @@ static void on_can(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     adcs_can_frame_t f;
     (void)channel;
     if (adcs_can_frame_t_decode(rbuf->data, 0, (int)rbuf->data_size, &f) < 0) return;
+    if (f.run_id != ls->p.run_id) return; /* counted by on_record */
     if (f.sender == ADCS_CAN_FRAME_T_SENDER_ADCS) sil_lockstep_note_frame(ls, ls->want_seq);
 }
 
@@ -67,7 +106,7 @@ static void json_num(FILE *f, const char *key, const char *fmt, double v)
 }
 
 static int write_stats(const char *dir, const SilRunOptions *o, const SilRunParams *run,
-                       const SilRunStats *st, int status, const char *err)
+                       const SilRunStats *st, int64_t run_id, int status, const char *err)
 {
     char path[4096];
     snprintf(path, sizeof path, "%s/run_stats.json", dir);
@@ -98,6 +137,15 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
     json_num(f, "wall_exchange_s", "%.6f", st->wall_exchange_s);
     json_num(f, "wall_plant_s", "%.6f", st->wall_plant_s);
     if (o->fw_wall_s) json_num(f, "wall_fw_s", "%.6f", *o->fw_wall_s);
+    static const char *const rej_ch[4] = SIL_REJ_CHANNELS;
+    fprintf(f, "  \"run_id\": %lld,\n  \"rejected_foreign\": {", (long long)run_id);
+    for (int i = 0; i < 4; i++)
+        fprintf(f, "%s\"%s\": %llu", i ? ", " : "", rej_ch[i], (unsigned long long)st->foreign[i]);
+    fprintf(f, "},\n  \"rejected_undecodable\": {");
+    for (int i = 0; i < 4; i++)
+        fprintf(f, "%s\"%s\": %llu", i ? ", " : "", rej_ch[i],
+                (unsigned long long)st->undecodable[i]);
+    fprintf(f, "},\n  \"rejected_by_firmware\": %d,\n", (int)st->fw_rejected);
     json_num(f, "max_abs_pwm", "%.9g", st->max_abs_pwm);
     json_num(f, "max_abs_voltage_V", "%.9g", st->max_abs_voltage_V);
     fprintf(f, "  \"n_mode_transitions\": %d,\n  \"mode_transitions\": [", st->n_mode_transitions);
@@ -271,10 +319,11 @@ static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t e
         return SIL_EXIT_FAIL;
     }
     c->ready = 1;
-    c->rctx = (RecordCtx){&c->log, &c->t_now_us};
-    c->rsub = c->log.f ? lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx) : NULL;
+    c->rctx = (RecordCtx){&c->log, &c->t_now_us, lp->run_id, c->st};
+    /* Also without a log: every message on the run's channels is checked and counted. */
+    c->rsub = lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx);
     if (c->opt->can) {
-        if (silp_can_attach(c->lcm, err, errlen) != 0) {
+        if (silp_can_attach(c->lcm, lp->run_id, err, errlen) != 0) {
             status = SIL_EXIT_USAGE;
             c->n_cycles_run = 0;
         } else {
@@ -336,6 +385,32 @@ static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errle
     return SIL_EXIT_OK;
 }
 
+/* A run that saw messages not its own (another run's, forged, undecodable) on any of its
+ * channels, or whose firmware did, is not "ok": none was flown or logged, but the network
+ * was not the run's alone.  Sets SIL_EXIT_PROTOCOL and says what was seen. */
+static void rejected_status(const SilRunStats *st, char *err, size_t errlen, int *status)
+{
+    static const char *const rej_ch[4] = SIL_REJ_CHANNELS;
+    unsigned long long nf = 0, nu = 0;
+    char by[160] = "";
+    size_t len = 0;
+    for (int i = 0; i < 4; i++) {
+        nf += st->foreign[i];
+        nu += st->undecodable[i];
+        if ((st->foreign[i] || st->undecodable[i]) && len < sizeof by)
+            len += (size_t)snprintf(by + len, sizeof by - len, "%s%s %llu", len ? ", " : "",
+                                    rej_ch[i], (unsigned long long)(st->foreign[i] + st->undecodable[i]));
+    }
+    if (nf == 0 && nu == 0 && st->fw_rejected == 0) return;
+    snprintf(err, errlen,
+             "messages not from this run were rejected: %llu with another run identifier "
+             "(another run on this LCM network, or forged), %llu undecodable (%s), %d rejected "
+             "by the firmware (samples / CAN frames); none was flown or logged, but the run "
+             "was not alone on its network",
+             nf, nu, len ? by : "plant: none", (int)st->fw_rejected);
+    *status = SIL_EXIT_PROTOCOL;
+}
+
 /* Statistics, the end message, the outputs closed and run_stats.json written. */
 static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_t errlen)
 {
@@ -348,6 +423,10 @@ static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_
     st->real_time_factor = st->wall_time_s > 0 ? st->sim_time_s / st->wall_time_s : 0.0;
     st->republish = c->ls->n_republish;
     st->duplicate = c->ls->n_duplicate;
+    st->foreign[SIL_REJ_CYCLE] = c->ls->n_foreign;
+    st->undecodable[SIL_REJ_CYCLE] = c->ls->n_bad;
+    st->fw_rejected = c->ls->fw_rejected;
+    if (status == SIL_EXIT_OK) rejected_status(st, err, errlen, &status);
     if (status == SIL_EXIT_OK || status == SIL_EXIT_SIGNAL)
         sil_lockstep_send_end(c->ls, k * c->period_us, (int32_t)k);
     if (c->rsub) lcm_unsubscribe(c->lcm, c->rsub);
@@ -360,7 +439,7 @@ static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_
         snprintf(err, errlen, "writing the outputs in %s failed (disk full?)", c->opt->out_dir);
         status = SIL_EXIT_IO;
     }
-    if (c->opt->out_dir && write_stats(c->opt->out_dir, c->opt, c->run, st, status, err) != 0 &&
+    if (c->opt->out_dir && write_stats(c->opt->out_dir, c->opt, c->run, st, c->ls->p.run_id, status, err) != 0 &&
         status == SIL_EXIT_OK) {
         snprintf(err, errlen, "cannot write %s/run_stats.json", c->opt->out_dir);
         status = SIL_EXIT_IO;

@@ -37,9 +37,17 @@ typedef struct {
     /* over every cycle (the CSV only holds every csv_every-th) */
     double   max_abs_pwm;        /**< [-] largest |PWM duty| commanded */
     double   max_abs_voltage_V;  /**< [V] largest |wheel voltage| commanded */
+    /* Rejected messages, by channel SIL_REJ_*: another run's identifier (or forged), and
+     * undecodable; none is flown or written into the sim log.  Any of them (or any the
+     * firmware reports rejecting) makes the run fail with SIL_EXIT_PROTOCOL. */
+    uint64_t foreign[4], undecodable[4];
+    int32_t  fw_rejected;  /**< the firmware's own count (ADCS_SENSORS, CAN_TCU) */
     int      n_mode_transitions;
     struct { double t_s; int from, to; } mode_tr[SIL_MAX_TRANSITIONS]; /**< the first ones */
 } SilRunStats;
+
+enum { SIL_REJ_CYCLE, SIL_REJ_EVENT, SIL_REJ_TLM, SIL_REJ_CAN };
+#define SIL_REJ_CHANNELS {"ADCS_CYCLE", "ADCS_EVENT", "ADCS_TLM", "CAN_TCU"}
 
 /** Runs the whole scenario.  Returns SIL_EXIT_* with a message in err on failure; what was
  *  recorded until then is flushed and kept.  stop (the caller's SIGINT/SIGTERM flag): the

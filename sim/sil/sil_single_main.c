@@ -73,6 +73,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "adcs_sil1: cannot create the memq:// LCM instance\n");
         return SIL_EXIT_FAIL;
     }
+    hl.run_id = a.lp.run_id; /* both sides of the lockstep: one run, one id */
     if (a.opt.can && host_can_attach(&hl, err, sizeof err) != 0) {
         fprintf(stderr, "adcs_sil1: CAN: %s\n", err);
         return SIL_EXIT_FAIL;

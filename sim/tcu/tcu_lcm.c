@@ -3,12 +3,20 @@
 
 #include <string.h>
 
-static void on_frame(const lcm_recv_buf_t *rbuf, const char *channel,
-                     const adcs_can_frame_t *m, void *user)
+static void on_frame(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
-    (void)rbuf;
     (void)channel;
     TcuLcm *e = user;
+    adcs_can_frame_t msg;
+    const adcs_can_frame_t *m = &msg;
+    if (adcs_can_frame_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
+        e->rx_undecodable++;
+        return;
+    }
+    if (m->run_id != e->run_id) {
+        e->rx_foreign++; /* never reaches the model (nor the plant's coils and wheels) */
+        return;
+    }
     if (m->sender == ADCS_CAN_FRAME_T_SENDER_TCU) {
         return; /* our own telemetry */
     }
@@ -37,7 +45,7 @@ int tcu_lcm_attach(TcuLcm *e, lcm_t *lcm, const char *channel, TcuModel *model)
     e->lcm = lcm;
     e->model = model;
     strcpy(e->channel, channel);
-    e->sub = adcs_can_frame_t_subscribe(lcm, e->channel, on_frame, e);
+    e->sub = lcm_subscribe(lcm, e->channel, on_frame, e);
     return e->sub != NULL ? 0 : -1;
 }
 
@@ -52,6 +60,7 @@ size_t tcu_lcm_publish(TcuLcm *e, const TcuSimFrame *f, size_t n)
     for (size_t i = 0; i < n; i++) {
         adcs_can_frame_t m;
         memset(&m, 0, sizeof(m));
+        m.run_id = e->run_id;
         m.t_us = (int64_t)(e->t_s * 1e6 + 0.5);
         m.seq = e->seq++;
         m.sender = ADCS_CAN_FRAME_T_SENDER_TCU;
@@ -72,7 +81,7 @@ size_t tcu_lcm_publish(TcuLcm *e, const TcuSimFrame *f, size_t n)
 void tcu_lcm_detach(TcuLcm *e)
 {
     if (e->sub != NULL) {
-        adcs_can_frame_t_unsubscribe(e->lcm, e->sub);
+        lcm_unsubscribe(e->lcm, e->sub);
         e->sub = NULL;
     }
 }

@@ -21,10 +21,13 @@ typedef struct {
     double    t_s;       /**< [s] plant time stamped on frames handled now */
     int32_t   seq;
     uint32_t  rx_frames, rx_bad, tx_frames;
-    adcs_can_frame_t_subscription_t *sub;
+    int64_t   run_id;    /**< stamped on sent frames; received frames without it (another
+                              run's, forged) are dropped and counted in rx_foreign */
+    uint32_t  rx_foreign, rx_undecodable;
+    lcm_subscription_t *sub;
 } TcuLcm;
 
-/** 0, or -1 (bad arguments / subscription failed). */
+/** 0, or -1 (bad arguments / subscription failed).  run_id is 0 after it: set it next. */
 int  tcu_lcm_attach(TcuLcm *e, lcm_t *lcm, const char *channel, TcuModel *model);
 void tcu_lcm_set_time(TcuLcm *e, double t_s);
 /** Publishes n frames; returns how many were published. */

@@ -132,9 +132,10 @@ void silp_truth(adcs_truth_t *t)
     t->energy_J = 10.0 * (g.w[0] * g.w[0] + g.w[1] * g.w[1] + g.w[2] * g.w[2]);
 }
 
-int silp_can_attach(lcm_t *lcm, char *err, size_t errlen)
+int silp_can_attach(lcm_t *lcm, int64_t run_id, char *err, size_t errlen)
 {
     (void)lcm;
+    (void)run_id;
     snprintf(err, errlen, "the stand-in plant has no TCU model (--can needs the real plant)");
     return -1;
 }

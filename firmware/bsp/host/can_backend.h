@@ -34,6 +34,10 @@ struct CanBackend {
     uint32_t rx_frames, tx_frames;
     uint32_t rx_errors;   /**< malformed lines / messages from the device, dropped */
     uint32_t tx_errors;
+    /* LCM backend only (lockstep runs): frames that carry another run's identifier, or that
+     * do not decode as adcs_can_frame_t; dropped, also counted in rx_errors. */
+    uint32_t rx_foreign, rx_undecodable;
+    int64_t  run_id;      /**< LCM: stamped on sent frames, required on received ones */
 };
 
 /** Opens a backend from a spec string (see above); NULL and a message in err on failure. */

@@ -21,18 +21,28 @@ typedef struct {
     int8_t     sender;
     int32_t    seq;
     uint64_t   t_us;
-    adcs_can_frame_t_subscription_t *sub;
+    lcm_subscription_t *sub;
     CanFrame   q[LCM_RXQ];
     unsigned   head, count;
     uint32_t   rx_dropped; /* queue overflow */
 } LcmCan;
 
-static void on_frame(const lcm_recv_buf_t *rbuf, const char *channel,
-                     const adcs_can_frame_t *m, void *user)
+static void on_frame(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
-    (void)rbuf;
     (void)channel;
     LcmCan *s = user;
+    adcs_can_frame_t msg;
+    const adcs_can_frame_t *m = &msg;
+    if (adcs_can_frame_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
+        s->base.rx_undecodable++;
+        s->base.rx_errors++;
+        return;
+    }
+    if (m->run_id != s->base.run_id) {
+        s->base.rx_foreign++; /* another run's frame, or a forged one */
+        s->base.rx_errors++;
+        return;
+    }
     if (m->sender == s->sender) {
         return; /* our own frame, looped back by multicast */
     }
@@ -65,6 +75,7 @@ static int lc_send(CanBackend *b, const CanFrame *f)
     }
     adcs_can_frame_t m;
     memset(&m, 0, sizeof(m));
+    m.run_id = b->run_id;
     m.t_us = (int64_t)s->t_us;
     m.seq = s->seq++;
     m.sender = s->sender;
@@ -113,7 +124,7 @@ static void lc_set_time(CanBackend *b, uint64_t t_us)
 static void lc_close(CanBackend *b)
 {
     LcmCan *s = (LcmCan *)b;
-    adcs_can_frame_t_unsubscribe(s->lcm, s->sub);
+    lcm_unsubscribe(s->lcm, s->sub);
     if (s->owns_lcm) {
         lcm_destroy(s->lcm);
     }
@@ -124,7 +135,7 @@ static CanBackend *lcm_setup(LcmCan *s, const char *channel, int sender)
 {
     strcpy(s->channel, channel);
     s->sender = (int8_t)sender;
-    s->sub = adcs_can_frame_t_subscribe(s->lcm, s->channel, on_frame, s);
+    s->sub = lcm_subscribe(s->lcm, s->channel, on_frame, s);
     s->base.kind = "lcm";
     s->base.send = lc_send;
     s->base.recv = lc_recv;

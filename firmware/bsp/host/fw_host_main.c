@@ -32,6 +32,8 @@ static void usage(FILE *f)
             "  --scenario FILE  apply the scenario's fw.* parameters\n"
             "  --tlm-every N    telemetry every N cycles (default 10, 0 = off)\n"
             "  --silence-s S    exit with an error after S s without a sample (default 10)\n"
+            "  --run-id N       the run's identifier (default 0): samples and CAN frames of\n"
+            "                   another run (or forged) are rejected and counted\n"
             "  --can            command the coils only through CAN frames to the TCU model\n"
             "                   (channel " HOST_CH_CAN " on the same LCM, lockstep-ordered)\n"
             "  --check          load and validate the parameters (after --scenario), exit\n"
@@ -79,6 +81,7 @@ static int link_setup(const FwHostOpts *o, HostLink *hl, lcm_t **lcm_out)
         fprintf(stderr, "adcs_fw: cannot subscribe to %s\n", HOST_CH_SENSORS);
         return -1;
     }
+    hl->run_id = (int64_t)o->run_id; /* before the CAN attach, which copies it */
     if (o->can && host_can_attach(hl, err, sizeof err) != 0) {
         fprintf(stderr, "adcs_fw: CAN: %s\n", err);
         return -1;
@@ -135,9 +138,9 @@ static void print_report(const HostLink *hl)
 {
     fprintf(stderr,
             "adcs_fw[%s]: %d cycles, %d repeated samples, %d stale, %d gaps, %d bad, "
-            "%d answers withheld\n",
+            "%d answers withheld, %d messages rejected (another run's or undecodable)\n",
             fwb_name(), (int)hl->n_cycles, (int)hl->n_repeat, (int)hl->n_stale, (int)hl->n_gap,
-            (int)hl->n_bad, (int)hl->n_dropped);
+            (int)hl->n_bad, (int)hl->n_dropped, (int)host_link_rejected(hl));
 }
 
 int main(int argc, char **argv)

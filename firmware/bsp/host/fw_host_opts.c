@@ -1,6 +1,7 @@
 /* adcs_fw's command line: one table row per option. */
 #include "bsp/host/fw_host_opts.h"
 
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,7 +11,8 @@ typedef enum {
     OPT_STR,   /* the value itself */
     OPT_TLM,   /* integer 0..1000000 */
     OPT_COUNT, /* integer 0..1e9 */
-    OPT_POS    /* number > 0 */
+    OPT_POS,   /* number > 0 */
+    OPT_RUN_ID /* integer 0..2^63-1 (long long) */
 } OptKind;
 
 typedef struct {
@@ -29,6 +31,7 @@ static const OptDef OPTS[] = {
     {"--drop-every", OPT_COUNT, offsetof(FwHostOpts, drop_every)},
     {"--dup-every", OPT_COUNT, offsetof(FwHostOpts, dup_every)},
     {"--silence-s", OPT_POS, offsetof(FwHostOpts, silence_s)},
+    {"--run-id", OPT_RUN_ID, offsetof(FwHostOpts, run_id)},
 };
 #define N_OPTS (sizeof OPTS / sizeof OPTS[0])
 
@@ -93,6 +96,16 @@ static FwHostOptsStatus parse_value(FwHostOpts *o, const OptDef *d, const char *
             return FW_HOST_OPTS_BAD;
         }
         memcpy(field, &x, sizeof x);
+        return FW_HOST_OPTS_RUN;
+    }
+    case OPT_RUN_ID: {
+        char *end = NULL;
+        long long id = strtoll(v, &end, 10);
+        if (!v[0] || *end || id < 0 || id == LLONG_MAX) {
+            snprintf(err, err_len, "adcs_fw: --run-id wants an integer 0..2^63-2, got '%s'", v);
+            return FW_HOST_OPTS_BAD;
+        }
+        memcpy(field, &id, sizeof id);
         return FW_HOST_OPTS_RUN;
     }
     }

@@ -17,6 +17,8 @@ typedef struct {
     long drop_every;         /**< --drop-every N, 0..1e9 (0 = off) */
     long dup_every;          /**< --dup-every N, 0..1e9 (0 = off) */
     double silence_s;        /**< [s] --silence-s S, > 0 (10) */
+    long long run_id;        /**< --run-id N, 0..2^63-1: the run's identifier (0); every
+                                  sample must carry it, every message sent carries it */
 } FwHostOpts;
 
 typedef enum {

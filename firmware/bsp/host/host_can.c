@@ -27,6 +27,9 @@ int host_can_attach(HostLink *hl, char *err, size_t errlen)
     CanBackend *be = can_lcm_attach(hl->lcm, HOST_CH_CAN, ADCS_CAN_FRAME_T_SENDER_ADCS, err,
                                     errlen);
     if (!be) return -1;
+    be->run_id = hl->run_id; /* set hl->run_id before attaching */
+    hl->can_rejected[0] = &be->rx_foreign;
+    hl->can_rejected[1] = &be->rx_undecodable;
     can_tcu_port_init(&g_port, be);
     hl->hook_ctx = &g_port;
     hl->hook_input = port_input;
@@ -37,6 +40,7 @@ int host_can_attach(HostLink *hl, char *err, size_t errlen)
 void host_can_detach(HostLink *hl)
 {
     if (hl->hook_ctx) can_tcu_port_close(&g_port);
+    hl->can_rejected[0] = hl->can_rejected[1] = NULL;
     hl->hook_ctx = NULL;
     hl->hook_input = NULL;
     hl->hook_output = NULL;

@@ -41,6 +41,11 @@ static int from_board(void *ctx, const AdcsCycleOutput *out)
 int host_can_attach(HostLink *hl, char *err, size_t errlen)
 {
     g_be = can_lcm_attach(hl->lcm, HOST_CH_CAN, ADCS_CAN_FRAME_T_SENDER_ADCS, err, errlen);
+    if (g_be) {
+        g_be->run_id = hl->run_id;
+        hl->can_rejected[0] = &g_be->rx_foreign;
+        hl->can_rejected[1] = &g_be->rx_undecodable;
+    }
     if (!g_be) return -1;
     hl->hook_ctx = g_be;
     hl->hook_input = to_board;
@@ -52,6 +57,7 @@ void host_can_detach(HostLink *hl)
 {
     if (g_be) g_be->close(g_be);
     g_be = NULL;
+    hl->can_rejected[0] = hl->can_rejected[1] = NULL;
     hl->hook_ctx = NULL;
     hl->hook_input = NULL;
     hl->hook_output = NULL;

@@ -21,6 +21,7 @@ static void publish_event(HostLink *hl, const AdcsSensorInput *in, uint8_t from,
     snprintf(text, sizeof text, "mode %s -> %s (reason %d)", adcs_io_mode_name(from), adcs_io_mode_name(to),
              (int)reason);
     memset(&ev, 0, sizeof ev);
+    ev.run_id = hl->run_id;
     ev.t_us = (int64_t)in->t_us;
     ev.seq = (int32_t)in->seq;
     ev.source = ADCS_EVENT_T_SOURCE_FIRMWARE;
@@ -39,6 +40,7 @@ static void publish_tlm(HostLink *hl, const AdcsSensorInput *in, const AdcsCycle
     adcs_telemetry_t t;
     int32_t reason = 0;
     memset(&t, 0, sizeof t);
+    t.run_id = hl->run_id;
     t.t_us = (int64_t)in->t_us;
     t.seq = (int32_t)in->seq;
     t.mode = (int8_t)out->mode;
@@ -91,7 +93,9 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
 
     memset(&msg, 0, sizeof msg);
     adcs_io_output_to_lcm(out, &msg);
-    msg.n_can_frames = (int16_t)n_frames; /* the transport's own field */
+    msg.n_can_frames = (int16_t)n_frames; /* the transport's own fields */
+    msg.run_id = hl->run_id;
+    msg.n_rejected = host_link_rejected(hl);
     hl->answer_len = adcs_cycle_output_t_encode(hl->answer_raw, 0, (int)sizeof hl->answer_raw, &msg);
 }
 
@@ -101,13 +105,29 @@ static void publish_answer(HostLink *hl)
     hl->n_answers_published++;
 }
 
-static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel,
-                      const adcs_sensor_sample_t *s, void *user)
+int32_t host_link_rejected(const HostLink *hl)
+{
+    uint32_t n = (uint32_t)hl->n_foreign + (uint32_t)hl->n_undecodable;
+    for (int i = 0; i < 2; i++)
+        if (hl->can_rejected[i]) n += *hl->can_rejected[i];
+    return (int32_t)n;
+}
+
+static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     HostLink *hl = user;
-    (void)rbuf;
+    adcs_sensor_sample_t msg;
+    const adcs_sensor_sample_t *s = &msg;
     (void)channel;
     hl->cycles_since_poll++;
+    if (adcs_sensor_sample_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
+        hl->n_undecodable++;
+        return;
+    }
+    if (s->run_id != hl->run_id) {
+        hl->n_foreign++; /* another run's plant, or a forged sample: never flown */
+        return;
+    }
     if (s->flags & ADCS_SENSOR_SAMPLE_T_FLAG_END) {
         hl->ended = 1;
         return;
@@ -141,14 +161,13 @@ int host_link_init(HostLink *hl, lcm_t *lcm, int32_t tlm_every)
     hl->lcm = lcm;
     hl->tlm_every = tlm_every;
     hl->last_seq = -1;
-    hl->sub = (lcm_subscription_t *)adcs_sensor_sample_t_subscribe(lcm, HOST_CH_SENSORS,
-                                                                    on_sample, hl);
+    hl->sub = lcm_subscribe(lcm, HOST_CH_SENSORS, on_sample, hl);
     return hl->sub ? 0 : -1;
 }
 
 void host_link_fini(HostLink *hl)
 {
     if (hl->sub)
-        adcs_sensor_sample_t_unsubscribe(hl->lcm, (adcs_sensor_sample_t_subscription_t *)hl->sub);
+        lcm_unsubscribe(hl->lcm, hl->sub);
     hl->sub = NULL;
 }

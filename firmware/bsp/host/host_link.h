@@ -31,6 +31,9 @@
 
 typedef struct {
     lcm_t   *lcm;
+    int64_t  run_id;           /**< the run's identifier: every sample must carry it (others
+                                    are rejected and counted), every message sent carries it.
+                                    Set after host_link_init, before the CAN attach. */
     int32_t  tlm_every;        /**< telemetry every N cycles (by seq); 0 = never */
     int32_t  drop_every;       /**< fault injection: withhold the first answer to every Nth
                                     seq (the plant must re-publish); 0 = off */
@@ -52,6 +55,10 @@ typedef struct {
     int    (*hook_output)(void *ctx, const AdcsCycleOutput *out);
     /* counters */
     int32_t  n_cycles, n_repeat, n_stale, n_gap, n_bad, n_dropped;
+    int32_t  n_foreign;   /**< samples with another run's identifier (or forged), rejected */
+    int32_t  n_undecodable; /**< messages on ADCS_SENSORS that do not decode, rejected */
+    const uint32_t *can_rejected[2]; /**< CAN path: the backend's foreign / undecodable
+                                       frame counts (NULL without CAN) */
     int32_t  n_no_answer; /**< cycles the firmware backend could not answer (fwb_cycle -1) */
     uint32_t n_answers_published; /**< every publish on ADCS_CYCLE (the single-process
                                        lockstep reads it to know an answer is queued) */
@@ -61,6 +68,9 @@ typedef struct {
 } HostLink;
 
 int  host_link_init(HostLink *hl, lcm_t *lcm, int32_t tlm_every);
+/** Every message this link rejected: samples (n_foreign + n_undecodable) and CAN frames;
+ *  reported to the plant in each answer (cycle_output_t.n_rejected). */
+int32_t host_link_rejected(const HostLink *hl);
 void host_link_fini(HostLink *hl);
 
 #endif
