@@ -37,7 +37,8 @@ Exit status:
   2    bad option or scenario (nothing run, --out untouched)
   3    a process stopped answering (lockstep timeout; a stopped (SIGSTOP) process included)
   4    the outputs could not be written (output directory not creatable, disk full)
-  6    lockstep protocol violation
+  6    lockstep protocol violation, or messages not from this run (another run's, forged,
+       undecodable) seen and rejected: summary.json has the counts by channel
   7    --out is in use by another run (its lock file names the pid)
   8    a SIL process was killed by a signal (its outputs end at the last whole row)
   130  interrupted by SIGINT (Ctrl-C), 143 by SIGTERM: the run stopped at a cycle boundary,
@@ -79,7 +80,7 @@ EXIT_MEANING = {
     3: "the other process stopped answering (lockstep timeout)",
     4: "could not write the outputs",
     5: "stopped by a signal",
-    6: "lockstep protocol violation",
+    6: "lockstep protocol violation or messages not from this run",
     130: "interrupted by SIGINT",
     143: "interrupted by SIGTERM",
 }
@@ -563,8 +564,12 @@ def live_log_coverage(path, stats, build):
     seqs = set()
     for ev in lcm.EventLog(str(path), "r"):
         if ev.channel == "ADCS_SENSORS":
-            m = sensor_sample_t.decode(ev.data)
-            if not m.flags & sensor_sample_t.FLAG_END:
+            try:
+                m = sensor_sample_t.decode(ev.data)
+            except ValueError:
+                continue  # not the run's (counted by the plant)
+            # the run's own samples only: the bus may carry another run's or forged ones
+            if not m.flags & sensor_sample_t.FLAG_END and m.run_id == stats.get("run_id"):
                 seqs.add(m.seq)
     return round(min(len(seqs), stats["cycles"]) / stats["cycles"], 4)
 

@@ -36,6 +36,9 @@ static int pending_stop_signal(void)
     return 0;
 }
 
+/* The channels of SilRunStats' rejection counts, by SIL_REJ_* index. */
+static const char *const rej_ch[4] = SIL_REJ_CHANNELS;
+
 typedef struct {
     SilLog  *log;
     int64_t *t_us;
@@ -137,10 +140,10 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
     json_num(f, "wall_exchange_s", "%.6f", st->wall_exchange_s);
     json_num(f, "wall_plant_s", "%.6f", st->wall_plant_s);
     if (o->fw_wall_s) json_num(f, "wall_fw_s", "%.6f", *o->fw_wall_s);
-    static const char *const rej_ch[4] = SIL_REJ_CHANNELS;
     fprintf(f, "  \"run_id\": %lld,\n  \"rejected_foreign\": {", (long long)run_id);
     for (int i = 0; i < 4; i++)
-        fprintf(f, "%s\"%s\": %llu", i ? ", " : "", rej_ch[i], (unsigned long long)st->foreign[i]);
+        fprintf(f, "%s\"%s\": %llu", i ? ", " : "", rej_ch[i],
+                (unsigned long long)st->foreign[i]);
     fprintf(f, "},\n  \"rejected_undecodable\": {");
     for (int i = 0; i < 4; i++)
         fprintf(f, "%s\"%s\": %llu", i ? ", " : "", rej_ch[i],
@@ -225,10 +228,11 @@ static void note_output(SilRunStats *st, long k, int64_t t_us, const adcs_cycle_
 /* The plant's truth at the sample instant: into the sim log (and, off memq, onto the bus
  * for a live view). */
 static void record_truth(lcm_t *lcm, const SilRunOptions *opt, SilLog *log, long k, int64_t t_us,
-                         adcs_truth_t *truth)
+                         int64_t run_id, adcs_truth_t *truth)
 {
     static uint8_t truth_raw[SIL_MSG_MAX];
     silp_truth(truth);
+    truth->run_id = run_id;
     truth->seq = (int32_t)k;
     truth->t_us = t_us;
     int n = adcs_truth_t_encode(truth_raw, 0, (int)sizeof truth_raw, truth);
@@ -373,7 +377,8 @@ static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errle
     sil_log_write(&c->log, s.t_us, SIL_CH_CYCLE, c->ls->answer_raw, c->ls->answer_len);
     silp_apply(&out);
     note_output(c->st, k, s.t_us, &out, &c->last_mode);
-    if (k % c->csv_every == 0) record_truth(c->lcm, c->opt, &c->log, k, s.t_us, &c->truth);
+    if (k % c->csv_every == 0)
+        record_truth(c->lcm, c->opt, &c->log, k, s.t_us, c->ls->p.run_id, &c->truth);
 
     const double w2 = timed ? sil_wall_s() : 0.0;
     long steps = integrate_cycle(c->n_sub, c->run->plant_dt_s, (double)out.coil_on_time_s, &c->coil, err, errlen);
@@ -390,7 +395,6 @@ static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errle
  * was not the run's alone.  Sets SIL_EXIT_PROTOCOL and says what was seen. */
 static void rejected_status(const SilRunStats *st, char *err, size_t errlen, int *status)
 {
-    static const char *const rej_ch[4] = SIL_REJ_CHANNELS;
     unsigned long long nf = 0, nu = 0;
     char by[160] = "";
     size_t len = 0;
@@ -399,15 +403,16 @@ static void rejected_status(const SilRunStats *st, char *err, size_t errlen, int
         nu += st->undecodable[i];
         if ((st->foreign[i] || st->undecodable[i]) && len < sizeof by)
             len += (size_t)snprintf(by + len, sizeof by - len, "%s%s %llu", len ? ", " : "",
-                                    rej_ch[i], (unsigned long long)(st->foreign[i] + st->undecodable[i]));
+                                    rej_ch[i],
+                                    (unsigned long long)(st->foreign[i] + st->undecodable[i]));
     }
     if (nf == 0 && nu == 0 && st->fw_rejected == 0) return;
     snprintf(err, errlen,
              "messages not from this run were rejected: %llu with another run identifier "
-             "(another run on this LCM network, or forged), %llu undecodable (%s), %d rejected "
-             "by the firmware (samples / CAN frames); none was flown or logged, but the run "
-             "was not alone on its network",
-             nf, nu, len ? by : "plant: none", (int)st->fw_rejected);
+             "(another run on this LCM network, or forged) and %llu undecodable by the plant "
+             "(by channel: %s), %d by the firmware (samples / CAN frames); none was flown or "
+             "logged, but the run was not alone on its network",
+             nf, nu, len ? by : "none", (int)st->fw_rejected);
     *status = SIL_EXIT_PROTOCOL;
 }
 
@@ -426,9 +431,12 @@ static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_
     st->foreign[SIL_REJ_CYCLE] = c->ls->n_foreign;
     st->undecodable[SIL_REJ_CYCLE] = c->ls->n_bad;
     st->fw_rejected = c->ls->fw_rejected;
-    if (status == SIL_EXIT_OK) rejected_status(st, err, errlen, &status);
+    /* The end sample before the rejection verdict: a run that flew all its cycles ends its
+     * firmware, whatever else was seen on the network (else the firmware would wait for its
+     * silence watchdog). */
     if (status == SIL_EXIT_OK || status == SIL_EXIT_SIGNAL)
         sil_lockstep_send_end(c->ls, k * c->period_us, (int32_t)k);
+    if (status == SIL_EXIT_OK) rejected_status(st, err, errlen, &status);
     if (c->rsub) lcm_unsubscribe(c->lcm, c->rsub);
     if (c->csub) lcm_unsubscribe(c->lcm, c->csub);
     sil_lockstep_fini(c->ls);
@@ -439,7 +447,8 @@ static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_
         snprintf(err, errlen, "writing the outputs in %s failed (disk full?)", c->opt->out_dir);
         status = SIL_EXIT_IO;
     }
-    if (c->opt->out_dir && write_stats(c->opt->out_dir, c->opt, c->run, st, c->ls->p.run_id, status, err) != 0 &&
+    if (c->opt->out_dir &&
+        write_stats(c->opt->out_dir, c->opt, c->run, st, c->ls->p.run_id, status, err) != 0 &&
         status == SIL_EXIT_OK) {
         snprintf(err, errlen, "cannot write %s/run_stats.json", c->opt->out_dir);
         status = SIL_EXIT_IO;

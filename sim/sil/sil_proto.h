@@ -34,6 +34,6 @@
 #define SIL_EXIT_TIMEOUT  3  /**< the other side stopped answering */
 #define SIL_EXIT_IO       4  /**< output file could not be written */
 #define SIL_EXIT_SIGNAL   5  /**< stopped by SIGINT/SIGTERM */
-#define SIL_EXIT_PROTOCOL 6  /**< message from the future / undecodable */
+#define SIL_EXIT_PROTOCOL 6  /**< message from the future / undecodable / another run's */
 
 #endif

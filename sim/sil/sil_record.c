@@ -64,12 +64,19 @@ static void offload_csv(const adcs_truth_t *t, const adcs_cycle_output_t *o,
                         const double i_on_A[3]);
 
 /* LCM log event: magic, event number, timestamp [us], channel length, data length (all
- * big-endian), channel (no NUL), data. */
+ * big-endian), channel (no NUL), data with its run_id bytes as zeros (sil_record.h).  The
+ * writer offload calls this again in its process: the one place a log event is written. */
 void sil_log_write(SilLog *lg, int64_t t_us, const char *channel, const void *data, int len)
 {
+    static const uint8_t zero_id[SIL_RUN_ID_SIZE];
+    const uint8_t *d = data;
     uint8_t hdr[28];
     size_t clen = strlen(channel);
     if (!lg->f || len < 0) return;
+    if (len < SIL_RUN_ID_OFFSET + SIL_RUN_ID_SIZE) {
+        lg->failed = 1; /* not one of the run's messages (each carries a run_id) */
+        return;
+    }
     if (offload_active()) {
         if (clen > SIL_MSG_CHANNEL_MAX || len > OFF_MAX_DATA) {
             lg->failed = 1; /* cannot be handed over: reported as a write error */
@@ -84,8 +91,12 @@ void sil_log_write(SilLog *lg, int64_t t_us, const char *channel, const void *da
     be32(hdr + 20, (uint32_t)clen);
     be32(hdr + 24, (uint32_t)len);
     if (fwrite(hdr, 1, sizeof hdr, lg->f) != sizeof hdr ||
-        fwrite(channel, 1, clen, lg->f) != clen ||
-        fwrite(data, 1, (size_t)len, lg->f) != (size_t)len)
+        fwrite(channel, 1, clen, lg->f) != clen)
+        lg->failed = 1;
+    const size_t tail = (size_t)len - (SIL_RUN_ID_OFFSET + SIL_RUN_ID_SIZE);
+    if (fwrite(d, 1, SIL_RUN_ID_OFFSET, lg->f) != SIL_RUN_ID_OFFSET ||
+        fwrite(zero_id, 1, SIL_RUN_ID_SIZE, lg->f) != SIL_RUN_ID_SIZE ||
+        fwrite(d + SIL_RUN_ID_OFFSET + SIL_RUN_ID_SIZE, 1, tail, lg->f) != tail)
         lg->failed = 1;
 }
 

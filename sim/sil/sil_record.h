@@ -1,7 +1,8 @@
 /** @file sil_record.h  @brief The plant's own records of a run, written with large buffers:
  *  - a sim-time LCM log (standard LCM log file format, replayable with lcm-logplayer), with
  *    event timestamps = simulated time [us] and exactly one copy of every exchanged message
- *    in lockstep order, so the same scenario and seed give the same bytes;
+ *    in lockstep order, run_id written as 0, so the same scenario and seed give the same
+ *    bytes (whatever the transport and run identifier);
  *  - a CSV of the main signals, one row every csv_every firmware cycles.
  */
 #ifndef SIL_RECORD_H
@@ -20,7 +21,17 @@ typedef struct {
     char    *buf;
 } SilLog;
 
+/** Every message in the sim log is one of sim/lcmtypes' adcs types, and each has run_id as
+ *  its first field: in LCM's encoding the 8 bytes after the 8-byte type fingerprint
+ *  (tests/py/test_lockstep_auth.py checks every type). */
+#define SIL_RUN_ID_OFFSET 8
+#define SIL_RUN_ID_SIZE   8
+
 int  sil_log_open(SilLog *lg, const char *path);
+/** Appends one event.  The message's run_id is written as 0: a two-process run draws a
+ *  random one, and the log must stay a function of the scenario and seed alone (the run's
+ *  id is in run_stats.json; a live lcm-logger capture keeps the wire bytes).  A message
+ *  shorter than a run_id's end is not written and counts as a write failure. */
 void sil_log_write(SilLog *lg, int64_t t_us, const char *channel, const void *data, int len);
 int  sil_log_close(SilLog *lg);   /**< 0, or -1 if any write failed */
 

@@ -46,8 +46,14 @@ def test_live_log_holds_the_same_messages_best_effort(tmp_path):
     run_ok(tmp_path, "--duration-s", 5, "--live-log")
     sim = [(ch, m.encode()) for _, ch, m in su.read_log(tmp_path / "sil_sim.lcmlog")
            if ch in ("ADCS_SENSORS", "ADCS_CYCLE")]
-    live = [(ch, m.encode()) for _, ch, m in su.read_log(tmp_path / "sil_live.lcmlog")
+    live = [(ch, m) for _, ch, m in su.read_log(tmp_path / "sil_live.lcmlog")
             if ch in ("ADCS_SENSORS", "ADCS_CYCLE")]
+    # The wire carries the run's random identifier; the sim log writes 0 in its place.
+    run_id = su.stats(tmp_path)["run_id"]
+    assert run_id != 0 and all(m.run_id == run_id for _, m in live)
+    for _, m in live:
+        m.run_id = 0
+    live = [(ch, m.encode()) for ch, m in live]
     # End-of-run samples, re-published samples and repeated answers are on the bus only.
     live = [x for x in live if not (x[0] == "ADCS_SENSORS" and _is_end(x[1]))]
     seen, first = set(), []
