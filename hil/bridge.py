@@ -10,6 +10,11 @@ and any python-can bus, both ways, so the standard tools can watch or join a SIL
 (udp_multicast needs the msgpack package; or -i socketcan -c vcan0 where the kernel has
 vcan; or, with no extra package and no kernel CAN, a pty pair from hil/ptypair.py:
 bridge.py -i slcan -c <pty A>, python -m can.logger -i slcan -c <pty B> -f run.log).  Frames the bridge itself put on LCM (sender = BRIDGE) are not echoed back.
+
+A SIL run rejects frames of another run (tools/sil_run.py draws a random run identifier per
+two-process run, and the run then fails): to join one, start it with --run-id N and give the
+bridge the same --run-id N (it then forwards only that run's frames).  Without --run-id the
+bridge forwards every run's frames to CAN (watching) and stamps 0 on frames to LCM.
 """
 from __future__ import annotations
 
@@ -28,9 +33,12 @@ except ImportError:
 
 
 class Bridge:
-    def __init__(self, lc, bus, channel=lcm_can.DEFAULT_CHANNEL, direction="both"):
+    def __init__(self, lc, bus, channel=lcm_can.DEFAULT_CHANNEL, direction="both", run_id=None):
+        """run_id: the SIL run joined (frames of others are dropped, counted in foreign);
+        None: every run's frames go to CAN, frames to LCM carry 0."""
         self.lc, self.bus, self.channel, self.direction = lc, bus, channel, direction
-        self.to_can = self.to_lcm = self.dropped = 0
+        self.run_id = run_id
+        self.to_can = self.to_lcm = self.dropped = self.foreign = 0
         self.seq = 0
         self._lock = threading.Lock()
         if direction in ("both", "lcm-to-can"):
@@ -42,6 +50,9 @@ class Bridge:
             m = lcm_can.can_frame_t().decode(data)
         except ValueError:
             self.dropped += 1
+            return
+        if self.run_id is not None and m.run_id != self.run_id:
+            self.foreign += 1  # another run's (or forged): not the run joined
             return
         if m.sender == lcm_can.SENDER_BRIDGE:
             return  # our own, looped back
@@ -63,7 +74,7 @@ class Bridge:
         if msg is None:
             return False
         with self._lock:
-            m = lcm_can.to_lcm(msg, lcm_can.SENDER_BRIDGE, self.seq)
+            m = lcm_can.to_lcm(msg, lcm_can.SENDER_BRIDGE, self.seq, run_id=self.run_id or 0)
             self.seq += 1
         self.lc.publish(self.channel, m.encode())
         self.to_lcm += 1
@@ -86,13 +97,16 @@ def main(argv=None):
                     help=f"LCM channel of the CAN frames (default {lcm_can.DEFAULT_CHANNEL})")
     ap.add_argument("--direction", choices=["both", "lcm-to-can", "can-to-lcm"], default="both")
     ap.add_argument("--duration", type=float, default=0.0, help="seconds, 0 = until SIGINT")
+    ap.add_argument("--run-id", type=int, default=None, metavar="N",
+                    help="join the SIL run started with --run-id N (default: watch any run, "
+                         "frames to LCM carry 0)")
     args = ap.parse_args(argv)
     try:
         lc = lcm.LCM(args.lcm_url) if args.lcm_url else lcm.LCM()
     except (RuntimeError, OSError) as e:
         raise SystemExit(f"bridge: cannot open LCM {args.lcm_url or '(default)'}: {e}") from e
     bus = open_bus(args.interface, args.channel, args.bitrate)
-    br = Bridge(lc, bus, args.lcm_channel, args.direction)
+    br = Bridge(lc, bus, args.lcm_channel, args.direction, args.run_id)
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     signal.signal(signal.SIGINT, lambda *_: stop.set())
@@ -114,8 +128,8 @@ def main(argv=None):
         stop.set()
         if th.is_alive():
             th.join(timeout=1)
-        print(f"bridge: {br.to_can} frames to CAN, {br.to_lcm} to LCM, {br.dropped} dropped",
-              file=sys.stderr)
+        print(f"bridge: {br.to_can} frames to CAN, {br.to_lcm} to LCM, {br.dropped} dropped"
+              + (f", {br.foreign} of another run" if br.foreign else ""), file=sys.stderr)
         bus.shutdown()
     return 0
 

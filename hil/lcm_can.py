@@ -60,9 +60,11 @@ def can_frame_t():
     return _cls
 
 
-def to_lcm(msg, sender=SENDER_BRIDGE, seq=0, t_us=None):
-    """python-can Message -> adcs_can_frame_t."""
+def to_lcm(msg, sender=SENDER_BRIDGE, seq=0, t_us=None, run_id=0):
+    """python-can Message -> adcs_can_frame_t.  run_id: the SIL run the frame is for (a
+    lockstep run rejects, and fails on, a frame with another run's identifier)."""
     m = can_frame_t()()
+    m.run_id = int(run_id)
     m.t_us = int(msg.timestamp * 1e6) if t_us is None else int(t_us)
     m.seq = seq
     m.sender = sender
@@ -87,9 +89,10 @@ def from_lcm(m):
 
 class LcmBus:
     """A minimal python-can-like bus over the LCM CAN channel: send(), recv(timeout),
-    shutdown().  Frames carrying this bus's own sender id are not delivered back."""
+    shutdown().  Frames carrying this bus's own sender id are not delivered back.  run_id:
+    stamped on sent frames; received frames of another run are dropped (rx_foreign)."""
 
-    def __init__(self, channel=DEFAULT_CHANNEL, url=None, sender=SENDER_TCU):
+    def __init__(self, channel=DEFAULT_CHANNEL, url=None, sender=SENDER_TCU, run_id=0):
         import lcm
         if "@" in channel:
             channel, url = channel.split("@", 1)
@@ -101,6 +104,7 @@ class LcmBus:
         self.seq = 0
         self.queue = []
         self.rx_errors = 0
+        self.run_id, self.rx_foreign = int(run_id), 0
         self.cls = can_frame_t()
         self.sub = self.lc.subscribe(channel, self._on)
         self.t0 = None
@@ -110,6 +114,9 @@ class LcmBus:
             m = self.cls.decode(data)
         except ValueError:
             self.rx_errors += 1
+            return
+        if m.run_id != self.run_id:
+            self.rx_foreign += 1
             return
         if m.sender == self.sender:
             return
@@ -121,7 +128,8 @@ class LcmBus:
 
     def send(self, msg, timeout=None):
         import time
-        m = to_lcm(msg, self.sender, self.seq, t_us=int(time.monotonic() * 1e6))
+        m = to_lcm(msg, self.sender, self.seq, t_us=int(time.monotonic() * 1e6),
+                   run_id=self.run_id)
         self.seq += 1
         self.lc.publish(self.channel, m.encode())
 

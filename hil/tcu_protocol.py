@@ -167,7 +167,8 @@ def open_bus(interface: str, channel: str, bitrate: int | None = None, **kw):
             from hil.lcm_can import LcmBus
         except ImportError:
             from lcm_can import LcmBus
-        return LcmBus(channel or "CAN_TCU", sender=kw.get("sender", 1))
+        return LcmBus(channel or "CAN_TCU", sender=kw.get("sender", 1),
+                      run_id=kw.get("run_id", 0))
     opts = dict(kw)
     if bitrate and interface not in ("virtual",):
         opts["bitrate"] = bitrate

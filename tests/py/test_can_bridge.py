@@ -62,3 +62,53 @@ def test_malformed_lcm_frame_dropped(setup):
     br.step(10)
     br.step(10)
     assert br.dropped == 2 and tool.recv(0.05) is None
+
+
+def _frame(run_id, fid=0x101):
+    m = lcm_can.can_frame_t()()
+    m.run_id, m.t_us, m.seq, m.sender, m.id = run_id, 0, 0, lcm_can.SENDER_ADCS, fid
+    m.extended = m.rtr = m.error = False
+    m.dlc, m.data = 8, bytes(8)
+    return m.encode()
+
+
+def test_bridge_joins_one_run_only():
+    """--run-id N: only run N's frames reach CAN, and frames from CAN carry N (the SIL run
+    rejects, and fails on, frames of another run)."""
+    lc = lcm.LCM("memq://")
+    a = can.Bus(interface="virtual", channel="rid", receive_own_messages=False)
+    tool = can.Bus(interface="virtual", channel="rid", receive_own_messages=False)
+    try:
+        br = Bridge(lc, a, run_id=5)
+        got = []
+        lc.subscribe("CAN_TCU", lambda ch, d: got.append(lcm_can.can_frame_t().decode(d)))
+        lc.publish("CAN_TCU", _frame(6, 0x102))
+        lc.publish("CAN_TCU", _frame(5, 0x101))
+        tool.send(can.Message(arbitration_id=0x201, data=bytes(8), is_extended_id=False))
+        for _ in range(5):
+            br.step(10)
+        rx = tool.recv(1.0)
+        assert rx is not None and rx.arbitration_id == 0x101 and tool.recv(0.05) is None
+        assert br.foreign == 1 and br.to_can == 1
+        mine = [m for m in got if m.sender == lcm_can.SENDER_BRIDGE]
+        assert len(mine) == 1 and mine[0].run_id == 5
+    finally:
+        a.shutdown()
+        tool.shutdown()
+
+
+def test_lcm_bus_stamps_and_checks_its_run_id():
+    bus = lcm_can.LcmBus("CAN_TCU@memq://", sender=lcm_can.SENDER_TCU, run_id=9)
+    try:
+        got = []
+        bus.lc.subscribe("CAN_TCU", lambda ch, d: got.append(lcm_can.can_frame_t().decode(d)))
+        bus.lc.publish("CAN_TCU", _frame(8))
+        bus.lc.publish("CAN_TCU", _frame(9, 0x103))
+        bus.send(can.Message(arbitration_id=0x300, data=bytes(8), is_extended_id=False))
+        rx = bus.recv(0.5)
+        assert rx is not None and rx.arbitration_id == 0x103 and bus.rx_foreign == 1
+        while bus.lc.handle_timeout(10) > 0:  # the bus's own frame, queued behind
+            pass
+        assert [m.run_id for m in got if m.sender == lcm_can.SENDER_TCU] == [9]
+    finally:
+        bus.shutdown()

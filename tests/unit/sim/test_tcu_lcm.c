@@ -98,8 +98,10 @@ START_TEST(test_bad_lcm_frames_counted)
     char err[128];
     CanBackend *be = can_lcm_attach(lcm, "CAN_TCU", 0, err, sizeof(err));
     ck_assert_ptr_nonnull(be);
+    be->run_id = 42;
     adcs_can_frame_t m;
     memset(&m, 0, sizeof(m));
+    m.run_id = 42;
     m.sender = ADCS_CAN_FRAME_T_SENDER_TCU;
     m.id = 0x201;
     m.dlc = 9; /* not classic CAN */
@@ -110,13 +112,57 @@ START_TEST(test_bad_lcm_frames_counted)
     m.id = 0x201;
     m.sender = ADCS_CAN_FRAME_T_SENDER_ADCS; /* own sender: dropped silently */
     adcs_can_frame_t_publish(lcm, "CAN_TCU", &m);
-    lcm_publish(lcm, "CAN_TCU", "garbage", 7); /* undecodable: LCM drops it */
+    m.sender = ADCS_CAN_FRAME_T_SENDER_TCU;
+    m.run_id = 41; /* a well-formed frame of another run (or forged) */
+    adcs_can_frame_t_publish(lcm, "CAN_TCU", &m);
+    lcm_publish(lcm, "CAN_TCU", "garbage", 7); /* undecodable */
+    m.run_id = 42;
+    m.id = 0x202; /* the run's own: delivered */
+    adcs_can_frame_t_publish(lcm, "CAN_TCU", &m);
     pump(lcm);
     CanFrame f;
+    ck_assert_int_eq(be->recv(be, &f), CAN_BE_FRAME);
+    ck_assert_uint_eq(f.id, 0x202u);
     ck_assert_int_eq(be->recv(be, &f), CAN_BE_NONE);
-    ck_assert_uint_eq(be->rx_errors, 2u);
+    ck_assert_uint_eq(be->rx_foreign, 1u);
+    ck_assert_uint_eq(be->rx_undecodable, 1u);
+    ck_assert_uint_eq(be->rx_errors, 4u); /* two malformed, the foreign, the undecodable */
     ck_assert_ptr_null(can_lcm_attach(NULL, "CAN_TCU", 0, err, sizeof(err)));
     be->close(be);
+    lcm_destroy(lcm);
+}
+END_TEST
+
+/* The plant's TCU endpoint: a frame of another run (or forged) never reaches the model, nor
+ * does an undecodable one; both are counted; the run's own is handled. */
+START_TEST(test_tcu_lcm_rejects_another_run)
+{
+    lcm_t *lcm = lcm_create("memq://");
+    TcuModelParams mp;
+    tcu_model_params_default(&mp);
+    static TcuModel model;
+    tcu_model_init(&model, &mp, 0.0);
+    TcuLcm ep;
+    ck_assert_int_eq(tcu_lcm_attach(&ep, lcm, "CAN_TCU", &model), 0);
+    ep.run_id = 7;
+    adcs_can_frame_t m;
+    memset(&m, 0, sizeof(m));
+    m.sender = ADCS_CAN_FRAME_T_SENDER_ADCS;
+    m.id = 0x201;
+    m.dlc = 8;
+    m.run_id = 8;
+    adcs_can_frame_t_publish(lcm, "CAN_TCU", &m);
+    lcm_publish(lcm, "CAN_TCU", "garbage", 7);
+    pump(lcm);
+    ck_assert_uint_eq(ep.rx_foreign, 1u);
+    ck_assert_uint_eq(ep.rx_undecodable, 1u);
+    ck_assert_uint_eq(ep.rx_frames, 0u);
+    m.run_id = 7;
+    adcs_can_frame_t_publish(lcm, "CAN_TCU", &m);
+    pump(lcm);
+    ck_assert_uint_eq(ep.rx_frames, 1u);
+    ck_assert_uint_eq(ep.rx_foreign, 1u);
+    tcu_lcm_detach(&ep);
     lcm_destroy(lcm);
 }
 END_TEST
@@ -126,6 +172,7 @@ Suite *adcs_test_suite(void)
     Suite *s = suite_create("tcu_lcm");
     TCase *tc = tcase_create("memq");
     tcase_add_test(tc, test_memq_round_trip);
+    tcase_add_test(tc, test_tcu_lcm_rejects_another_run);
     tcase_add_test(tc, test_bad_lcm_frames_counted);
     suite_add_tcase(s, tc);
     return s;
