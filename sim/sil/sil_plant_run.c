@@ -44,6 +44,7 @@ typedef struct {
     int64_t *t_us;
     int64_t  run_id;
     SilRunStats *st;
+    const int *exchange; /* this cycle's exchange is recorded (--sim-log-every) */
 } RecordCtx;
 
 /* The run identifier of a message on a recorded channel: 0 and *id, or -1 (undecodable). */
@@ -68,8 +69,9 @@ static int record_run_id(int ch, const lcm_recv_buf_t *rbuf, int64_t *id)
 }
 
 /* Firmware events, telemetry and CAN frames: into the sim-time log, stamped with the
- * simulated time of the cycle they belong to.  Only this run's: a message that does not
- * decode, or carries another run identifier, is counted and left out. */
+ * simulated time of the cycle they belong to (CAN frames only in a recorded exchange).
+ * Only this run's: a message that does not decode, or carries another run identifier, is
+ * counted and left out. */
 static void on_record(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     RecordCtx *rc = user;
@@ -85,6 +87,7 @@ static void on_record(const lcm_recv_buf_t *rbuf, const char *channel, void *use
         rc->st->foreign[ch]++;
         return;
     }
+    if (!*rc->exchange && ch == SIL_REJ_CAN) return;
     sil_log_write(rc->log, *rc->t_us, channel, rbuf->data, (int)rbuf->data_size);
 }
 
@@ -291,6 +294,8 @@ typedef struct {
     long                n_sub, n_cycles_run;
     int64_t             period_us;
     int                 csv_every;
+    int                 sim_log_every;
+    int                 log_exchange; /* the current cycle's exchange goes into the log */
     int                 ready;     /**< outputs open and lockstep up: run_finish must close them */
     int                 last_mode;
     SilCoilMean         coil;
@@ -314,6 +319,8 @@ static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t e
     c->n_sub = plan.n_sub;
     c->period_us = plan.period_us;
     c->csv_every = c->opt->csv_every > 0 ? c->opt->csv_every : 10;
+    c->sim_log_every = c->opt->sim_log_every > 0 ? c->opt->sim_log_every : 1;
+    c->log_exchange = 1;
     c->n_cycles_run = plan.n_cycles;
     int status = open_outputs(c->opt, &c->csv, &c->log, err, errlen);
     if (status != SIL_EXIT_OK) return status;
@@ -323,7 +330,7 @@ static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t e
         return SIL_EXIT_FAIL;
     }
     c->ready = 1;
-    c->rctx = (RecordCtx){&c->log, &c->t_now_us, lp->run_id, c->st};
+    c->rctx = (RecordCtx){&c->log, &c->t_now_us, lp->run_id, c->st, &c->log_exchange};
     /* Also without a log: every message on the run's channels is checked and counted. */
     c->rsub = lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx);
     if (c->opt->can) {
@@ -364,17 +371,20 @@ static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errle
     *done_cycle = 0;
     make_sample(c->opt, k, c->period_us, &c->coil, &s);
     c->t_now_us = s.t_us;
+    c->log_exchange = k % c->sim_log_every == 0;
 
     const int timed = k % SIL_TIMING_EVERY == 1;
     const double w0 = timed ? sil_wall_s() : 0.0;
     /* Log order = lockstep order: sample, the cycle's frames/events, answer. */
     int status = sil_lockstep_publish(c->ls, &s, err, errlen);
     if (status != SIL_EXIT_OK) return status;
-    sil_log_write(&c->log, s.t_us, SIL_CH_SENSORS, c->ls->sample_raw, c->ls->sample_len);
+    if (c->log_exchange)
+        sil_log_write(&c->log, s.t_us, SIL_CH_SENSORS, c->ls->sample_raw, c->ls->sample_len);
     status = sil_lockstep_wait(c->ls, &s, &out, err, errlen);
     if (timed) c->st->wall_exchange_s += SIL_TIMING_EVERY * (sil_wall_s() - w0);
     if (status != SIL_EXIT_OK) return status;
-    sil_log_write(&c->log, s.t_us, SIL_CH_CYCLE, c->ls->answer_raw, c->ls->answer_len);
+    if (c->log_exchange)
+        sil_log_write(&c->log, s.t_us, SIL_CH_CYCLE, c->ls->answer_raw, c->ls->answer_len);
     silp_apply(&out);
     note_output(c->st, k, s.t_us, &out, &c->last_mode);
     if (k % c->csv_every == 0)
