@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "sil/sil_proto.h"
+#include "bsp/host/lcm_queue.h"
 
 double sil_wall_s(void)
 {
@@ -78,13 +79,13 @@ int sil_lockstep_init(SilLockstep *ls, lcm_t *lcm, const SilLockstepParams *p, c
         snprintf(err, errlen, "lockstep: retry_ms must be >= 1 and timeouts > 0");
         return -1;
     }
-    ls->sub = lcm_subscribe(lcm, SIL_CH_CYCLE, on_answer, ls);
+    ls->sub = host_lcm_deep(lcm_subscribe(lcm, SIL_CH_CYCLE, on_answer, ls));
     if (!ls->sub) {
         snprintf(err, errlen, "lockstep: cannot subscribe to %s", SIL_CH_CYCLE);
         return -1;
     }
     if (p->memq) {
-        ls->sub_self = lcm_subscribe(lcm, SIL_CH_SENSORS, on_own_sample, ls);
+        ls->sub_self = host_lcm_deep(lcm_subscribe(lcm, SIL_CH_SENSORS, on_own_sample, ls));
         if (!ls->sub_self) {
             snprintf(err, errlen, "lockstep: cannot subscribe to %s", SIL_CH_SENSORS);
             return -1;

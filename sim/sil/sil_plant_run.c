@@ -14,6 +14,7 @@
 #include "sil/sil_cycle.h"
 #include "sil/sil_proto.h"
 #include "sil/sil_record.h"
+#include "bsp/host/lcm_queue.h"
 
 /* The exchange / plant wall-time split is measured on every SIL_TIMING_EVERY-th cycle and
  * scaled: four clock reads per cycle were 3 % of a single-process run.  Cycle 0 (which in a
@@ -332,13 +333,13 @@ static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t e
     c->ready = 1;
     c->rctx = (RecordCtx){&c->log, &c->t_now_us, lp->run_id, c->st, &c->log_exchange};
     /* Also without a log: every message on the run's channels is checked and counted. */
-    c->rsub = lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx);
+    c->rsub = host_lcm_deep(lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx));
     if (c->opt->can) {
         if (silp_can_attach(c->lcm, lp->run_id, err, errlen) != 0) {
             status = SIL_EXIT_USAGE;
             c->n_cycles_run = 0;
         } else {
-            c->csub = lcm_subscribe(c->lcm, SIL_CH_CAN, on_can, c->ls);
+            c->csub = host_lcm_deep(lcm_subscribe(c->lcm, SIL_CH_CAN, on_can, c->ls));
         }
     }
     if (c->opt->offload_records && (c->csv.f || c->log.f) && c->n_cycles_run > 0) {

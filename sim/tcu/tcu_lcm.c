@@ -2,6 +2,7 @@
 #include "tcu/tcu_lcm.h"
 
 #include <string.h>
+#include "bsp/host/lcm_queue.h"
 
 static void on_frame(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
@@ -45,7 +46,7 @@ int tcu_lcm_attach(TcuLcm *e, lcm_t *lcm, const char *channel, TcuModel *model)
     e->lcm = lcm;
     e->model = model;
     strcpy(e->channel, channel);
-    e->sub = lcm_subscribe(lcm, e->channel, on_frame, e);
+    e->sub = host_lcm_deep(lcm_subscribe(lcm, e->channel, on_frame, e));
     return e->sub != NULL ? 0 : -1;
 }
 

@@ -21,7 +21,7 @@ from conftest import BUILD, ROOT
 
 NETNS = "ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo; "
 SCN = ROOT / "sim/scenarios/default.scn"
-DUR = "60"
+DUR = "600"  # 6,000 cycles: seconds of wall time for the Python forger to be heard, even on a loaded machine
 RUN_ID = 123456789
 
 FORGER = r'''
@@ -94,8 +94,9 @@ def _log_events(path):
 
 def _log_clean(path, ref_path):
     """The sim log holds exactly the undisturbed run's messages, run_id 0 in each (the log
-    is the scenario's and seed's, not the run id's); the answers' n_rejected, the
-    firmware's honest count of what it rejected, is the only field that may differ."""
+    is the scenario's and seed's, not the run id's); the answers' n_rejected (the
+    firmware's count of what it rejected) and the telemetry's n_repeat (re-published
+    samples, which follow the machine's load) are the fields that may differ."""
     adcs = _types()
     got, want = _log_events(path), _log_events(ref_path)
     assert len(got) == len(want)
@@ -105,6 +106,10 @@ def _log_clean(path, ref_path):
         if ch == "ADCS_CYCLE":
             a, b = adcs.cycle_output_t.decode(data), adcs.cycle_output_t.decode(data0)
             a.n_rejected = b.n_rejected = 0
+            data, data0 = a.encode(), b.encode()
+        elif ch == "ADCS_TLM":  # repeats follow the machine's load (re-publishes), honestly
+            a, b = adcs.telemetry_t.decode(data), adcs.telemetry_t.decode(data0)
+            a.n_repeat = b.n_repeat = 0
             data, data0 = a.encode(), b.encode()
         assert data == data0, (ch, t)
 

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "adcs_can_frame_t.h"
+#include "bsp/host/lcm_queue.h"
 
 #define LCM_RXQ 256u
 
@@ -135,7 +136,7 @@ static CanBackend *lcm_setup(LcmCan *s, const char *channel, int sender)
 {
     strcpy(s->channel, channel);
     s->sender = (int8_t)sender;
-    s->sub = lcm_subscribe(s->lcm, s->channel, on_frame, s);
+    s->sub = host_lcm_deep(lcm_subscribe(s->lcm, s->channel, on_frame, s));
     s->base.kind = "lcm";
     s->base.send = lc_send;
     s->base.recv = lc_recv;

@@ -9,6 +9,7 @@
 #include "adcs_telemetry_t.h"
 #include "bsp/host/adcs_io_lcm.h"
 #include "bsp/host/fw_backend.h"
+#include "bsp/host/lcm_queue.h"
 
 static void publish_event(HostLink *hl, const AdcsSensorInput *in, uint8_t from, uint8_t to)
 {
@@ -161,7 +162,7 @@ int host_link_init(HostLink *hl, lcm_t *lcm, int32_t tlm_every)
     hl->lcm = lcm;
     hl->tlm_every = tlm_every;
     hl->last_seq = -1;
-    hl->sub = lcm_subscribe(lcm, HOST_CH_SENSORS, on_sample, hl);
+    hl->sub = host_lcm_deep(lcm_subscribe(lcm, HOST_CH_SENSORS, on_sample, hl));
     return hl->sub ? 0 : -1;
 }
 
