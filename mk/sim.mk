@@ -16,3 +16,12 @@ $(BUILD)/$(1)/lib/libscenario.a: $(patsubst %.c,$(BUILD)/$(1)/obj/%.o,$(SIM_SCEN
 	rm -f $$@ && ar rcs $$@ $$^
 endef
 $(foreach v,$(VARIANTS),$(eval $(call SIM_LIB_RULE,$(v))))
+
+# The truth orbit sampled at fixed times (tools/orbit_dump.c), for the Cowell oracle test
+# (tests/py/test_orbit_cowell.py) and its step study.
+ORBIT_DUMP := $(BUILD)/host/tools/orbit_dump
+$(ORBIT_DUMP): $(BUILD)/host/obj/tools/orbit_dump.o $(BUILD)/host/lib/libplant.a
+	@mkdir -p $(@D)
+	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
+ALL_TARGETS     += $(ORBIT_DUMP)
+EXTRA_TEST_DEPS += $(ORBIT_DUMP)

@@ -3,6 +3,8 @@
 #include "plant/orbit.h"
 
 #include <math.h>
+
+#include "plant/orbit_cowell.h"
 #include <string.h>
 
 #define ORBIT_TWO_PI 6.283185307179586476925287
@@ -35,6 +37,21 @@ int orbit_elements_check(const OrbitElements *el)
     if (el->e < 0.0 || el->e >= 1.0) {
         return -1;
     }
+    if (el->model != ORBIT_MODEL_KEPLER && el->model != ORBIT_MODEL_MEAN_J2 &&
+        el->model != ORBIT_MODEL_COWELL) {
+        return -1;
+    }
+    if (el->model == ORBIT_MODEL_COWELL) {
+        const OrbitCowellParams *c = &el->cowell;
+        if (c->zonal_degree < 2 || c->zonal_degree > ORBIT_ZONAL_MAX ||
+            !(c->step_s >= ORBIT_COWELL_STEP_MIN_S && c->step_s <= ORBIT_COWELL_STEP_MAX_S)) {
+            return -1;
+        }
+        if (c->drag && !(c->drag_cd > 0.0 && c->drag_cd < 10.0 && c->drag_area_m2 > 0.0 &&
+                         c->drag_area_m2 < 1e4 && c->mass_kg > 0.0 && c->mass_kg < 1e6)) {
+            return -1;
+        }
+    }
     /* The perigee, not only a, must clear the Earth. */
     if (el->a_m <= EARTH_R_MEAN_M || el->a_m * (1.0 - el->e) <= EARTH_R_MEAN_M) {
         return -1;
@@ -55,8 +72,19 @@ void orbit_elements_default(OrbitElements *el)
     el->a_m = EARTH_R_MEAN_M + ORBIT_DEFAULT_ALT_M;
     el->e = 0.0;
     el->i_rad = 0.25 * ORBIT_TWO_PI;
-    el->j2 = false;
+    el->model = ORBIT_MODEL_KEPLER;
+    orbit_cowell_params_default(&el->cowell);
     el->epoch_jd = ORBIT_DEFAULT_EPOCH_JD;
+}
+
+void orbit_cowell_params_default(OrbitCowellParams *c)
+{
+    c->zonal_degree = ORBIT_ZONAL_MAX;
+    c->drag = true;
+    c->drag_cd = 2.2;
+    c->drag_area_m2 = 1.0;
+    c->mass_kg = 100.0;
+    c->step_s = ORBIT_COWELL_STEP_DEFAULT_S;
 }
 
 void orbit_secular_rates(const OrbitElements *el, double *raan_dot, double *argp_dot,
@@ -64,7 +92,7 @@ void orbit_secular_rates(const OrbitElements *el, double *raan_dot, double *argp
 {
     double n = orbit_mean_motion(el->a_m);
     double rd = 0.0, wd = 0.0, md = n;
-    if (el->j2) {
+    if (el->model == ORBIT_MODEL_MEAN_J2) {
         /* First-order secular J2 rates (Vallado 4th ed., eq. 9-41, with mean elements). */
         double p = el->a_m * (1.0 - el->e * el->e);
         double k = 1.5 * n * EARTH_J2 * (EARTH_R_EQ_M / p) * (EARTH_R_EQ_M / p);
@@ -103,7 +131,7 @@ double orbit_solve_kepler(double m_rad, double e)
     return ecc;
 }
 
-static void fill_nan(OrbitSample *out, double t_s)
+void orbit_fill_nan(OrbitSample *out, double t_s)
 {
     double nan = NAN;
     out->t_s = t_s;
@@ -132,13 +160,34 @@ int orbit_prepare(const OrbitElements *el, OrbitPropagator *p)
     p->sq = sqrt(1.0 - el->e * el->e);
     p->era0_rad = earth_rotation_angle(el->epoch_jd);
     p->valid = 1;
+    if (el->model == ORBIT_MODEL_COWELL) {
+        orbit_cowell_prepare(p);
+    }
     return 0;
 }
 
-void orbit_propagate(const OrbitPropagator *p, double t_s, OrbitSample *out)
+void orbit_fill_earth(const OrbitPropagator *p, OrbitSample *out)
+{
+    /* ERA advanced from its epoch value in seconds (keeps the sub-ms digits a JD loses). */
+    double era = fmod(p->era0_rad + ORBIT_ERA_RATE_RAD_S * out->t_s, ORBIT_TWO_PI);
+    if (era < 0.0) {
+        era += ORBIT_TWO_PI;
+    }
+    earth_dcm_EN(era, out->dcm_EN);
+    for (int k = 0; k < 3; k++) {
+        out->r_E[k] = out->dcm_EN[k][0] * out->r_N[0] + out->dcm_EN[k][1] * out->r_N[1] +
+                      out->dcm_EN[k][2] * out->r_N[2];
+    }
+}
+
+void orbit_propagate(OrbitPropagator *p, double t_s, OrbitSample *out)
 {
     if (!p->valid || !finite_d(t_s)) {
-        fill_nan(out, t_s);
+        orbit_fill_nan(out, t_s);
+        return;
+    }
+    if (p->el.model == ORBIT_MODEL_COWELL) {
+        orbit_cowell_propagate(p, t_s, out);
         return;
     }
     const OrbitElements *el = &p->el;
@@ -213,24 +262,14 @@ void orbit_propagate(const OrbitPropagator *p, double t_s, OrbitSample *out)
     out->domega_ON_O[0] = -raan_dot * udot * su * si;
     out->domega_ON_O[1] = raan_dot * udot * cu * si;
     out->domega_ON_O[2] = -nuddot;
-
-    /* ERA advanced from its epoch value in seconds (keeps the sub-ms digits a JD loses). */
-    double era = fmod(p->era0_rad + ORBIT_ERA_RATE_RAD_S * t_s, ORBIT_TWO_PI);
-    if (era < 0.0) {
-        era += ORBIT_TWO_PI;
-    }
-    earth_dcm_EN(era, out->dcm_EN);
-    for (int k = 0; k < 3; k++) {
-        out->r_E[k] = out->dcm_EN[k][0] * out->r_N[0] + out->dcm_EN[k][1] * out->r_N[1] +
-                      out->dcm_EN[k][2] * out->r_N[2];
-    }
+    orbit_fill_earth(p, out);
 }
 
 void orbit_eval(const OrbitElements *el, double t_s, OrbitSample *out)
 {
     OrbitPropagator p;
     if (orbit_prepare(el, &p) != 0) {
-        fill_nan(out, t_s);
+        orbit_fill_nan(out, t_s);
         return;
     }
     orbit_propagate(&p, t_s, out);

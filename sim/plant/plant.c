@@ -110,7 +110,8 @@ void plant_config_defaults(PlantConfig *c)
     c->orbit.a_m = EARTH_R_MEAN_M + 550.0e3;
     c->orbit.e = 0.0;
     c->orbit.i_rad = 0.5 * PLANT_PI;
-    c->orbit.j2 = false;
+    c->orbit.model = ORBIT_MODEL_KEPLER;
+    orbit_cowell_params_default(&c->orbit.cowell);
     c->orbit.epoch_jd = 2461041.5; /* 2026-01-01 00:00 UTC */
     c->field_model = GEOMAG_IGRF;
     snprintf(c->igrf_path, sizeof c->igrf_path, "%s", "sim/data/igrf14coeffs.txt");
@@ -254,7 +255,9 @@ int plant_config_check(const PlantConfig *c, char *err, int err_len)
 /* ---------------------------------------------------------------- init */
 static void field_at(const Plant *p, double t_s, OrbitSample *os, double b_N[3])
 {
-    orbit_propagate(&p->orb, t_s, os);
+    /* The propagator's only mutable part is the Cowell grid cache, whose sample at t is a
+     * function of t alone: the plant stays logically const (p is never a const object). */
+    orbit_propagate((OrbitPropagator *)&p->orb, t_s, os);
     geomag_field_N(&p->field, &p->cfg.orbit, os, b_N);
 }
 

@@ -2,6 +2,8 @@
  * It knows the plant only through ScnPlantOps (scenario_plant.c binds the real one). */
 #include "scenario/scenario.h"
 
+#include "plant/orbit_cowell.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -30,7 +32,8 @@ typedef struct {
 typedef enum {
     U_NONE, U_DIMLESS, U_LENGTH, U_ANGLE, U_RATE, U_TIME, U_DURATION, U_INERTIA, U_DIPOLE,
     U_FIELD, U_FIELD_PER_A, U_CURRENT, U_VOLTAGE, U_MOMENTUM, U_TORQUE, U_ARW, U_RRW, U_JD,
-    U_RES, U_IND, U_TEMP, U_HEATCAP, U_THCOND, U_COILGAIN, U_SPEEDGAIN, U_VISC, U_COUNT
+    U_RES, U_IND, U_TEMP, U_HEATCAP, U_THCOND, U_COILGAIN, U_SPEEDGAIN, U_VISC, U_MASS, U_AREA,
+    U_COUNT
 } UClass;
 
 static const Unit UN_DIMLESS[] = {{"-", 1, 0}, {NULL, 0, 0}};
@@ -69,12 +72,14 @@ static const Unit UN_COILGAIN[] = {{"A*m^2/A", 1, 0}, {NULL, 0, 0}};
 static const Unit UN_SPEEDGAIN[] = {{"rad/s/V", 1, 0}, {"rpm/V", 2.0 * SCN_PI / 60.0, 0},
                                     {NULL, 0, 0}};
 static const Unit UN_VISC[] = {{"N*m*s/rad", 1, 0}, {NULL, 0, 0}};
+static const Unit UN_MASS[] = {{"kg", 1, 0}, {"g", 1e-3, 0}, {NULL, 0, 0}};
+static const Unit UN_AREA[] = {{"m^2", 1, 0}, {"cm^2", 1e-4, 0}, {NULL, 0, 0}};
 
 static const Unit *const UNITS[U_COUNT] = {
     NULL, UN_DIMLESS, UN_LENGTH, UN_ANGLE, UN_RATE, UN_TIME, UN_DURATION, UN_INERTIA,
     UN_DIPOLE, UN_FIELD, UN_FIELD_PER_A, UN_CURRENT, UN_VOLTAGE, UN_MOMENTUM, UN_TORQUE, UN_ARW,
     UN_RRW, UN_JD, UN_RES, UN_IND, UN_TEMP, UN_HEATCAP, UN_THCOND, UN_COILGAIN, UN_SPEEDGAIN,
-    UN_VISC};
+    UN_VISC, UN_MASS, UN_AREA};
 
 /* ---------------------------------------------------------------- key table */
 typedef enum { T_NUM, T_INT, T_BOOL, T_WORD, T_PATH } KType;
@@ -82,7 +87,7 @@ typedef enum { D_PC, D_RC } KDest;
 typedef enum {
     SP_NONE, SP_ALTITUDE, SP_DURATION, SP_EULER, SP_QBO, SP_OMEGA_BO, SP_OMEGA_BN,
     SP_INERTIA_DIAG, SP_INERTIA_PROD, SP_FIELD_MODEL, SP_FIELD_HOLD, SP_SEED, SP_NMAX,
-    SP_FAULT_KIND, SP_STAND_MODEL
+    SP_FAULT_KIND, SP_STAND_MODEL, SP_ORBIT_MODEL, SP_ORBIT_J2, SP_ZONAL
 } KSpecial;
 
 typedef struct {
@@ -100,6 +105,8 @@ typedef struct {
 
 static const char *const W_FIELD[] = {"paper_dipole", "tilted_dipole", "igrf", NULL};
 static const char *const W_HOLD[] = {"midpoint", "start", NULL};
+/* In OrbitModel's order. */
+static const char *const W_ORBIT[] = {"kepler", "mean_j2", "cowell", NULL};
 static const char *const W_STAND[] = {"exact", "paper", NULL};
 static const char *const W_FAULT[] = {"none", "stuck", "dropout", "nan", "spike", "bias_jump",
                                    "drift", "open", "dead", "silent", "reset",
@@ -125,7 +132,18 @@ static const KeyDef KEYS[] = {
      NULL},
     {"orbit.mean_anomaly", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(orbit.m0_rad), 0, SP_NONE,
      NULL},
-    {"orbit.j2", T_BOOL, U_NONE, 1, 0, 0, PC(orbit.j2), 0, SP_NONE, NULL},
+    /* orbit.j2 (true = mean_j2, false = kepler) is the older spelling of orbit.model: one
+     * setting, so a file gives one of them. */
+    {"orbit.model", T_WORD, U_NONE, 1, 0, 0, PC(orbit.model), 0, SP_ORBIT_MODEL, "orbit.model"},
+    {"orbit.j2", T_BOOL, U_NONE, 1, 0, 0, PC(orbit.model), 0, SP_ORBIT_J2, "orbit.model"},
+    {"orbit.zonal_degree", T_INT, U_DIMLESS, 1, 2, ORBIT_ZONAL_MAX, PC(orbit.cowell.zonal_degree), 0,
+     SP_ZONAL, NULL},
+    {"orbit.step", T_NUM, U_TIME, 1, ORBIT_COWELL_STEP_MIN_S, ORBIT_COWELL_STEP_MAX_S,
+     PC(orbit.cowell.step_s), 0, SP_NONE, NULL},
+    {"orbit.drag", T_BOOL, U_NONE, 1, 0, 0, PC(orbit.cowell.drag), 0, SP_NONE, NULL},
+    {"orbit.drag_cd", T_NUM, U_DIMLESS, 1, 0.1, 10, PC(orbit.cowell.drag_cd), 0, SP_NONE, NULL},
+    {"orbit.drag_area", T_NUM, U_AREA, 1, 1e-4, 1e3, PC(orbit.cowell.drag_area_m2), 0, SP_NONE, NULL},
+    {"body.mass", T_NUM, U_MASS, 1, 0.01, 1e5, PC(orbit.cowell.mass_kg), 0, SP_NONE, NULL},
     {"orbit.epoch", T_NUM, U_JD, 1, 2415020.5, 2488069.5, PC(orbit.epoch_jd), 0, SP_NONE, NULL},
 
     {"field.model", T_WORD, U_NONE, 1, 0, 0, PC(field_model), 0, SP_FIELD_MODEL, NULL},
@@ -523,6 +541,9 @@ static int note_seen(Ctx *c, const Where *w, const char *name)
 /* The choices of a T_WORD key. */
 static const char *const *words_of(const KeyDef *k)
 {
+    if (k->sp == SP_ORBIT_MODEL) {
+        return W_ORBIT;
+    }
     return k->sp == SP_FIELD_MODEL ? W_FIELD : (k->sp == SP_STAND_MODEL ? W_STAND : W_HOLD);
 }
 
@@ -634,6 +655,8 @@ static int apply_int(Ctx *c, const Where *w, const KeyDef *k, char *tok[], int n
         c->rc.seed = (uint64_t)v;
     } else if (k->sp == SP_NMAX) {
         c->pc.igrf_nmax = (int)v;
+    } else if (k->sp == SP_ZONAL) {
+        c->pc.orbit.cowell.zonal_degree = (int)v;
     }
     return 0;
 }
@@ -647,6 +670,10 @@ static int apply_bool(Ctx *c, const Where *w, const KeyDef *k, const char *word)
         b = false;
     } else {
         return fail(c, w, "expected true or false, got '%s'", word);
+    }
+    if (k->sp == SP_ORBIT_J2) {
+        c->pc.orbit.model = b ? ORBIT_MODEL_MEAN_J2 : ORBIT_MODEL_KEPLER;
+        return 0;
     }
     memcpy(dest_ptr(c, k), &b, sizeof b);
     return 0;
@@ -674,6 +701,8 @@ static int apply_word(Ctx *c, const Where *w, const KeyDef *k, const char *word)
                                      : (idx == 1 ? GEOMAG_TILTED_DIPOLE : GEOMAG_IGRF);
     } else if (k->sp == SP_STAND_MODEL) {
         c->pc.stand.model = idx == 0 ? STAND_EXACT : STAND_PAPER;
+    } else if (k->sp == SP_ORBIT_MODEL) {
+        c->pc.orbit.model = (OrbitModel)idx;
     } else {
         c->pc.field_hold = idx == 0 ? PLANT_HOLD_MIDPOINT : PLANT_HOLD_START;
     }
@@ -1121,10 +1150,13 @@ static void write_nums(FILE *f, const char *key, const double *v, int n, UClass 
     fprintf(f, " %s\n", UNITS[uc][0].name);
 }
 
-/* Of the keys of one group (init.attitude, init.rate), only the form in use is written. */
+/* Of the keys of one group (init.attitude, init.rate), only the form in use is written;
+ * the orbit model always as orbit.model. */
 static bool not_the_form_in_use(const PlantConfig *pc, const KeyDef *k)
 {
     switch (k->sp) {
+    case SP_ORBIT_J2:
+        return true;
     case SP_EULER:
     case SP_QBO:
         return (k->sp == SP_QBO) != (pc->att_init == PLANT_ATT_QUAT_BO);
@@ -1189,6 +1221,12 @@ static int write_words_and_ints(FILE *f, const PlantConfig *pc, const RunConfig 
         return 1;
     case SP_NMAX:
         fprintf(f, "%s = %d -\n", k->key, pc->igrf_nmax);
+        return 1;
+    case SP_ORBIT_MODEL:
+        fprintf(f, "%s = %s\n", k->key, W_ORBIT[pc->orbit.model]);
+        return 1;
+    case SP_ZONAL:
+        fprintf(f, "%s = %d -\n", k->key, pc->orbit.cowell.zonal_degree);
         return 1;
     default:
         return 0;

@@ -121,7 +121,7 @@ START_TEST(test_orbital_frame)
     for (int c = 0; c < GOLDEN_ORBIT_NCASE; c++) {
         for (int j2 = 0; j2 < 2; j2++) {
             OrbitElements el = golden_elements(c);
-            el.j2 = j2;
+            el.model = j2 ? ORBIT_MODEL_MEAN_J2 : ORBIT_MODEL_KEPLER;
             double per = 2.0 * TEST_PI / orbit_mean_motion(el.a_m);
             for (int k = 0; k < 7; k++) {
                 double t = per * (0.13 + 0.29 * k);
@@ -190,7 +190,7 @@ START_TEST(test_j2_node_rate)
         el.a_m = golden_orbit_j2[k][0];
         el.e = golden_orbit_j2[k][1];
         el.i_rad = golden_orbit_j2[k][2];
-        el.j2 = true;
+        el.model = ORBIT_MODEL_MEAN_J2;
         double rd;
         orbit_secular_rates(&el, &rd, NULL, NULL);
         /* Mean vs osculating initial elements: agreement to ~1 %. */
@@ -201,7 +201,7 @@ START_TEST(test_j2_node_rate)
     sso.a_m = EARTH_R_EQ_M + 700e3;
     sso.e = 0.0;
     sso.i_rad = 98.19 * DEG;
-    sso.j2 = true;
+    sso.model = ORBIT_MODEL_MEAN_J2;
     double rd, wd, md;
     orbit_secular_rates(&sso, &rd, &wd, &md);
     ck_near(rd / DEG * 86400.0, 360.0 / 365.2422, 0.003);
@@ -219,7 +219,7 @@ START_TEST(test_j2_node_rate)
     orbit_secular_rates(&sso, &rd, &wd, &md);
     ck_near(wd, 0.0, 1e-20);
     /* Without J2 the rates are 0, 0, n. */
-    sso.j2 = false;
+    sso.model = ORBIT_MODEL_KEPLER;
     orbit_secular_rates(&sso, &rd, &wd, &md);
     ck_near(rd, 0.0, 0.0);
     ck_near(md, orbit_mean_motion(sso.a_m), 0.0);
@@ -227,7 +227,7 @@ START_TEST(test_j2_node_rate)
     OrbitElements el;
     orbit_elements_default(&el);
     el.i_rad = 51.6 * DEG;
-    el.j2 = true;
+    el.model = ORBIT_MODEL_MEAN_J2;
     orbit_secular_rates(&el, &rd, NULL, NULL);
     OrbitSample s;
     orbit_eval(&el, 86400.0, &s);

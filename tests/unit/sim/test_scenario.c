@@ -173,7 +173,7 @@ START_TEST(test_units_and_values)
     ck_near(rc.duration_s, 2.5 * period, 1e-6);
     ck_assert_uint_eq(rc.seed, 18446744073709551ull);
     ck_assert_uint_eq(pc.seed, rc.seed);
-    ck_assert(pc.orbit.j2);
+    ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_MEAN_J2);
     ck_assert_int_eq(pc.field_model, GEOMAG_TILTED_DIPOLE);
     ck_assert_str_eq(rc.name, "t");
     /* defaults where nothing was said */
@@ -257,7 +257,9 @@ START_TEST(test_include_and_override)
 END_TEST
 
 /* ---------------------------------------------------------------- shipped scenarios */
-static const char *const SHIPPED[] = {"default", "paper000_fig2", "stand", "paper001_slew"};
+static const char *const SHIPPED[] = {"default", "paper000_fig2", "stand", "paper001_slew",
+                                      "default_cowell"};
+#define N_SHIPPED ((int)(sizeof SHIPPED / sizeof SHIPPED[0]))
 
 static void load_shipped(const char *name)
 {
@@ -281,7 +283,7 @@ static char *slurp(const char *path)
 
 START_TEST(test_shipped_round_trip)
 {
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i < N_SHIPPED; i++) {
         load_shipped(SHIPPED[i]);
         static PlantConfig pc1, pc2;
         static RunConfig rc1, rc2;
@@ -403,6 +405,42 @@ START_TEST(test_write_lines)
 }
 END_TEST
 
+/* orbit.model and its older spelling orbit.j2 are one setting; the Cowell keys. */
+START_TEST(test_orbit_model_keys)
+{
+    expect_ok("orbit.j2 = true\n");
+    ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_MEAN_J2);
+    expect_ok("orbit.j2 = false\n");
+    ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_KEPLER);
+    expect_ok("orbit.model = mean_j2\n");
+    ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_MEAN_J2);
+    expect_ok("orbit.model = cowell\norbit.zonal_degree = 4 -\norbit.step = 2 s\n"
+              "orbit.drag = false\norbit.drag_cd = 2.5 -\norbit.drag_area = 500 cm^2\n"
+              "body.mass = 4000 g\n");
+    ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_COWELL);
+    ck_assert_int_eq(pc.orbit.cowell.zonal_degree, 4);
+    ck_near(pc.orbit.cowell.step_s, 2.0, 0.0);
+    ck_assert(!pc.orbit.cowell.drag);
+    ck_near(pc.orbit.cowell.drag_cd, 2.5, 0.0);
+    ck_near(pc.orbit.cowell.drag_area_m2, 0.05, 1e-15);
+    ck_near(pc.orbit.cowell.mass_kg, 4.0, 1e-15);
+    expect_ok("orbit.model = kepler\n"); /* defaults of the Cowell keys */
+    ck_assert_int_eq(pc.orbit.cowell.zonal_degree, 6);
+    ck_assert(pc.orbit.cowell.drag);
+    ck_near(pc.orbit.cowell.step_s, 5.0, 0.0);
+    expect_fail("orbit.j2 = true\norbit.model = cowell\n",
+                "t.scn:2: orbit.model: orbit.model set twice");
+    expect_fail("orbit.model = sgp4\n", "orbit.model: 'sgp4' is not one of: kepler, mean_j2, cowell");
+    expect_fail("orbit.zonal_degree = 7 -\n", "orbit.zonal_degree: 7 out of range [2, 6]");
+    expect_fail("orbit.step = 0.01 s\n", "orbit.step: 0.01 s");
+    expect_fail("body.mass = 10 m\n", "body.mass: unit 'm' not allowed");
+    load_shipped("default_cowell");
+    ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_COWELL);
+    ck_near(pc.orbit.cowell.mass_kg, 100.0, 0.0);
+    ck_near(pc.orbit.a_m, EARTH_R_MEAN_M + 550e3, 1e-6);
+}
+END_TEST
+
 START_TEST(test_shipped_values)
 {
     const double w0 = sqrt(EARTH_MU_M3_S2 / pow(EARTH_R_MEAN_M + 550e3, 3));
@@ -462,6 +500,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_include_and_override);
     tcase_add_test(tc, test_shipped_round_trip);
     tcase_add_test(tc, test_shipped_values);
+    tcase_add_test(tc, test_orbit_model_keys);
     tcase_add_test(tc, test_write_lines);
     suite_add_tcase(s, tc);
     return s;

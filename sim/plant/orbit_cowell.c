@@ -1,0 +1,317 @@
+/* Cowell truth orbit: RK4 on a fixed grid from the epoch, quintic Hermite in between, the
+ * orbital frame from the interpolated r, v and the model's acceleration.  See orbit_cowell.h. */
+#include "plant/orbit_cowell.h"
+
+#include <math.h>
+#include <string.h>
+
+#define CW_TWO_PI 6.283185307179586476925287
+
+double orbit_zonal_j(int n)
+{
+    /* J_n = -sqrt(2n+1) C(n,0) (unnormalised from fully normalised zonal coefficients). */
+    switch (n) {
+    case 2:
+        return EARTH_J2;
+    case 3:
+        return -sqrt(7.0) * EGM96_C30;
+    case 4:
+        return -3.0 * EGM96_C40;
+    case 5:
+        return -sqrt(11.0) * EGM96_C50;
+    case 6:
+        return -sqrt(13.0) * EGM96_C60;
+    default:
+        return 0.0;
+    }
+}
+
+/* Legendre P_n(s) and P_n'(s), n = 0..nmax, by the Bonnet recursions. */
+static void legendre(double s, int nmax, double p[], double dp[])
+{
+    p[0] = 1.0;
+    dp[0] = 0.0;
+    p[1] = s;
+    dp[1] = 1.0;
+    for (int n = 2; n <= nmax; n++) {
+        p[n] = ((2.0 * n - 1.0) * s * p[n - 1] - (n - 1.0) * p[n - 2]) / n;
+        dp[n] = n * p[n - 1] + s * dp[n - 1];
+    }
+}
+
+double orbit_zonal_potential(const double r_N[3], int nmax)
+{
+    double r = sqrt(r_N[0] * r_N[0] + r_N[1] * r_N[1] + r_N[2] * r_N[2]);
+    double p[ORBIT_ZONAL_MAX + 1], dp[ORBIT_ZONAL_MAX + 1];
+    if (nmax > ORBIT_ZONAL_MAX) {
+        nmax = ORBIT_ZONAL_MAX;
+    }
+    legendre(r_N[2] / r, nmax < 1 ? 1 : nmax, p, dp);
+    double sum = 1.0, q = EGM96_R_M / r, qn = q;
+    for (int n = 2; n <= nmax; n++) {
+        qn *= q;
+        sum -= orbit_zonal_j(n) * qn * p[n];
+    }
+    return EGM96_GM_M3_S2 / r * sum;
+}
+
+void orbit_zonal_accel(const double r_N[3], int nmax, double a_N[3])
+{
+    /* U = mu/r (1 - sum J_n (R/r)^n P_n(s)), s = z/r.  Its gradient:
+     * a = -mu r^/r^2 + mu/r^2 sum J_n (R/r)^n [((n+1) P_n + s P_n') r^ - P_n' z^]. */
+    double r2 = r_N[0] * r_N[0] + r_N[1] * r_N[1] + r_N[2] * r_N[2];
+    double r = sqrt(r2), s = r_N[2] / r;
+    double p[ORBIT_ZONAL_MAX + 1], dp[ORBIT_ZONAL_MAX + 1];
+    if (nmax > ORBIT_ZONAL_MAX) {
+        nmax = ORBIT_ZONAL_MAX;
+    }
+    legendre(s, nmax < 1 ? 1 : nmax, p, dp);
+    double radial = -1.0, axial = 0.0, q = EGM96_R_M / r, qn = q;
+    for (int n = 2; n <= nmax; n++) {
+        qn *= q;
+        double jq = orbit_zonal_j(n) * qn;
+        radial += jq * ((n + 1.0) * p[n] + s * dp[n]);
+        axial -= jq * dp[n];
+    }
+    double k = EGM96_GM_M3_S2 / r2;
+    for (int i = 0; i < 3; i++) {
+        a_N[i] = k * radial * r_N[i] / r;
+    }
+    a_N[2] += k * axial;
+}
+
+/* Vallado (4th ed.) table 8-4: base altitude [km], density [kg/m^3], scale height [km]. */
+static const double k_atm[][3] = {
+    {0, 1.225, 7.249},          {25, 3.899e-2, 6.349},      {30, 1.774e-2, 6.682},
+    {40, 3.972e-3, 7.554},      {50, 1.057e-3, 8.382},      {60, 3.206e-4, 7.714},
+    {70, 8.770e-5, 6.549},      {80, 1.905e-5, 5.799},      {90, 3.396e-6, 5.382},
+    {100, 5.297e-7, 5.877},     {110, 9.661e-8, 7.263},     {120, 2.438e-8, 9.473},
+    {130, 8.484e-9, 12.636},    {140, 3.845e-9, 16.149},    {150, 2.070e-9, 22.523},
+    {180, 5.464e-10, 29.740},   {200, 2.789e-10, 37.105},   {250, 7.248e-11, 45.546},
+    {300, 2.418e-11, 53.628},   {350, 9.518e-12, 53.298},   {400, 3.725e-12, 58.515},
+    {450, 1.585e-12, 60.828},   {500, 6.967e-13, 63.822},   {600, 1.454e-13, 71.835},
+    {700, 3.614e-14, 88.667},   {800, 1.170e-14, 124.64},   {900, 5.245e-15, 181.05},
+    {1000, 3.019e-15, 268.00},
+};
+#define N_ATM ((int)(sizeof k_atm / sizeof k_atm[0]))
+
+double orbit_cowell_density(double h_m)
+{
+    double h_km = h_m > 0.0 ? h_m * 1e-3 : 0.0;
+    int i = 0;
+    while (i + 1 < N_ATM && k_atm[i + 1][0] <= h_km) {
+        i++;
+    }
+    return k_atm[i][1] * exp(-(h_km - k_atm[i][0]) / k_atm[i][2]);
+}
+
+double orbit_cowell_altitude(const double r_N[3])
+{
+    double r = sqrt(r_N[0] * r_N[0] + r_N[1] * r_N[1] + r_N[2] * r_N[2]);
+    double s = r_N[2] / r;
+    return r - EARTH_R_EQ_M * (1.0 - WGS84_FLATTENING * s * s);
+}
+
+void orbit_cowell_accel(const OrbitElements *el, const double r_N[3], const double v_N[3],
+                        double a_N[3])
+{
+    const OrbitCowellParams *c = &el->cowell;
+    orbit_zonal_accel(r_N, c->zonal_degree, a_N);
+    if (!c->drag) {
+        return;
+    }
+    double vr[3] = {v_N[0] + EARTH_OMEGA_RAD_S * r_N[1], v_N[1] - EARTH_OMEGA_RAD_S * r_N[0],
+                    v_N[2]};
+    double vn = sqrt(vr[0] * vr[0] + vr[1] * vr[1] + vr[2] * vr[2]);
+    double k = -0.5 * orbit_cowell_density(orbit_cowell_altitude(r_N)) * c->drag_cd *
+               c->drag_area_m2 / c->mass_kg * vn;
+    for (int i = 0; i < 3; i++) {
+        a_N[i] += k * vr[i];
+    }
+}
+
+void orbit_elements_to_rv(const OrbitElements *el, double r_N[3], double v_N[3])
+{
+    double e = el->e, ecc = orbit_solve_kepler(el->m0_rad, e);
+    double ce = cos(ecc), se = sin(ecc), sq = sqrt(1.0 - e * e);
+    double p = el->a_m * (1.0 - e * e);
+    double cnu = (ce - e) / (1.0 - e * ce), snu = sq * se / (1.0 - e * ce);
+    double r = p / (1.0 + e * cnu), vk = sqrt(EARTH_MU_M3_S2 / p);
+    /* Perifocal P (to perigee), Q; r = r (cos nu P + sin nu Q), v = vk (-sin nu P + (e +
+     * cos nu) Q). */
+    double co = cos(el->raan_rad), so = sin(el->raan_rad), cw = cos(el->argp_rad),
+           sw = sin(el->argp_rad), ci = cos(el->i_rad), si = sin(el->i_rad);
+    double P[3] = {co * cw - so * sw * ci, so * cw + co * sw * ci, sw * si};
+    double Q[3] = {-co * sw - so * cw * ci, -so * sw + co * cw * ci, cw * si};
+    for (int k = 0; k < 3; k++) {
+        r_N[k] = r * (cnu * P[k] + snu * Q[k]);
+        v_N[k] = vk * (-snu * P[k] + (e + cnu) * Q[k]);
+    }
+}
+
+/* ---------------------------------------------------------------- integration */
+static void deriv(const OrbitElements *el, const double y[6], double dy[6])
+{
+    memcpy(dy, y + 3, 3 * sizeof(double));
+    orbit_cowell_accel(el, y, y + 3, dy + 3);
+}
+
+/* Classical RK4 from node a (its acceleration already evaluated) to node b at t + h. */
+static void rk4_step(const OrbitElements *el, const OrbitNode *a, double h, OrbitNode *b)
+{
+    double y[6], k1[6], k2[6], k3[6], k4[6], yt[6];
+    memcpy(y, a->r, sizeof a->r);
+    memcpy(y + 3, a->v, sizeof a->v);
+    memcpy(k1, a->v, sizeof a->v);
+    memcpy(k1 + 3, a->a, sizeof a->a);
+    for (int i = 0; i < 6; i++) {
+        yt[i] = y[i] + 0.5 * h * k1[i];
+    }
+    deriv(el, yt, k2);
+    for (int i = 0; i < 6; i++) {
+        yt[i] = y[i] + 0.5 * h * k2[i];
+    }
+    deriv(el, yt, k3);
+    for (int i = 0; i < 6; i++) {
+        yt[i] = y[i] + h * k3[i];
+    }
+    deriv(el, yt, k4);
+    for (int i = 0; i < 3; i++) {
+        b->r[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        b->v[i] = y[i + 3] + h / 6.0 * (k1[i + 3] + 2.0 * k2[i + 3] + 2.0 * k3[i + 3] + k4[i + 3]);
+    }
+    orbit_cowell_accel(el, b->r, b->v, b->a);
+}
+
+static OrbitNode *slot(OrbitPropagator *p, long k)
+{
+    return &p->node[k % ORBIT_COWELL_RING];
+}
+
+static void restart(OrbitPropagator *p)
+{
+    OrbitNode *n0 = slot(p, 0);
+    n0->t_s = 0.0;
+    orbit_elements_to_rv(&p->el, n0->r, n0->v);
+    orbit_cowell_accel(&p->el, n0->r, n0->v, n0->a);
+    p->k_first = p->k_last = 0;
+}
+
+int orbit_cowell_prepare(OrbitPropagator *p)
+{
+    p->restarts = 0;
+    p->steps = 0;
+    restart(p);
+    return 0;
+}
+
+/* Extends the grid to node k (k >= k_last), dropping the oldest beyond the ring. */
+static void advance_to(OrbitPropagator *p, long k)
+{
+    const double h = p->el.cowell.step_s;
+    while (p->k_last < k) {
+        long j = p->k_last + 1;
+        OrbitNode next;
+        rk4_step(&p->el, slot(p, p->k_last), h, &next);
+        next.t_s = (double)j * h; /* not accumulated: the grid is exactly k h */
+        *slot(p, j) = next;
+        p->k_last = j;
+        if (p->k_last - p->k_first >= ORBIT_COWELL_RING) {
+            p->k_first = p->k_last - ORBIT_COWELL_RING + 1;
+        }
+        p->steps++;
+    }
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+void orbit_cowell_propagate(OrbitPropagator *p, double t_s, OrbitSample *out)
+{
+    const double h = p->el.cowell.step_s;
+    if (t_s < 0.0 || t_s / h > 1e15) {
+        orbit_fill_nan(out, t_s); /* the model starts at the epoch */
+        return;
+    }
+    long k = (long)floor(t_s / h);
+    if (k < p->k_first) {
+        p->restarts++;
+        restart(p);
+    }
+    advance_to(p, k + 1);
+    const OrbitNode *a = slot(p, k), *b = slot(p, k + 1);
+
+    /* Quintic Hermite in s = (t - t_k)/h through r, h v, h^2 a at both nodes:
+     * p(s) = c0 + c1 s + ... + c5 s^5; r, v, acceleration, jerk from p, p'/h, p''/h^2,
+     * p'''/h^3 (the acceleration's error, ~h^4 |r^(6)| ~ 1e-8 m/s^2 at 5 s, is far below
+     * what the frame needs: no second evaluation of the force model per sample). */
+    double s = (t_s - a->t_s) / h, r[3], v[3], acc[3], jerk[3];
+    for (int i = 0; i < 3; i++) {
+        double c0 = a->r[i], c1 = h * a->v[i], c2 = 0.5 * h * h * a->a[i];
+        double d = b->r[i] - c0 - c1 - c2;
+        double e = h * (b->v[i] - a->v[i]) - h * h * a->a[i];
+        double f = h * h * (b->a[i] - a->a[i]);
+        double c3 = 10.0 * d - 4.0 * e + 0.5 * f;
+        double c4 = -15.0 * d + 7.0 * e - f;
+        double c5 = 6.0 * d - 3.0 * e + 0.5 * f;
+        r[i] = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))));
+        v[i] = (c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))) / h;
+        acc[i] = (2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h);
+        jerk[i] = (6.0 * c3 + s * (24.0 * c4 + s * 60.0 * c5)) / (h * h * h);
+    }
+
+    out->t_s = t_s;
+    memcpy(out->r_N, r, sizeof r);
+    memcpy(out->v_N, v, sizeof v);
+
+    /* O from r and v: y_O = r^, z_O = -h^, x_O = h^ x r^ (transverse). */
+    double hv[3], rn = sqrt(dot3(r, r)), rh[3], hh[3], th[3];
+    cross3(r, v, hv);
+    double hn = sqrt(dot3(hv, hv));
+    for (int i = 0; i < 3; i++) {
+        rh[i] = r[i] / rn;
+        hh[i] = hv[i] / hn;
+    }
+    cross3(hh, rh, th);
+    for (int i = 0; i < 3; i++) {
+        out->dcm_ON[0][i] = th[i];
+        out->dcm_ON[1][i] = rh[i];
+        out->dcm_ON[2][i] = -hh[i];
+    }
+    /* omega_ON = (r a_W / |h|) r^ + (|h| / r^2) h^: r^ turns in the plane at |h|/r^2, the
+     * plane about r^ at the out-of-plane acceleration's rate.  In O (y = r^, z = -h^). */
+    double a_s = dot3(acc, th), a_w = dot3(acc, hh), v_r = dot3(v, rh), j_w = dot3(jerk, hh);
+    double w_r = rn * a_w / hn, w_h = hn / (rn * rn);
+    out->omega_ON_O[0] = 0.0;
+    out->omega_ON_O[1] = w_r;
+    out->omega_ON_O[2] = -w_h;
+    /* Their derivatives, with d|h|/dt = r a_S, dr/dt = v_R, d(a_W)/dt = j_W - w_r a_S. */
+    out->domega_ON_O[0] = 0.0;
+    out->domega_ON_O[1] =
+        (v_r * a_w + rn * (j_w - w_r * a_s)) / hn - rn * a_w * rn * a_s / (hn * hn);
+    out->domega_ON_O[2] = -(rn * a_s) / (rn * rn) + 2.0 * hn * v_r / (rn * rn * rn);
+
+    /* Argument of latitude: from the ascending node n = z x h (x_N if equatorial). */
+    double nx = -hh[1], ny = hh[0], nn = sqrt(nx * nx + ny * ny);
+    if (nn < 1e-12) {
+        nx = 1.0;
+        ny = 0.0;
+    } else {
+        nx /= nn;
+        ny /= nn;
+    }
+    double nvec[3] = {nx, ny, 0.0}, m[3];
+    cross3(hh, nvec, m);
+    double u = atan2(dot3(rh, m), dot3(rh, nvec));
+    out->u_rad = u < 0.0 ? u + CW_TWO_PI : u;
+    orbit_fill_earth(p, out);
+}
