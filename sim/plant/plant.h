@@ -89,9 +89,9 @@ void plant_truth(const Plant *p, PlantTruth *out);
 double plant_time(const Plant *p);
 
 /** The exact orbit position [m] and field [T] (inertial) at t: what the field knots hold
- *  (cfg.field_knot_s apart, at t = k * field_knot_s).  Reads only the orbit and field
- *  models, which no other call changes after plant_init: it may run on another thread
- *  while this plant steps (a knot cache computed ahead). */
+ *  (cfg.field_knot_s apart, at t = k * field_knot_s).  Depends on t and the models only; a
+ *  Cowell orbit (orbit.model = cowell) extends its integration cache in p, so it may run in
+ *  another process (a forked knot cache computed ahead), not on another thread. */
 void plant_field_at(const Plant *p, double t_s, double b_N[3], double r_N[3]);
 /** Where the plant takes its knots from: src(ctx, t, b_N, r_N) returns 1 with
  *  plant_field_at(p, t)'s exact values, or 0 to have the plant compute them itself.

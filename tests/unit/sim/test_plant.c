@@ -450,6 +450,42 @@ START_TEST(test_field_hold_accuracy)
 }
 END_TEST
 
+/* The Cowell truth orbit under the plant's query pattern (knots ahead, samples, truth at the
+ * current time): never re-run from the epoch, the plant's position is the propagator's at t,
+ * and the body rate relative to O stays that of a body at rest in O when started so (the
+ * frame's rate from the integrated orbit is the one the plant uses). */
+START_TEST(test_cowell_orbit_in_plant)
+{
+    PlantConfig c;
+    base_config(&c);
+    c.orbit.model = ORBIT_MODEL_COWELL;
+    c.physics.gravity_gradient = false;
+    memset(c.physics.residual_dipole_B, 0, sizeof c.physics.residual_dipole_B);
+    init_ok(&plant, &c);
+    PlantSensors s;
+    PlantTruth tr;
+    for (int k = 0; k < 3000; k++) {
+        ck_assert_int_eq(plant_step(&plant), 0);
+        if (k % 10 == 9) {
+            plant_sample_sensors(&plant, &s);
+            plant_truth(&plant, &tr);
+        }
+    }
+    ck_assert_uint_eq(plant.orb.restarts, 0);
+    OrbitSample o;
+    orbit_eval(&c.orbit, plant_time(&plant), &o);
+    double b[3], r[3];
+    plant_field_at(&plant, plant_time(&plant), b, r);
+    for (int i = 0; i < 3; i++) {
+        ck_near(r[i], o.r_N[i], 0.0);
+        /* At rest in O at t = 0, no torque: omega_BO grows only with the frame's own
+         * acceleration (tiny: |domega_ON| ~ 1e-9 rad/s^2 over 30 s) */
+        ck_near(tr.omega_BO_B[i], 0.0, 1e-7);
+    }
+    ck_near(tr.u_rad, o.u_rad, 1e-12);
+}
+END_TEST
+
 START_TEST(test_bad_inputs)
 {
     PlantConfig c;
@@ -581,6 +617,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_determinism_by_seed);
     tcase_add_test(tc, test_field_hold_accuracy);
     tcase_add_test(tc, test_bad_inputs);
+    tcase_add_test(tc, test_cowell_orbit_in_plant);
     tcase_add_test(tc, test_nan_commands_rejected);
     tcase_add_test(tc, test_stand_mode);
     suite_add_tcase(s, tc);
