@@ -1,5 +1,6 @@
-/** @file orbit.h  @brief Two-body Keplerian orbit (optional J2 secular drift), Earth rotation,
- *  and the papers' orbital frame O.
+/** @file orbit.h  @brief Truth orbit: two-body Keplerian (optional mean J2 secular drift) in
+ *  closed form, or integrated numerically (Cowell, orbit_cowell.h); Earth rotation, and the
+ *  papers' orbital frame O.
  *
  *  Frames: N = Earth-centred inertial (J2000-like, z = Earth's spin axis), E = Earth-fixed
  *  (rotates about z by the Earth rotation angle), O = the papers' orbital frame:
