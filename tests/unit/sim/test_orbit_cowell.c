@@ -305,6 +305,47 @@ START_TEST(test_deterministic)
 }
 END_TEST
 
+/* Issue 16's finding: the mean-J2 closed form's r and v are not a J2 orbit (its speed on the
+ * equator of the 550 km circular polar orbit is 15.7 m/s below the J2 circular speed, and
+ * its dv/dt is not the J2 gravity at r), while the Cowell sample's are: dv/dt (central
+ * difference of the sampled v) equals the model's acceleration at the sampled r, v. */
+START_TEST(test_state_belongs_to_force_model)
+{
+    OrbitElements el;
+    orbit_elements_default(&el);
+    el.model = ORBIT_MODEL_MEAN_J2;
+    OrbitSample s, sp, sm;
+    orbit_eval(&el, 0.0, &s);
+    double r = sqrt(dot3(s.r_N, s.r_N)), q = EGM96_R_M / r;
+    double g = EGM96_GM_M3_S2 / (r * r) * (1.0 + 1.5 * EARTH_J2 * q * q); /* equator, J2 */
+    ck_near(sqrt(g * r) - sqrt(dot3(s.v_N, s.v_N)), 15.70, 0.01);
+    const double d = 0.5, t = 1234.5;
+    orbit_eval(&el, t - d, &sm);
+    orbit_eval(&el, t + d, &sp);
+    orbit_eval(&el, t, &s);
+    double a[3], worst_mj2 = 0.0;
+    orbit_zonal_accel(s.r_N, 2, a);
+    for (int i = 0; i < 3; i++) {
+        worst_mj2 = fmax(worst_mj2, fabs((sp.v_N[i] - sm.v_N[i]) / (2 * d) - a[i]));
+    }
+    /* measured 4.4e-3 m/s^2; the J2 perturbation itself is ~1e-2 m/s^2 */
+    ck_assert_msg(worst_mj2 > 1e-3, "mean_j2 dv/dt vs J2 gravity: %g m/s^2", worst_mj2);
+
+    el.model = ORBIT_MODEL_COWELL;
+    el.cowell.zonal_degree = 2;
+    el.cowell.drag = false;
+    static OrbitPropagator p;
+    ck_assert_int_eq(orbit_prepare(&el, &p), 0);
+    orbit_propagate(&p, t - d, &sm);
+    orbit_propagate(&p, t + d, &sp);
+    orbit_propagate(&p, t, &s);
+    orbit_zonal_accel(s.r_N, 2, a);
+    for (int i = 0; i < 3; i++) {
+        ck_near((sp.v_N[i] - sm.v_N[i]) / (2 * d), a[i], 1e-6);
+    }
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("orbit_cowell");
@@ -319,6 +360,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_sample_fields);
     tcase_add_test(tc, test_initial_state);
     tcase_add_test(tc, test_deterministic);
+    tcase_add_test(tc, test_state_belongs_to_force_model);
     suite_add_tcase(s, tc);
     return s;
 }
