@@ -1,6 +1,6 @@
-/* Plant benchmark: cost per simulated second at 100 Hz for each field model, the wall time of
- * one orbit (5,730 s) with IGRF against the 0.5 s target, and what holding the field over the
- * RK4 step costs in accuracy.  Prints measured vs target side by side; asserts nothing. */
+/* Plant benchmark: cost per simulated second at 100 Hz for each field model (and IGRF with the
+ * Cowell truth orbit), the wall time of one orbit (5,730 s) with IGRF against the 0.5 s
+ * target, and what holding the field over the RK4 step costs in accuracy.  Prints measured vs target side by side; asserts nothing. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -22,6 +22,7 @@ static double clock_s(clockid_t id)
 #define REPS 3
 
 static Plant plant;
+static OrbitModel g_orbit = ORBIT_MODEL_KEPLER; /* the truth orbit of run() */
 
 /* A tumbling spacecraft with coils driven (a B-dot-like duty pattern that changes each
  * 10 Hz cycle) and sensors sampled at 10 Hz, as in the SIL. */
@@ -32,6 +33,7 @@ static double run(GeomagModelKind kind, double knot_s, double sim_s, double *wal
     plant_config_defaults(&c);
     c.field_model = kind;
     c.field_knot_s = knot_s;
+    c.orbit.model = g_orbit;
     c.rate_frame = PLANT_RATE_INERTIAL;
     c.omega0_B[0] = c.omega0_B[1] = c.omega0_B[2] = 0.035;
     if (plant_init(&plant, &c, err, (int)sizeof err) != 0) {
@@ -133,6 +135,18 @@ int main(void)
             printf("%-16s %-14s %12.1f %10.3f %12.0f\n", names[i],
                    e == 0 ? "0.1 s knots" : "every step", per * 1e6, per * 1e6 / 100.0, 1.0 / per);
         }
+    }
+    /* The Cowell truth orbit (RK4 grid at 5 s, interpolated at the 0.1 s knots). */
+    for (int e = 0; e < 2; e++) {
+        double knot = e == 0 ? 0.1 : 0.0, w, cp;
+        g_orbit = ORBIT_MODEL_COWELL;
+        double per = best(GEOMAG_IGRF, knot, 300.0, &w, &cp);
+        g_orbit = ORBIT_MODEL_KEPLER;
+        if (per < 0) {
+            return 1;
+        }
+        printf("%-16s %-14s %12.1f %10.3f %12.0f\n", "IGRF, Cowell", e == 0 ? "0.1 s knots" : "every step",
+               per * 1e6, per * 1e6 / 100.0, 1.0 / per);
     }
     double wall = 0.0, cpu = 0.0;
     if (best(GEOMAG_IGRF, 0.1, ORBIT_S, &wall, &cpu) < 0) {
