@@ -2,7 +2,8 @@
  * times, for the Python oracle test (tests/py/test_orbit_cowell.py) and the step study.
  *
  *   orbit_dump key=value ...   keys (SI units, radians): a e i raan argp m0 epoch
- *                              model (0 kepler, 1 mean_j2, 2 cowell) zonal drag cd area mass
+ *                              model (0 kepler, 1 mean_j2, 2 cowell) zonal drag third (sun and
+ *                              moon) cd area mass
  *                              step (Cowell RK4 step) tend dt (output spacing) time (1: only
  *                              print the wall time per orbit_propagate call)
  * Prints "t x y z vx vy vz" per line (%.17g), t = 0, dt, ... <= tend. */
@@ -46,6 +47,7 @@ int main(int argc, char **argv)
         else if (K("model")) el.model = (OrbitModel)(int)v;
         else if (K("zonal")) el.cowell.zonal_degree = (int)v;
         else if (K("drag")) el.cowell.drag = v != 0.0;
+        else if (K("third")) el.cowell.third_body = v != 0.0;
         else if (K("cd")) el.cowell.drag_cd = v;
         else if (K("area")) el.cowell.drag_area_m2 = v;
         else if (K("mass")) el.cowell.mass_kg = v;

@@ -81,6 +81,7 @@ void orbit_cowell_params_default(OrbitCowellParams *c)
 {
     c->zonal_degree = ORBIT_ZONAL_MAX;
     c->drag = true;
+    c->third_body = false;
     c->drag_cd = 2.2;
     c->drag_area_m2 = 1.0;
     c->mass_kg = 100.0;

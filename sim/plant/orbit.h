@@ -29,6 +29,7 @@ typedef enum { ORBIT_MODEL_KEPLER = 0, ORBIT_MODEL_MEAN_J2 = 1, ORBIT_MODEL_COWE
 typedef struct {
     int    zonal_degree;   /**< highest zonal J_n, 2..6 */
     bool   drag;           /**< atmospheric drag */
+    bool   third_body;     /**< sun and moon point masses */
     double drag_cd;        /**< [-] drag coefficient */
     double drag_area_m2;   /**< [m^2] cross-section (fixed: attitude-independent) */
     double mass_kg;        /**< [kg] spacecraft mass */

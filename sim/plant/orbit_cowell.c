@@ -5,7 +5,11 @@
 #include <math.h>
 #include <string.h>
 
+#include "plant/sun.h"
+
 #define CW_TWO_PI 6.283185307179586476925287
+#define CW_DEG (CW_TWO_PI / 360.0)
+#define CW_ARCSEC (CW_DEG / 3600.0)
 
 double orbit_zonal_j(int n)
 {
@@ -112,11 +116,64 @@ double orbit_cowell_altitude(const double r_N[3])
     return r - EARTH_R_EQ_M * (1.0 - WGS84_FLATTENING * s * s);
 }
 
-void orbit_cowell_accel(const OrbitElements *el, const double r_N[3], const double v_N[3],
-                        double a_N[3])
+void orbit_moon_position_N(double jd, double m_N[3])
+{
+    /* Montenbruck & Gill, Satellite Orbits (2000), eq. 3.47-3.49: mean elements of the Moon
+     * and the largest periodic terms, ecliptic and equinox of J2000 (the -1.3972 T removes
+     * the precession), then about x by the J2000 obliquity.  ~10'' and ~500 km. */
+    double T = (jd - 2451545.0) / 36525.0;
+    double L0 = (218.31617 + 481267.88088 * T - 1.3972 * T) * CW_DEG;
+    double l = (134.96292 + 477198.86753 * T) * CW_DEG;
+    double lp = (357.52543 + 35999.04944 * T) * CW_DEG;
+    double F = (93.27283 + 483202.01873 * T) * CW_DEG;
+    double D = (297.85027 + 445267.11135 * T) * CW_DEG;
+    double lam = L0 + CW_ARCSEC * (22640 * sin(l) + 769 * sin(2 * l) - 4586 * sin(l - 2 * D) +
+                                   2370 * sin(2 * D) - 668 * sin(lp) - 412 * sin(2 * F) -
+                                   212 * sin(2 * l - 2 * D) - 206 * sin(l + lp - 2 * D) +
+                                   192 * sin(l + 2 * D) - 165 * sin(lp - 2 * D) +
+                                   148 * sin(l - lp) - 125 * sin(D) - 110 * sin(l + lp) -
+                                   55 * sin(2 * F - 2 * D));
+    double beta = CW_ARCSEC * (18520 * sin(F + lam - L0 + CW_ARCSEC * (412 * sin(2 * F) +
+                                                                        541 * sin(lp))) -
+                               526 * sin(F - 2 * D) + 44 * sin(l + F - 2 * D) -
+                               31 * sin(-l + F - 2 * D) - 25 * sin(-2 * l + F) -
+                               23 * sin(lp + F - 2 * D) + 21 * sin(-l + F) +
+                               11 * sin(-lp + F - 2 * D));
+    double r = 1e3 * (385000 - 20905 * cos(l) - 3699 * cos(2 * D - l) - 2956 * cos(2 * D) -
+                      570 * cos(2 * l) + 246 * cos(2 * l - 2 * D) - 205 * cos(lp - 2 * D) -
+                      171 * cos(l + 2 * D) - 152 * cos(l + lp - 2 * D));
+    double x = r * cos(lam) * cos(beta), y = r * sin(lam) * cos(beta), z = r * sin(beta);
+    double ce = cos(ORBIT_OBLIQUITY_J2000_RAD), se = sin(ORBIT_OBLIQUITY_J2000_RAD);
+    m_N[0] = x;
+    m_N[1] = ce * y - se * z;
+    m_N[2] = se * y + ce * z;
+}
+
+/* Third body of gravitational parameter mu at s (from the Earth's centre): the difference of
+ * its pull on the satellite and on the Earth. */
+static void third_body(double mu, const double s[3], const double r[3], double a[3])
+{
+    double d[3] = {s[0] - r[0], s[1] - r[1], s[2] - r[2]};
+    double dn = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double sn = sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    double kd = mu / (dn * dn * dn), ks = mu / (sn * sn * sn);
+    for (int i = 0; i < 3; i++) {
+        a[i] += kd * d[i] - ks * s[i];
+    }
+}
+
+void orbit_cowell_accel(const OrbitElements *el, double t_s, const double r_N[3],
+                        const double v_N[3], double a_N[3])
 {
     const OrbitCowellParams *c = &el->cowell;
     orbit_zonal_accel(r_N, c->zonal_degree, a_N);
+    if (c->third_body) {
+        double jd = el->epoch_jd + t_s / 86400.0, s[3];
+        sun_position_N(jd, s);
+        third_body(ORBIT_GM_SUN_M3_S2, s, r_N, a_N);
+        orbit_moon_position_N(jd, s);
+        third_body(ORBIT_GM_MOON_M3_S2, s, r_N, a_N);
+    }
     if (!c->drag) {
         return;
     }
@@ -150,14 +207,15 @@ void orbit_elements_to_rv(const OrbitElements *el, double r_N[3], double v_N[3])
 }
 
 /* ---------------------------------------------------------------- integration */
-static void deriv(const OrbitElements *el, const double y[6], double dy[6])
+static void deriv(const OrbitElements *el, double t, const double y[6], double dy[6])
 {
     memcpy(dy, y + 3, 3 * sizeof(double));
-    orbit_cowell_accel(el, y, y + 3, dy + 3);
+    orbit_cowell_accel(el, t, y, y + 3, dy + 3);
 }
 
 /* Classical RK4 from node a (its acceleration already evaluated) to node b at t + h. */
-static void rk4_step(const OrbitElements *el, const OrbitNode *a, double h, OrbitNode *b)
+static void rk4_step(const OrbitElements *el, const OrbitNode *a, double h, double b_t,
+                     OrbitNode *b)
 {
     double y[6], k1[6], k2[6], k3[6], k4[6], yt[6];
     memcpy(y, a->r, sizeof a->r);
@@ -167,20 +225,21 @@ static void rk4_step(const OrbitElements *el, const OrbitNode *a, double h, Orbi
     for (int i = 0; i < 6; i++) {
         yt[i] = y[i] + 0.5 * h * k1[i];
     }
-    deriv(el, yt, k2);
+    deriv(el, a->t_s + 0.5 * h, yt, k2);
     for (int i = 0; i < 6; i++) {
         yt[i] = y[i] + 0.5 * h * k2[i];
     }
-    deriv(el, yt, k3);
+    deriv(el, a->t_s + 0.5 * h, yt, k3);
     for (int i = 0; i < 6; i++) {
         yt[i] = y[i] + h * k3[i];
     }
-    deriv(el, yt, k4);
+    deriv(el, b_t, yt, k4);
     for (int i = 0; i < 3; i++) {
         b->r[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         b->v[i] = y[i + 3] + h / 6.0 * (k1[i + 3] + 2.0 * k2[i + 3] + 2.0 * k3[i + 3] + k4[i + 3]);
     }
-    orbit_cowell_accel(el, b->r, b->v, b->a);
+    b->t_s = b_t;
+    orbit_cowell_accel(el, b_t, b->r, b->v, b->a);
 }
 
 static OrbitNode *slot(OrbitPropagator *p, long k)
@@ -193,7 +252,7 @@ static void restart(OrbitPropagator *p)
     OrbitNode *n0 = slot(p, 0);
     n0->t_s = 0.0;
     orbit_elements_to_rv(&p->el, n0->r, n0->v);
-    orbit_cowell_accel(&p->el, n0->r, n0->v, n0->a);
+    orbit_cowell_accel(&p->el, 0.0, n0->r, n0->v, n0->a);
     p->k_first = p->k_last = 0;
 }
 
@@ -212,8 +271,8 @@ static void advance_to(OrbitPropagator *p, long k)
     while (p->k_last < k) {
         long j = p->k_last + 1;
         OrbitNode next;
-        rk4_step(&p->el, slot(p, p->k_last), h, &next);
-        next.t_s = (double)j * h; /* not accumulated: the grid is exactly k h */
+        /* t not accumulated: the grid is exactly k h */
+        rk4_step(&p->el, slot(p, p->k_last), h, (double)j * h, &next);
         *slot(p, j) = next;
         p->k_last = j;
         if (p->k_last - p->k_first >= ORBIT_COWELL_RING) {

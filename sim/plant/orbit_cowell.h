@@ -6,8 +6,9 @@
  *  Gravity: zonal coefficients of EGM-96 (Lemoine et al., NASA/TP-1998-206861; the
  *  normalised C(n,0) of the EGM96 coefficient file), J_n = -sqrt(2n+1) C(n,0), with the
  *  model's own GM and reference radius.  J2 is EARTH_J2 (orbit.h, the same EGM-96 value).
- *  Tesseral terms (the largest, C22/S22, ~1e-6) and the sun and moon (~5e-7 and 1e-6 m/s^2
- *  in LEO, against J2's 1e-2) are not modelled.
+ *  Tesseral terms (the largest, C22/S22, ~1e-6) are not modelled.  Sun and moon (~5e-7 and
+ *  1e-6 m/s^2 in LEO, against J2's 1e-2) optionally (orbit.third_body): the sun from sun.c,
+ *  the moon from Montenbruck & Gill's low-precision series.
  *
  *  Drag: a = -1/2 rho (Cd A / m) |v_rel| v_rel with v_rel = v - omega_E x r (the atmosphere
  *  turns with the Earth).  rho: the exponential atmosphere of Vallado, Fundamentals of
@@ -53,6 +54,9 @@
 #define EGM96_C50 0.685323207893e-7
 #define EGM96_C60 -0.149957994714e-6
 #define WGS84_FLATTENING (1.0 / 298.257223563) /**< [-] for the altitude above the ellipsoid */
+#define ORBIT_GM_SUN_M3_S2  1.32712440018e20 /**< [m^3/s^2] DE405 (Montenbruck & Gill table 3.1) */
+#define ORBIT_GM_MOON_M3_S2 4.902801e12      /**< [m^3/s^2] DE405 */
+#define ORBIT_OBLIQUITY_J2000_RAD (23.43929111 * 3.14159265358979323846 / 180.0) /**< [rad] */
 
 #define ORBIT_COWELL_STEP_DEFAULT_S 5.0    /**< [s] RK4 step (measured, see above) */
 #define ORBIT_COWELL_STEP_MIN_S     0.1
@@ -69,9 +73,13 @@ double orbit_zonal_potential(const double r_N[3], int nmax);
 double orbit_cowell_density(double h_m);
 /** Altitude [m] above the ellipsoid (first order in the flattening) of r_N. */
 double orbit_cowell_altitude(const double r_N[3]);
-/** Total acceleration [m/s^2] of the model configured in el (zonal + drag if enabled). */
-void orbit_cowell_accel(const OrbitElements *el, const double r_N[3], const double v_N[3],
-                        double a_N[3]);
+/** Moon position [m] from the Earth's centre in N at Julian date jd (low precision, see
+ *  orbit_cowell.c). */
+void orbit_moon_position_N(double jd, double m_N[3]);
+/** Total acceleration [m/s^2] of the model configured in el at t_s after the epoch (zonal,
+ *  sun and moon if enabled, drag if enabled). */
+void orbit_cowell_accel(const OrbitElements *el, double t_s, const double r_N[3],
+                        const double v_N[3], double a_N[3]);
 /** Position and velocity from osculating elements (two-body conversion; the Cowell model's
  *  initial state). */
 void orbit_elements_to_rv(const OrbitElements *el, double r_N[3], double v_N[3]);

@@ -141,6 +141,7 @@ static const KeyDef KEYS[] = {
     {"orbit.step", T_NUM, U_TIME, 1, ORBIT_COWELL_STEP_MIN_S, ORBIT_COWELL_STEP_MAX_S,
      PC(orbit.cowell.step_s), 0, SP_NONE, NULL},
     {"orbit.drag", T_BOOL, U_NONE, 1, 0, 0, PC(orbit.cowell.drag), 0, SP_NONE, NULL},
+    {"orbit.third_body", T_BOOL, U_NONE, 1, 0, 0, PC(orbit.cowell.third_body), 0, SP_NONE, NULL},
     {"orbit.drag_cd", T_NUM, U_DIMLESS, 1, 0.1, 10, PC(orbit.cowell.drag_cd), 0, SP_NONE, NULL},
     {"orbit.drag_area", T_NUM, U_AREA, 1, 1e-4, 1e3, PC(orbit.cowell.drag_area_m2), 0, SP_NONE, NULL},
     {"body.mass", T_NUM, U_MASS, 1, 0.01, 1e5, PC(orbit.cowell.mass_kg), 0, SP_NONE, NULL},

@@ -106,8 +106,9 @@ def oracle(ts, nmax=6, drag=True, J=J_N):
     return sol.y.T
 
 
-def plant(step, dt, tend, nmax=6, drag=True):
-    kv = dict(CASE, model=2, zonal=nmax, drag=int(drag), step=step, tend=tend, dt=dt)
+def plant(step, dt, tend, nmax=6, drag=True, third=False):
+    kv = dict(CASE, model=2, zonal=nmax, drag=int(drag), third=int(third), step=step, tend=tend,
+              dt=dt)
     args = [f"{k}={float(v)!r}" for k, v in kv.items()]
     out = subprocess.run([str(DUMP)] + args, check=True, capture_output=True, text=True).stdout
     return np.loadtxt(out.splitlines())
@@ -199,3 +200,31 @@ def test_against_brahe(truth):
           f"{evday:.3e} m/s; EGM-96 oracle vs brahe: 1 orbit {c1:.3e} m, 1 day {cday:.3e} m")
     assert omax < 0.01, omax
     assert abs(eday - cday) < 0.1 and abs(e1 - c1) < 5e-3, (e1, c1, eday, cday)
+
+
+def test_sun_and_moon_against_brahe(truth):
+    """orbit.third_body: the plant's sun (sun.c) and moon (Montenbruck & Gill series) against
+    brahe's third-body accelerations (its own low-precision ephemerides) added to this file's
+    zonal + drag oracle.  The sun and moon move the orbit by tens of metres in a day; the
+    budget is the 5 s RK4 error (2.6 cm/day) plus the two ephemerides' differences: asserted
+    0.1 m/day, and the effect itself > 1 m (not a no-op)."""
+    bh = pytest.importorskip("brahe")
+    ts, ref = truth
+    epoch = bh.Epoch.from_jd(2461041.5, bh.TimeSystem.UTC)  # orbit_dump's default epoch
+
+    def f(t, y):
+        e = epoch + float(t)
+        a = accel(y[:3], y[3:]) + bh.accel_third_body_sun(e, y[:3]) + bh.accel_third_body_moon(e, y[:3])
+        return np.concatenate([y[3:], a])
+
+    r0, v0 = initial_state(CASE)
+    sol = solve_ivp(f, (0.0, ts[-1]), np.concatenate([r0, v0]), method="DOP853", t_eval=ts,
+                    rtol=1e-12, atol=np.r_[1e-6 * np.ones(3), 1e-9 * np.ones(3)])
+    assert sol.success
+    got = plant(5.0, ts[1], ts[-1], third=True)
+    e1, eday, evday, _ = errors(ts, sol.y.T, got)
+    effect = np.linalg.norm(sol.y.T[-1, :3] - ref[-1, :3])
+    print(f"\nsun + moon: effect after 1 day {effect:.3e} m; plant vs oracle with brahe's "
+          f"third bodies: 1 orbit {e1:.3e} m, 1 day {eday:.3e} m, velocity {evday:.3e} m/s")
+    assert effect > 1.0, effect
+    assert e1 < 5e-3 and eday < 0.1, (e1, eday)

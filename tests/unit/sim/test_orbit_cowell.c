@@ -11,6 +11,7 @@
 
 #include "plant/orbit.h"
 #include "plant/orbit_cowell.h"
+#include "plant/sun.h"
 #include "test_util.h"
 
 #define TEST_PI 3.14159265358979323846
@@ -172,7 +173,7 @@ START_TEST(test_drag_work)
         orbit_propagate(&p, (double)k, &s);
         double ag[3], at[3];
         orbit_zonal_accel(s.r_N, 6, ag);
-        orbit_cowell_accel(&el, s.r_N, s.v_N, at);
+        orbit_cowell_accel(&el, (double)k, s.r_N, s.v_N, at);
         double ad[3] = {at[0] - ag[0], at[1] - ag[1], at[2] - ag[2]};
         double pw = dot3(s.v_N, ad);
         e = 0.5 * dot3(s.v_N, s.v_N) - orbit_zonal_potential(s.r_N, 6);
@@ -346,6 +347,37 @@ START_TEST(test_state_belongs_to_force_model)
 }
 END_TEST
 
+/* Sun and moon: the acceleration they add is the tidal term mu/d^3 (3 (r.s^) s^ - r) to
+ * first order in r/d (moon r/d ~ 0.02: asserted to 5 % of the moon's part, and the moon at a
+ * plausible distance). */
+START_TEST(test_third_body_tidal)
+{
+    OrbitElements el;
+    cowell_elements(&el, false);
+    const double r[3] = {3000e3, -4000e3, 4700e3}, v[3] = {0.0, 0.0, 0.0}, t = 12345.0;
+    double a0[3], a1[3], tide[3] = {0.0, 0.0, 0.0}, s[2][3];
+    orbit_cowell_accel(&el, t, r, v, a0);
+    el.cowell.third_body = true;
+    orbit_cowell_accel(&el, t, r, v, a1);
+    double jd = el.epoch_jd + t / 86400.0;
+    sun_position_N(jd, s[0]);
+    orbit_moon_position_N(jd, s[1]);
+    const double mu[2] = {ORBIT_GM_SUN_M3_S2, ORBIT_GM_MOON_M3_S2};
+    double dm = sqrt(dot3(s[1], s[1]));
+    ck_assert(dm > 356e6 && dm < 407e6);
+    for (int b = 0; b < 2; b++) {
+        double d = sqrt(dot3(s[b], s[b])), k = mu[b] / (d * d * d), rs = dot3(r, s[b]) / d;
+        for (int i = 0; i < 3; i++) {
+            tide[i] += k * (3.0 * rs * s[b][i] / d - r[i]);
+        }
+    }
+    for (int i = 0; i < 3; i++) {
+        ck_near(a1[i] - a0[i], tide[i], 0.05 * 1.5e-6);
+    }
+    ck_assert(sqrt(dot3(tide, tide)) > 3e-7);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("orbit_cowell");
@@ -361,6 +393,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_initial_state);
     tcase_add_test(tc, test_deterministic);
     tcase_add_test(tc, test_state_belongs_to_force_model);
+    tcase_add_test(tc, test_third_body_tidal);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -415,12 +415,14 @@ START_TEST(test_orbit_model_keys)
     expect_ok("orbit.model = mean_j2\n");
     ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_MEAN_J2);
     expect_ok("orbit.model = cowell\norbit.zonal_degree = 4 -\norbit.step = 2 s\n"
-              "orbit.drag = false\norbit.drag_cd = 2.5 -\norbit.drag_area = 500 cm^2\n"
+              "orbit.drag = false\norbit.third_body = true\norbit.drag_cd = 2.5 -\n"
+              "orbit.drag_area = 500 cm^2\n"
               "body.mass = 4000 g\n");
     ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_COWELL);
     ck_assert_int_eq(pc.orbit.cowell.zonal_degree, 4);
     ck_near(pc.orbit.cowell.step_s, 2.0, 0.0);
     ck_assert(!pc.orbit.cowell.drag);
+    ck_assert(pc.orbit.cowell.third_body);
     ck_near(pc.orbit.cowell.drag_cd, 2.5, 0.0);
     ck_near(pc.orbit.cowell.drag_area_m2, 0.05, 1e-15);
     ck_near(pc.orbit.cowell.mass_kg, 4.0, 1e-15);
@@ -437,6 +439,7 @@ START_TEST(test_orbit_model_keys)
     load_shipped("default_cowell");
     ck_assert_int_eq(pc.orbit.model, ORBIT_MODEL_COWELL);
     ck_near(pc.orbit.cowell.mass_kg, 100.0, 0.0);
+    ck_assert(pc.orbit.cowell.third_body);
     ck_near(pc.orbit.a_m, EARTH_R_MEAN_M + 550e3, 1e-6);
 }
 END_TEST
