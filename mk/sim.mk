@@ -24,3 +24,12 @@ $(SGP4_PRINT): $(BUILD)/host/obj/tools/sgp4_print.o $(BUILD)/host/lib/libplant.a
 	@mkdir -p $(@D)
 	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
 ALL_TARGETS += $(SGP4_PRINT)
+
+# The truth orbit sampled at fixed times (tools/orbit_dump.c), for the Cowell oracle test
+# (tests/py/test_orbit_cowell.py) and its step study.
+ORBIT_DUMP := $(BUILD)/host/tools/orbit_dump
+$(ORBIT_DUMP): $(BUILD)/host/obj/tools/orbit_dump.o $(BUILD)/host/lib/libplant.a
+	@mkdir -p $(@D)
+	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
+ALL_TARGETS     += $(ORBIT_DUMP)
+EXTRA_TEST_DEPS += $(ORBIT_DUMP)

@@ -70,7 +70,7 @@ int orbit_elements_from_rv(double mu, const double r_N[3], const double v_N[3], 
     el->raan_rad = wrap(raan);
     el->argp_rad = wrap(argp);
     el->m0_rad = wrap(ecc_anom - e * sin(ecc_anom));
-    el->j2 = false;
+    el->model = ORBIT_MODEL_KEPLER;
     el->epoch_jd = epoch_jd;
     return 0;
 }

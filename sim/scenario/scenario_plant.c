@@ -32,7 +32,9 @@ static int orbit_from_tle(const char *l1, const char *l2, PlantConfig *pc, char 
         snprintf(err, (size_t)err_len, "TLE: the state at the epoch is not a bound orbit");
         return -1;
     }
-    el.j2 = pc->orbit.j2; /* orbit.j2 is its own key, before or after orbit.tle */
+    /* the truth model (orbit.model / orbit.j2) is its own setting, before or after orbit.tle */
+    el.model = pc->orbit.model;
+    el.cowell = pc->orbit.cowell;
     pc->orbit = el;
     for (int k = 0; k < 3; k++) {
         pc->orbit_r0_N[k] = r[k];

@@ -228,7 +228,7 @@ START_TEST(test_rv_round_trip)
         }
         ck_assert(back.raan_rad >= 0.0 && back.raan_rad < 2.0 * TEST_PI);
         ck_near(back.epoch_jd, el.epoch_jd, 0.0);
-        ck_assert(!back.j2);
+        ck_assert(back.model == ORBIT_MODEL_KEPLER);
         rv_of(&back, r2, v2);
         for (int j = 0; j < 3; j++) {
             ck_near(r2[j], r[j], 1e-6);
@@ -282,7 +282,7 @@ START_TEST(test_scenario_tle)
     snprintf(text, sizeof text, "orbit.tle = %s | %s\norbit.j2 = true\n", L1_SSO, L2_SSO);
     ck_assert_msg(parse(text) == 0, "%s", err);
     ck_assert(pc.tle_given);
-    ck_assert(pc.orbit.j2);
+    ck_assert(pc.orbit.model == ORBIT_MODEL_MEAN_J2);
     ck_assert_str_eq(pc.tle_line[0], L1_SSO);
     ck_assert_str_eq(pc.tle_line[1], L2_SSO);
     /* epoch 2026 day 1.5 = 2026-01-01 12:00 UTC */
@@ -296,7 +296,7 @@ START_TEST(test_scenario_tle)
     ck_assert_int_eq(sgp4_propagate(&s, 0.0, r, v), SGP4_OK);
     sgp4_teme_to_N(t.epoch_jd, r, v, rn, vn);
     OrbitElements el = pc.orbit;
-    el.j2 = false;
+    el.model = ORBIT_MODEL_KEPLER;
     OrbitSample os;
     orbit_eval(&el, 0.0, &os);
     for (int j = 0; j < 3; j++) {
