@@ -6,7 +6,7 @@
 BENCH_PLANT  := $(BUILD)/host/bench/bench_plant
 BENCH_GEOMAG := $(BUILD)/host/bench/bench_geomag
 BENCH_SLEW   := $(BUILD)/host/bench/bench_slew
-BENCH_GEOMAG_OBJS := $(addprefix $(BUILD)/host/obj/sim/plant/,orbit.o geomag.o sun.o)
+BENCH_GEOMAG_OBJS := $(addprefix $(BUILD)/host/obj/sim/plant/,orbit.o geomag.o sun.o sun_vsop87.o)
 
 $(BENCH_PLANT): $(BUILD)/host/obj/tools/bench/bench_plant.o $(BUILD)/host/lib/libplant.a
 $(BENCH_GEOMAG): $(BUILD)/host/obj/tools/bench/bench_geomag.o $(BENCH_GEOMAG_OBJS)

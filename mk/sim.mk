@@ -24,3 +24,12 @@ $(SGP4_PRINT): $(BUILD)/host/obj/tools/sgp4_print.o $(BUILD)/host/lib/libplant.a
 	@mkdir -p $(@D)
 	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
 ALL_TARGETS += $(SGP4_PRINT)
+
+# The plant's ephemerides and the firmware's almanac as a command-line printer, for the test
+# against an independent ephemeris (tests/py/test_sun_oracle.py).
+SUN_PRINT := $(BUILD)/host/tools/sun_print
+$(SUN_PRINT): $(BUILD)/host/obj/tools/sun_print.o $(BUILD)/host/lib/libplant.a \
+              $(BUILD)/host/lib/libadcs_fw.a
+	@mkdir -p $(@D)
+	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
+ALL_TARGETS += $(SUN_PRINT)

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "plant/atmosphere.h"
 #include "plant/sun.h"
 
 #define PLANT_PI 3.14159265358979323846
@@ -121,6 +122,12 @@ void plant_config_defaults(PlantConfig *c)
 
     physics_params_default(&c->physics);
     c->supply_V = 12.0;
+    c->sun_min_lit = 0.5;
+    c->disturb_cd = 2.2; /* free-molecular flat plate, the usual LEO value */
+    /* a 1 m cube: 120 kg of uniform density would have the default J = 20 kg m^2 */
+    c->body_size_m[0] = c->body_size_m[1] = c->body_size_m[2] = 1.0;
+    c->body_c_spec = 0.1;
+    c->body_c_diff = 0.2;
 
     mag_params_defaults(&c->mag);
     /* Field of the three rods at the magnetometer: rods co-located at the centre of mass,
@@ -207,6 +214,20 @@ int plant_config_check(const PlantConfig *c, char *err, int err_len)
           isfinite(c->coil_sense.lsb_A) && c->coil_sense.lsb_A >= 0.0)) {
         CFG_FAIL("coil sense: noise and lsb must be finite and >= 0");
     }
+    if (!(c->sun_min_lit >= 0.0 && c->sun_min_lit <= 1.0)) {
+        CFG_FAIL("sun: minimum lit fraction %g outside [0, 1]", c->sun_min_lit);
+    }
+    if (!(isfinite(c->disturb_cd) && c->disturb_cd >= 0.0 && c->disturb_cd <= 10.0)) {
+        CFG_FAIL("disturb: drag coefficient %g outside [0, 10]", c->disturb_cd);
+    }
+    if (!finite_n(c->body_size_m, 3) || !finite_n(c->body_box_centre_m, 3) ||
+        !(c->body_size_m[0] >= 0.0 && c->body_size_m[1] >= 0.0 && c->body_size_m[2] >= 0.0)) {
+        CFG_FAIL("body: box size must be finite and >= 0, its centre finite");
+    }
+    if (!(c->body_c_spec >= 0.0 && c->body_c_diff >= 0.0 && c->body_c_spec + c->body_c_diff <= 1.0)) {
+        CFG_FAIL("body: reflectivities specular %g + diffuse %g must be >= 0 and sum to <= 1",
+                 c->body_c_spec, c->body_c_diff);
+    }
     if (c->att_init != PLANT_ATT_EULER_YZX && c->att_init != PLANT_ATT_QUAT_BO) {
         CFG_FAIL("init: unknown attitude form %d", (int)c->att_init);
     }
@@ -261,6 +282,60 @@ static void field_at(const Plant *p, double t_s, OrbitSample *os, double b_N[3])
 static void dcm_BN_of(const Plant *p, double d[3][3])
 {
     dq_to_dcm(p->st.q_BN, d);
+}
+
+/* The Sun seen from r_N at t: unit direction s_N, Earth-to-Sun vector r_sun_N [m], and the lit
+ * fraction (cylinder: 0 or 1).  The default (Almanac, cylinder) takes the same calls in the
+ * same order as before the precise Sun existed, so its outputs are unchanged. */
+static double sun_seen(const Plant *p, double t, const double r_N[3], double s_N[3],
+                       double r_sun_N[3])
+{
+    double jd = p->cfg.orbit.epoch_jd + t / 86400.0;
+    if (p->cfg.sun_precise) {
+        sun_position_precise_N(jd, r_sun_N);
+        double d[3] = {r_sun_N[0] - r_N[0], r_sun_N[1] - r_N[1], r_sun_N[2] - r_N[2]};
+        double n = dv3_norm(d);
+        for (int k = 0; k < 3; k++) {
+            s_N[k] = d[k] / n;
+        }
+    } else {
+        sun_direction_N(jd, s_N);
+        sun_position_N(jd, r_sun_N);
+    }
+    if (p->cfg.shadow_conical) {
+        return sun_lit_fraction(r_N, r_sun_N);
+    }
+    return sun_in_eclipse(r_N, s_N) ? 0.0 : 1.0;
+}
+
+/* SRP and drag torques [N m] in body axes at t for the orbit sample os and the body attitude
+ * dcm_BN; lit gets the lit fraction (1 when SRP is off). */
+static void env_torques(const Plant *p, double t, const OrbitSample *os,
+                        const double dcm_BN[3][3], double tau_srp[3], double tau_aero[3],
+                        double *lit)
+{
+    const PlantConfig *c = &p->cfg;
+    tau_srp[0] = tau_srp[1] = tau_srp[2] = 0.0;
+    tau_aero[0] = tau_aero[1] = tau_aero[2] = 0.0;
+    *lit = 1.0;
+    if (c->disturb_srp) {
+        double s_N[3], r_sun[3], s_B[3];
+        *lit = sun_seen(p, t, os->r_N, s_N, r_sun);
+        double d[3] = {r_sun[0] - os->r_N[0], r_sun[1] - os->r_N[1], r_sun[2] - os->r_N[2]};
+        double au = SUN_AU_M / dv3_norm(d);
+        dm3_mulv(dcm_BN, s_N, s_B);
+        disturb_srp(p->plates, DISTURB_MAX_PLATES, s_B, DISTURB_SRP_P_1AU * au * au * *lit, NULL,
+                    tau_srp);
+    }
+    if (c->disturb_aero) {
+        /* the atmosphere turns with the Earth: v_rel = v - omega_E x r (N's z is the pole) */
+        double v_rel[3] = {os->v_N[0] + EARTH_OMEGA_RAD_S * os->r_N[1],
+                           os->v_N[1] - EARTH_OMEGA_RAD_S * os->r_N[0], os->v_N[2]};
+        double v_B[3];
+        dm3_mulv(dcm_BN, v_rel, v_B);
+        double rho = atmos_density_exponential(dv3_norm(os->r_N) - EARTH_R_MEAN_M);
+        disturb_aero(p->plates, DISTURB_MAX_PLATES, rho, c->disturb_cd, v_B, NULL, tau_aero);
+    }
 }
 
 /* ---------------------------------------------------------------- test stand */
@@ -468,6 +543,11 @@ int plant_init(Plant *p, const PlantConfig *c, char *err, int err_len)
         p->field.kind = c->field_model;
     }
 
+    disturb_box_plates(c->body_size_m, c->body_box_centre_m, c->body_c_spec, c->body_c_diff,
+                       p->plates);
+    p->env.srp_on = c->disturb_srp && !c->stand_enabled;
+    p->env.aero_on = c->disturb_aero && !c->stand_enabled;
+    p->env.min_lit = 1.0;
     if (c->stand_enabled) {
         return stand_init(p, err, err_len);
     }
@@ -646,6 +726,23 @@ int plant_step(Plant *p)
      * of the current state when asked.  p->out keeps those of plant_init. */
     /* Actuator faults act on this step's inputs only (the held commands are unchanged). */
     PhysicsInputs in = p->in;
+    if (p->env.srp_on || p->env.aero_on) {
+        OrbitSample os;
+        double dcm_BN[3][3], t_srp[3], t_aero[3], lit;
+        orbit_propagate(&p->orb, t_hold, &os);
+        dcm_BN_of(p, dcm_BN);
+        env_torques(p, t_hold, &os, CM(dcm_BN), t_srp, t_aero, &lit);
+        for (int k = 0; k < 3; k++) {
+            in.tau_ext_B[k] += t_srp[k] + t_aero[k];
+        }
+        double ms = dv3_norm(t_srp), ma = dv3_norm(t_aero);
+        p->env.max_srp_Nm = ms > p->env.max_srp_Nm ? ms : p->env.max_srp_Nm;
+        p->env.max_aero_Nm = ma > p->env.max_aero_Nm ? ma : p->env.max_aero_Nm;
+        if (p->env.srp_on && lit < p->env.min_lit) {
+            p->env.min_lit = lit;
+        }
+        p->env.steps++;
+    }
     for (int k = 0; k < 3; k++) {
         if (actuator_fault_on(&p->cfg.coil_faults, SENSOR_FAULT_OPEN, k, t0)) {
             in.coil_duty[k] = 0.0; /* open circuit: no current flows */
@@ -702,10 +799,10 @@ void plant_sample_sensors(Plant *p, PlantSensors *o)
     memset(p->gyro_angle_B, 0, sizeof p->gyro_angle_B);
     p->gyro_since_s = 0.0;
 
-    double s_N[3], s_B[3];
-    sun_direction_N(p->cfg.orbit.epoch_jd + t / 86400.0, s_N);
+    double s_N[3], s_B[3], r_sun[3];
+    double lit = sun_seen(p, t, r_N, s_N, r_sun);
     dm3_mulv(CM(dcm_BN), s_N, s_B);
-    bool ecl = sun_in_eclipse(r_N, s_N);
+    bool ecl = lit < (p->cfg.shadow_conical ? p->cfg.sun_min_lit : 0.5);
     sun_sample(&p->cfg.sun, &p->sun, t, s_B, ecl, o->sun_B, &o->sun_valid);
 
     double w_rel[3];
@@ -758,7 +855,19 @@ void plant_truth(const Plant *p, PlantTruth *o)
     o->u_rad = os.u_rad;
     memcpy(o->h_total_N, po.h_total_N, sizeof o->h_total_N);
     o->energy_J = po.energy_J;
-    double s_N[3];
-    sun_direction_N(p->cfg.orbit.epoch_jd + t / 86400.0, s_N);
-    o->eclipse = sun_in_eclipse(os.r_N, s_N);
+    double s_N[3], r_sun[3];
+    o->lit_fraction = sun_seen(p, t, os.r_N, s_N, r_sun);
+    o->eclipse = o->lit_fraction < 0.5;
+    if (p->env.srp_on || p->env.aero_on) {
+        double lit;
+        env_torques(p, t, &os, CM(dcm_BN), o->torque_srp_B, o->torque_aero_B, &lit);
+        for (int k = 0; k < 3; k++) {
+            o->torque_dist_B[k] += o->torque_srp_B[k] + o->torque_aero_B[k];
+        }
+    }
+}
+
+void plant_env_stats(const Plant *p, PlantEnvStats *out)
+{
+    *out = p->env;
 }

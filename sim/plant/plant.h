@@ -50,12 +50,25 @@ typedef struct {
     double dipole_B[3];      /**< [A m^2] coil dipole */
     double coil_current[3];  /**< [A] */
     double torque_mag_B[3];  /**< [N m] magnetic torque of the coils */
-    double torque_dist_B[3]; /**< [N m] disturbance torques (gravity gradient + residual) */
+    double torque_dist_B[3]; /**< [N m] disturbance torques (gravity gradient + residual, and
+                                  SRP and drag when on) */
+    double torque_srp_B[3];  /**< [N m] solar radiation pressure (0 when off) */
+    double torque_aero_B[3]; /**< [N m] aerodynamic drag (0 when off) */
+    double lit_fraction;     /**< [-] of the solar disk (the cylinder: 0 or 1) */
     double u_rad;            /**< [rad] argument of latitude */
     double h_total_N[3];     /**< [N m s] total angular momentum, inertial axes */
     double energy_J;         /**< [J] rotational kinetic energy (body + wheels) */
     bool   eclipse;
 } PlantTruth;
+
+/** The environment torques over the steps taken (plant_step), for the run's accounting. */
+typedef struct {
+    bool     srp_on, aero_on;
+    double   max_srp_Nm;    /**< [N m] largest |SRP torque| */
+    double   max_aero_Nm;   /**< [N m] largest |drag torque| */
+    double   min_lit;       /**< [-] smallest lit fraction seen (SRP on) */
+    uint64_t steps;         /**< steps accounted */
+} PlantEnvStats;
 
 /* ---- Plant API (types in plant/plant_config.h) ---- */
 
@@ -85,6 +98,8 @@ int  plant_step(Plant *p);
 void plant_sample_sensors(Plant *p, PlantSensors *out);
 /** Ground truth at the current time (no side effects). */
 void plant_truth(const Plant *p, PlantTruth *out);
+/** The SRP and drag accounting since plant_init. */
+void plant_env_stats(const Plant *p, PlantEnvStats *out);
 /** [s] current plant time. */
 double plant_time(const Plant *p);
 

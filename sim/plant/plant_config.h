@@ -47,6 +47,26 @@ struct PlantConfig {
     PhysicsParams   physics;
     double          supply_V;                  /**< [V] coil H-bridge supply */
 
+    /* The Sun and the environment torques beside gravity gradient and the residual dipole;
+     * all off by default (the shipped scenarios' outputs unchanged).  sun_precise: the
+     * Sun from sun_position_precise_N, seen from the spacecraft (the 10" parallax of a LEO
+     * orbit), instead of the geocentric Almanac direction.  shadow_conical: the lit fraction
+     * of the solar disk (sun.h, umbra and penumbra) instead of the cylinder; the sun sensor
+     * then sees the Sun while the fraction is >= sun_min_lit, and the truth's eclipse flag
+     * is the fraction below 1/2.  SRP and drag act on the six faces of a box (disturb.h),
+     * held over the step at the start-of-step attitude (they change over hours of attitude
+     * motion, not 10 ms); SRP scales with the lit fraction (1 or 0 with the cylinder). */
+    bool            sun_precise;
+    bool            shadow_conical;
+    double          sun_min_lit;               /**< [-] lit fraction the sun sensor needs */
+    bool            disturb_srp;
+    bool            disturb_aero;
+    double          disturb_cd;                /**< [-] drag coefficient of every face */
+    double          body_size_m[3];            /**< [m] box edge lengths along body x, y, z */
+    double          body_box_centre_m[3];      /**< [m] box centre from the centre of mass */
+    double          body_c_spec;               /**< [-] specular reflectivity of the faces */
+    double          body_c_diff;               /**< [-] diffuse reflectivity of the faces */
+
     /* sensors */
     MagParams       mag;
     GyroParams      gyro;
@@ -124,6 +144,8 @@ struct Plant {
     bool           knots_valid;
     int          (*field_src)(void *ctx, double t_s, double b_N[3], double r_N[3]);
     void          *field_src_ctx;  /**< plant_set_field_source() */
+    DisturbPlate   plates[DISTURB_MAX_PLATES]; /**< the box's faces (plant_init) */
+    PlantEnvStats  env;            /**< SRP and drag accounting over the steps */
     uint32_t       input_rejects;  /**< non-finite commands replaced by 0 */
     uint32_t       step_errors;    /**< physics_step refusals */
 };

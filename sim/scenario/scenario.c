@@ -146,6 +146,16 @@ static const KeyDef KEYS[] = {
     {"body.residual_dipole", T_NUM, U_DIPOLE, 3, -100, 100, PC(physics.residual_dipole_B), 0, SP_NONE,
      NULL},
     {"body.gravity_gradient", T_BOOL, U_NONE, 1, 0, 0, PC(physics.gravity_gradient), 0, SP_NONE, NULL},
+    /* the body as a box for SRP and drag (plant_config.h, disturb.h) */
+    {"body.size", T_NUM, U_LENGTH, 3, 0, 100, PC(body_size_m), 0, SP_NONE, NULL},
+    {"body.box_centre", T_NUM, U_LENGTH, 3, -100, 100, PC(body_box_centre_m), 0, SP_NONE, NULL},
+    {"body.specular", T_NUM, U_DIMLESS, 1, 0, 1, PC(body_c_spec), 0, SP_NONE, NULL},
+    {"body.diffuse", T_NUM, U_DIMLESS, 1, 0, 1, PC(body_c_diff), 0, SP_NONE, NULL},
+    {"disturb.srp", T_BOOL, U_NONE, 1, 0, 0, PC(disturb_srp), 0, SP_NONE, NULL},
+    {"disturb.aero", T_BOOL, U_NONE, 1, 0, 0, PC(disturb_aero), 0, SP_NONE, NULL},
+    {"disturb.cd", T_NUM, U_DIMLESS, 1, 0, 10, PC(disturb_cd), 0, SP_NONE, NULL},
+    {"env.precise_sun", T_BOOL, U_NONE, 1, 0, 0, PC(sun_precise), 0, SP_NONE, NULL},
+    {"env.conical_shadow", T_BOOL, U_NONE, 1, 0, 0, PC(shadow_conical), 0, SP_NONE, NULL},
 
     {"coil.inductance", T_NUM, U_IND, 3, 1e-6, 100, COILS(l_H), SP_NONE, NULL},
     {"coil.resistance", T_NUM, U_RES, 3, 1e-3, 1e4, COILS(r20_ohm), SP_NONE, NULL},
@@ -197,6 +207,7 @@ static const KeyDef KEYS[] = {
     {"sun.noise", T_NUM, U_ANGLE, 1, 0, 0.5, PC(sun.noise_rad), 0, SP_NONE, NULL},
     {"sun.boresight", T_NUM, U_DIMLESS, 3, -1, 1, PC(sun.boresight_B), 0, SP_NONE, NULL},
     {"sun.fov_half", T_NUM, U_ANGLE, 1, 1e-3, SCN_PI, PC(sun.fov_half_rad), 0, SP_NONE, NULL},
+    {"sun.min_lit_fraction", T_NUM, U_DIMLESS, 1, 0, 1, PC(sun_min_lit), 0, SP_NONE, NULL},
 
     {"tach.enabled", T_BOOL, U_NONE, 1, 0, 0, PC(tach.enabled), 0, SP_NONE, NULL},
     {"tach.noise", T_NUM, U_RATE, 1, 0, 100, PC(tach.noise_rad_s), 0, SP_NONE, NULL},

@@ -201,6 +201,16 @@ void silp_field_ahead_stats(unsigned long *ahead, unsigned long *own)
     sil_field_ahead_stats(ahead, own);
 }
 
+void silp_env_stats(int *on, double *max_srp_Nm, double *max_aero_Nm, double *min_lit)
+{
+    PlantEnvStats e;
+    plant_env_stats(&g_plant, &e);
+    *on = (e.srp_on ? 1 : 0) | (e.aero_on ? 2 : 0);
+    *max_srp_Nm = e.max_srp_Nm;
+    *max_aero_Nm = e.max_aero_Nm;
+    *min_lit = e.min_lit;
+}
+
 const char *silp_name(void) { return g_can ? "plant+tcu" : "plant"; }
 void silp_close(void)
 {

@@ -60,6 +60,9 @@ void silp_can_cycle(double t_s, int telemetry);
 int  silp_field_ahead(char *err, size_t errlen);
 /** Knots taken from the helper, and computed by the plant itself (0, 0 if not started). */
 void silp_field_ahead_stats(unsigned long *ahead, unsigned long *own);
+/** Environment torques over the run: *on gets bit 0 for SRP, bit 1 for drag (0: neither on,
+ *  the rest untouched); the largest |torque| of each [N m] and the smallest lit fraction. */
+void silp_env_stats(int *on, double *max_srp_Nm, double *max_aero_Nm, double *min_lit);
 const char *silp_name(void);  /**< "plant" or "standin" */
 void silp_close(void);
 

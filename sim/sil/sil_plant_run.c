@@ -102,6 +102,15 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
     if (o->fw_wall_s) json_num(f, "wall_fw_s", "%.6f", *o->fw_wall_s);
     json_num(f, "max_abs_pwm", "%.9g", st->max_abs_pwm);
     json_num(f, "max_abs_voltage_V", "%.9g", st->max_abs_voltage_V);
+    /* Written only when a scenario turns SRP or drag on (the default stats keep their keys). */
+    int env_on = 0;
+    double max_srp = 0.0, max_aero = 0.0, min_lit = 1.0;
+    silp_env_stats(&env_on, &max_srp, &max_aero, &min_lit);
+    if (env_on & 1) {
+        json_num(f, "max_abs_torque_srp_Nm", "%.6g", max_srp);
+        json_num(f, "min_lit_fraction", "%.6g", min_lit);
+    }
+    if (env_on & 2) json_num(f, "max_abs_torque_aero_Nm", "%.6g", max_aero);
     fprintf(f, "  \"n_mode_transitions\": %d,\n  \"mode_transitions\": [", st->n_mode_transitions);
     for (int i = 0; i < st->n_mode_transitions && i < SIL_MAX_TRANSITIONS; i++)
         fprintf(f, "%s\n    {\"t_s\": %.3f, \"from\": %d, \"to\": %d}", i ? "," : "",

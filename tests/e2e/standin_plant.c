@@ -145,6 +145,14 @@ void silp_can_cycle(double t_s, int telemetry)
     (void)telemetry;
 }
 
+void silp_env_stats(int *on, double *max_srp_Nm, double *max_aero_Nm, double *min_lit)
+{
+    (void)max_srp_Nm;
+    (void)max_aero_Nm;
+    (void)min_lit;
+    *on = 0; /* no environment torques in the stand-in */
+}
+
 const char *silp_name(void) { return "standin"; }
 void silp_close(void) {}
 

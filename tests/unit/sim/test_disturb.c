@@ -1,9 +1,11 @@
 /* Check suite for sim/plant/disturb through the physics step: gravity-gradient torque against
- * the analytic small-tilt expressions 3 w0^2 (J_i - J_j) sin cos, residual-dipole torque. */
+ * the analytic small-tilt expressions 3 w0^2 (J_i - J_j) sin cos, residual-dipole torque;
+ * flat-plate SRP and drag against hand-computed forces and torques. */
 #include <check.h>
 #include <math.h>
 #include <string.h>
 
+#include "plant/atmosphere.h"
 #include "plant/physics.h"
 #include "test_util.h"
 
@@ -121,6 +123,153 @@ START_TEST(test_residual_dipole_torque)
 }
 END_TEST
 
+
+/* ---------------------------------------------------------------- SRP and drag plates */
+static DisturbPlate plate(double area, double nx, double ny, double nz, double cx, double cy,
+                          double cz, double spec, double diff)
+{
+    DisturbPlate p = {area, {nx, ny, nz}, {cx, cy, cz}, spec, diff};
+    return p;
+}
+
+START_TEST(test_srp_plate_normal_to_sun)
+{
+    /* A = 2 m^2 facing the Sun, c_spec 0.3, c_diff 0.2: F = -P A (1 - 0.3 + 2 (0.3 + 0.2/3)) s
+     * = -P A 1.4333.. s = -1.30720e-5 N along x; cp 0.5 m along y: tau = r x F = (0, 0, -0.5 F)
+     * = +6.5360e-6 N m about z. */
+    DisturbPlate pl = plate(2.0, 1, 0, 0, 0, 0.5, 0, 0.3, 0.2);
+    const double s[3] = {1, 0, 0};
+    double f[3], t[3];
+    disturb_srp(&pl, 1, s, 4.56e-6, f, t);
+    ck_near(f[0], -1.30720e-5, 1e-10);
+    ck_near(f[1], 0.0, 1e-20);
+    ck_near(f[2], 0.0, 1e-20);
+    ck_near(t[0], 0.0, 1e-20);
+    ck_near(t[1], 0.0, 1e-20);
+    ck_near(t[2], 6.5360e-6, 1e-11);
+}
+END_TEST
+
+START_TEST(test_srp_plate_oblique_mirror_and_absorber)
+{
+    /* 60 deg incidence.  A mirror (c_spec 1): F = -2 P A cos^2 n = -0.5 P A n (along the
+     * normal only).  A black plate: F = -P A cos s = -0.5 P A s (along the light). */
+    const double s[3] = {0.5, sqrt(3.0) / 2.0, 0.0};
+    const double P = 4.56e-6;
+    DisturbPlate m = plate(2.0, 1, 0, 0, 0, 0, 0, 1.0, 0.0);
+    DisturbPlate b = plate(2.0, 1, 0, 0, 0, 0, 0, 0.0, 0.0);
+    double f[3], t[3];
+    disturb_srp(&m, 1, s, P, f, t);
+    ck_near(f[0], -0.5 * P * 2.0, 1e-20);
+    ck_near(f[1], 0.0, 1e-20);
+    disturb_srp(&b, 1, s, P, f, t);
+    ck_near(f[0], -0.5 * P * 2.0 * 0.5, 1e-20);
+    ck_near(f[1], -0.5 * P * 2.0 * sqrt(3.0) / 2.0, 1e-20);
+}
+END_TEST
+
+START_TEST(test_srp_edge_on_away_and_dark)
+{
+    DisturbPlate pl = plate(1.0, 1, 0, 0, 0.3, 0.4, 0.5, 0.1, 0.2);
+    const double edge[3] = {0, 1, 0}, away[3] = {-1, 0, 0}, front[3] = {1, 0, 0};
+    double f[3], t[3];
+    disturb_srp(&pl, 1, edge, 4.56e-6, f, t);
+    ck_assert(f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0 && t[0] == 0.0 && t[1] == 0.0 && t[2] == 0.0);
+    disturb_srp(&pl, 1, away, 4.56e-6, f, t);
+    ck_assert(f[0] == 0.0 && t[0] == 0.0 && t[1] == 0.0 && t[2] == 0.0);
+    disturb_srp(&pl, 1, front, 0.0, f, t); /* eclipse: the pressure times a lit fraction of 0 */
+    ck_assert(f[0] == 0.0 && t[0] == 0.0 && t[1] == 0.0 && t[2] == 0.0);
+}
+END_TEST
+
+/* A box centred on the centre of mass: every lit face's normal force acts through the CoM
+ * (cp along n), and the parts along s add to (sum of s_i e_i) x s = s x s = 0, so neither SRP
+ * nor drag has a torque in any direction, while the force does not vanish. */
+START_TEST(test_centred_box_no_torque)
+{
+    DisturbPlate b[6];
+    const double size[3] = {1.0, 0.6, 0.3}, c0[3] = {0, 0, 0};
+    disturb_box_plates(size, c0, 0.1, 0.2, b);
+    double d[3] = {0.3, -0.7, 0.5};
+    for (int k = 0; k < 50; k++) {
+        /* a deterministic spread of directions */
+        d[0] = sin(1.3 * k + 0.2);
+        d[1] = cos(2.1 * k);
+        d[2] = sin(0.7 * k - 1.0);
+        double n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        double s[3] = {d[0] / n, d[1] / n, d[2] / n}, v[3] = {7500 * s[0], 7500 * s[1], 7500 * s[2]};
+        double f[3], t[3];
+        disturb_srp(b, 6, s, 4.56e-6, f, t);
+        ck_assert(sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) > 1e-7);
+        ck_assert(sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]) < 1e-20);
+        disturb_aero(b, 6, 1e-12, 2.2, v, f, t);
+        ck_assert(sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) > 1e-6);
+        ck_assert(sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]) < 1e-19);
+    }
+}
+END_TEST
+
+START_TEST(test_offset_box_srp)
+{
+    /* Box 1 x 0.6 x 0.3 m whose centre is 0.1 m along +x from the CoM, the Sun along +y: only
+     * the +y face (1 x 0.3 = 0.3 m^2, cp = (0.1, 0.3, 0)) is lit.  c_spec 0.1, c_diff 0.2:
+     * F = -P 0.3 (1 + 0.1 + 0.4/3) y = -1.68720e-6 N y, tau = (0.1, 0.3, 0) x (0, F, 0)
+     * = (0, 0, 0.1 F) = -1.68720e-7 N m about z. */
+    DisturbPlate b[6];
+    const double size[3] = {1.0, 0.6, 0.3}, c0[3] = {0.1, 0, 0}, s[3] = {0, 1, 0};
+    disturb_box_plates(size, c0, 0.1, 0.2, b);
+    ck_near(b[2].area_m2, 0.3, 1e-15);
+    ck_near(b[2].cp_B[1], 0.3, 1e-15);
+    double f[3], t[3];
+    disturb_srp(b, 6, s, 4.56e-6, f, t);
+    ck_near(f[1], -1.68720e-6, 1e-12);
+    ck_near(t[2], -1.68720e-7, 1e-13);
+    ck_near(t[0], 0.0, 1e-20);
+    ck_near(t[1], 0.0, 1e-20);
+}
+END_TEST
+
+START_TEST(test_aero_plate)
+{
+    /* A = 1 m^2 facing the flow v = 7500 m/s along +x, rho = 1e-12 kg/m^3, C_d = 2.2:
+     * F = -1/2 rho C_d A |v| v = -6.1875e-5 N x; cp 0.2 m along y: tau = (0, 0, -0.2 F)
+     * = +1.2375e-5 N m.  At 60 deg from the normal: half the projected area, F along -v. */
+    DisturbPlate pl = plate(1.0, 1, 0, 0, 0, 0.2, 0, 0.5, 0.5);
+    const double v[3] = {7500, 0, 0};
+    double f[3], t[3];
+    disturb_aero(&pl, 1, 1e-12, 2.2, v, f, t);
+    ck_near(f[0], -6.1875e-5, 1e-12);
+    ck_near(f[1], 0.0, 1e-20);
+    ck_near(t[2], 1.2375e-5, 1e-12);
+    const double v60[3] = {3750, 7500 * sqrt(3.0) / 2.0, 0};
+    disturb_aero(&pl, 1, 1e-12, 2.2, v60, f, t);
+    ck_near(f[0], -0.5 * 6.1875e-5 * 0.5, 1e-12);
+    ck_near(f[1], -0.5 * 6.1875e-5 * sqrt(3.0) / 2.0, 1e-12);
+    const double side[3] = {0, 7500, 0}, wake[3] = {-7500, 0, 0};
+    disturb_aero(&pl, 1, 1e-12, 2.2, side, f, t);
+    ck_assert(f[0] == 0.0 && f[1] == 0.0 && t[2] == 0.0);
+    disturb_aero(&pl, 1, 1e-12, 2.2, wake, f, t);
+    ck_assert(f[0] == 0.0 && f[1] == 0.0 && t[2] == 0.0);
+}
+END_TEST
+
+START_TEST(test_atmosphere_table)
+{
+    /* band edges give the table's rho0; 550 km: 6.967e-13 exp(-50/63.822) = 6.967e-13 0.45684 = 3.1828e-13 */
+    ck_near(atmos_density_exponential(0.0), 1.225, 1e-12);
+    ck_near(atmos_density_exponential(500e3), 6.967e-13, 1e-24);
+    ck_near(atmos_density_exponential(550e3), 6.967e-13 * exp(-50.0 / 63.822), 1e-24);
+    ck_near(atmos_density_exponential(550e3), 3.1828e-13, 1e-17);
+    ck_near(atmos_density_exponential(1000e3), 3.019e-15, 1e-26);
+    /* the bands meet within 12 % (the table is a fit per band, not continuous) */
+    for (int h = 25; h <= 900; h += 5) {
+        double lo = atmos_density_exponential(h * 1e3 - 1e-3), hi = atmos_density_exponential(h * 1e3);
+        ck_assert_msg(fabs(lo / hi - 1.0) < 0.12, "%d km: %g vs %g", h, lo, hi);
+    }
+    ck_assert(isnan(atmos_density_exponential(NAN)));
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("sim_disturb");
@@ -129,6 +278,13 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_gravity_gradient_products_of_inertia);
     tcase_add_test(tc, test_gravity_gradient_off_and_zero_radius);
     tcase_add_test(tc, test_residual_dipole_torque);
+    tcase_add_test(tc, test_srp_plate_normal_to_sun);
+    tcase_add_test(tc, test_srp_plate_oblique_mirror_and_absorber);
+    tcase_add_test(tc, test_srp_edge_on_away_and_dark);
+    tcase_add_test(tc, test_centred_box_no_torque);
+    tcase_add_test(tc, test_offset_box_srp);
+    tcase_add_test(tc, test_aero_plate);
+    tcase_add_test(tc, test_atmosphere_table);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -1,6 +1,8 @@
 /* Check suite for sim/plant/sun: the Almanac ephemeris against Meeus ch. 25 (independent
  * formula), published equinox/solstice instants, the Sun's Greenwich hour angle through
- * the Earth rotation angle, and the cylindrical shadow. */
+ * the Earth rotation angle, and the cylindrical shadow; the precise Sun against Meeus's worked
+ * example 25.b, the conical shadow against the tangent-cone geometry (its penumbra fraction
+ * against a direct integration: tests/py/test_sun_oracle.py). */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -140,6 +142,108 @@ START_TEST(test_eclipse_fraction)
 }
 END_TEST
 
+
+/* Meeus example 25.b, 1992 Oct 13.0 TD (full VSOP87): R = 0.99760853 AU, apparent
+ * declination -7 deg 47' 01.74" (true equator: the same in the CIO axes), right ascension
+ * 13h13m30.749s from the true equinox.  The function takes UTC and adds 69.184 s. */
+START_TEST(test_precise_sun_meeus_25b)
+{
+    double jd = 2448908.5 - SUN_TT_MINUS_UTC_S / 86400.0, r[3];
+    sun_position_precise_N(jd, r);
+    double n = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    ck_near(n / SUN_AU_M, 0.99760853, 2e-7);
+    double dec = asin(r[2] / n) / DEG;
+    ck_near(dec, -(7.0 + 47.0 / 60.0 + 1.74 / 3600.0), 0.5 / 3600.0);
+    /* RA from the CIO = RA from the equinox - (GAST - ERA); the equation of the equinoxes
+     * that day is -0.86 s of time (Meeus example 12.a's method; dpsi = +15.9", eps 23.44) */
+    double ra_eq = (13.0 + 13.0 / 60.0 + 30.749 / 3600.0) * 15.0;
+    double ee = 15.908 * cos(23.4402 * DEG) / 3600.0;
+    double ra_cio = ra_eq - (sun_gmst_minus_era(2448908.5) / DEG + ee);
+    ck_near(wrap_pi((atan2(r[1], r[0]) / DEG - ra_cio) * DEG) / DEG, 0.0, 1.0 / 3600.0);
+}
+END_TEST
+
+/* The precise and the Almanac Sun agree to the Almanac's 0.01 deg. */
+START_TEST(test_precise_vs_almanac)
+{
+    for (int k = 0; k < 40; k++) {
+        double jd = 2461041.5 + 45.7 * k, a[3], p[3];
+        sun_direction_N(jd, a);
+        sun_direction_precise_N(jd, p);
+        ck_assert_msg(angle_between(a, p) < 0.012 * DEG, "jd %.1f: %g deg", jd,
+                      angle_between(a, p) / DEG);
+    }
+}
+END_TEST
+
+START_TEST(test_lit_fraction_limits)
+{
+    const double rs[3] = {SUN_AU_M, 0.0, 0.0};
+    const double R = EARTH_R_MEAN_M + 550e3;
+    double day[3] = {R, 0, 0}, side[3] = {0, R, 0}, night[3] = {-R, 0, 0}, nan_r[3] = {NAN, 0, 0};
+    ck_near(sun_lit_fraction(day, rs), 1.0, 0.0);
+    ck_near(sun_lit_fraction(side, rs), 1.0, 0.0); /* terminator: 1 - cos 66 deg of Earth away */
+    ck_near(sun_lit_fraction(night, rs), 0.0, 0.0);
+    ck_near(sun_lit_fraction(nan_r, rs), 1.0, 0.0);
+    /* far beyond the umbra's apex (1.38e9 m): the Earth inside the solar disk, annular */
+    double far[3] = {-2.0e9, 0, 0};
+    double a = asin(SUN_RADIUS_M / (SUN_AU_M + 2.0e9)), b = asin(EARTH_R_MEAN_M / 2.0e9);
+    ck_near(sun_lit_fraction(far, rs), 1.0 - b * b / (a * a), 1e-12);
+}
+END_TEST
+
+/* Shadow boundaries of a circular 550 km orbit with the Sun in its plane, against the
+ * tangent cones of two circles (Earth R_E at 0, Sun R_S at D along +x): the penumbra is inside
+ * the internal tangents, sin(alpha_p) = (R_S + R_E) / D, apex L_p = R_E / sin(alpha_p) toward
+ * the Sun; the umbra inside the external ones, sin(alpha_u) = (R_S - R_E) / D, apex
+ * L_u = R_E / sin(alpha_u) behind the Earth.  A point at angle psi from the anti-sun axis is in
+ * the penumbra when R sin psi < (L_p + R cos psi) tan alpha_p, in the umbra when
+ * R sin psi < (L_u - R cos psi) tan alpha_u: solved by bisection, then compared with the first
+ * step (1e-7 rad, 0.7 m) at which the lit fraction leaves 1 and reaches 0. */
+static double bisect_psi(int umbra, double R, double D)
+{
+    double sp = (SUN_RADIUS_M + EARTH_R_MEAN_M) / D, su = (SUN_RADIUS_M - EARTH_R_MEAN_M) / D;
+    double lp = EARTH_R_MEAN_M / sp, lu = EARTH_R_MEAN_M / su;
+    double lo = 0.0, hi = 0.5 * TEST_PI;
+    for (int k = 0; k < 200; k++) {
+        double m = 0.5 * (lo + hi);
+        double g = umbra ? R * sin(m) - (lu - R * cos(m)) * tan(asin(su))
+                         : R * sin(m) - (lp + R * cos(m)) * tan(asin(sp));
+        if (g < 0.0) lo = m; /* inside */
+        else hi = m;
+    }
+    return 0.5 * (lo + hi);
+}
+
+START_TEST(test_conical_shadow_entry)
+{
+    const double R = EARTH_R_MEAN_M + 550e3, D = SUN_AU_M;
+    const double rs[3] = {D, 0.0, 0.0};
+    double psi_p = bisect_psi(0, R, D), psi_u = bisect_psi(1, R, D);
+    /* walk the orbit u = pi - psi from the day side into the night */
+    double h = 1e-7, first_partial = -1.0, first_umbra = -1.0;
+    for (double psi = psi_p + 2e-4; psi > psi_u - 2e-4; psi -= h) {
+        double r[3] = {-R * cos(psi), R * sin(psi), 0.0};
+        double f = sun_lit_fraction(r, rs);
+        if (first_partial < 0.0 && f < 1.0) first_partial = psi;
+        if (first_umbra < 0.0 && f <= 0.0) first_umbra = psi;
+    }
+    ck_near(first_partial, psi_p, 2.0 * h);
+    ck_near(first_umbra, psi_u, 2.0 * h);
+    /* the penumbra is crossed in (psi_p - psi_u) / n: 8 s at 550 km (the Sun's 0.53 deg over
+     * the Earth limb's angular rate, stretched by the grazing geometry) */
+    double n = sqrt(EARTH_MU_M3_S2 / (R * R * R));
+    double t_pen = (psi_p - psi_u) / n;
+    ck_assert_msg(t_pen > 6.0 && t_pen < 12.0, "penumbra %g s", t_pen);
+    /* the cylinder's edge, R sin psi = R_E, lies between the cones */
+    double psi_c = asin(EARTH_R_MEAN_M / R);
+    ck_assert(psi_c < psi_p && psi_c > psi_u);
+    printf("conical shadow at 550 km: penumbra from psi = %.6f deg, umbra from %.6f deg "
+           "(cylinder %.6f deg), penumbra crossing %.2f s\n",
+           psi_p / DEG, psi_u / DEG, psi_c / DEG, t_pen);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("sun");
@@ -149,6 +253,10 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_equinox_solstice);
     tcase_add_test(tc, test_eclipse_geometry);
     tcase_add_test(tc, test_eclipse_fraction);
+    tcase_add_test(tc, test_precise_sun_meeus_25b);
+    tcase_add_test(tc, test_precise_vs_almanac);
+    tcase_add_test(tc, test_lit_fraction_limits);
+    tcase_add_test(tc, test_conical_shadow_entry);
     suite_add_tcase(s, tc);
     return s;
 }
