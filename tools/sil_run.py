@@ -37,7 +37,8 @@ Exit status:
   2    bad option or scenario (nothing run, --out untouched)
   3    a process stopped answering (lockstep timeout; a stopped (SIGSTOP) process included)
   4    the outputs could not be written (output directory not creatable, disk full)
-  6    lockstep protocol violation
+  6    lockstep protocol violation, or messages not from this run (another run's, forged,
+       undecodable) seen and rejected: summary.json has the counts by channel
   7    --out is in use by another run (its lock file names the pid)
   8    a SIL process was killed by a signal (its outputs end at the last whole row)
   130  interrupted by SIGINT (Ctrl-C), 143 by SIGTERM: the run stopped at a cycle boundary,
@@ -53,6 +54,7 @@ import math
 import os
 import re
 import shutil
+import secrets
 import signal
 import subprocess
 import sys
@@ -78,7 +80,7 @@ EXIT_MEANING = {
     3: "the other process stopped answering (lockstep timeout)",
     4: "could not write the outputs",
     5: "stopped by a signal",
-    6: "lockstep protocol violation",
+    6: "lockstep protocol violation or messages not from this run",
     130: "interrupted by SIGINT",
     143: "interrupted by SIGTERM",
 }
@@ -297,6 +299,12 @@ def run_processes(args, name, scn, out, bins):
     common = ["--scenario", str(scn), "--out", str(out), "--name", name,
               "--csv-every", str(args.csv_every), "--sim-log-every", str(args.sim_log_every),
               "--timeout-s", str(args.timeout_s)]
+    # The run identifier in every lockstep message: random per two-process run (another run
+    # or a forger on the same network is rejected), 0 in one process (memq reaches no other
+    # process) unless given.  The sim log writes it as 0 either way.
+    run_id = args.run_id if args.run_id is not None else (
+        0 if args.single_process else secrets.randbits(62) + 1)
+    common += ["--run-id", str(run_id)]
     if args.seed is not None:
         common += ["--seed", str(args.seed)]
     if args.duration_s is not None:
@@ -354,7 +362,7 @@ def run_processes(args, name, scn, out, bins):
                 raise SilError("lcm-logger did not start recording within 10 s "
                                f"({describe_rc('lcm-logger', logger.poll())})")
         fw_cmd = [str(bins["fw"]), "--scenario", str(scn), *(["--can"] if args.can else []),
-                  *args.fw_arg]
+                  "--run-id", str(run_id), *args.fw_arg]
         # Own process groups: a Ctrl-C reaches the plant only through Stop (the plant stops
         # at a cycle boundary and sends the end-of-run sample; the firmware ends on it).
         fw = subprocess.Popen(fw_cmd, env=dict(os.environ), process_group=0)
@@ -560,8 +568,12 @@ def live_log_coverage(path, stats, build):
     seqs = set()
     for ev in lcm.EventLog(str(path), "r"):
         if ev.channel == "ADCS_SENSORS":
-            m = sensor_sample_t.decode(ev.data)
-            if not m.flags & sensor_sample_t.FLAG_END:
+            try:
+                m = sensor_sample_t.decode(ev.data)
+            except ValueError:
+                continue  # not the run's (counted by the plant)
+            # the run's own samples only: the bus may carry another run's or forged ones
+            if not m.flags & sensor_sample_t.FLAG_END and m.run_id == stats.get("run_id"):
                 seqs.add(m.seq)
     return round(min(len(seqs), stats["cycles"]) / stats["cycles"], 4)
 
@@ -608,6 +620,10 @@ def summarize(figs, stats, name, transport, wall_total_s, modes):
         "wall_time_total_s": round(wall_total_s, 3),
         "cycles": stats.get("cycles"),
         "republish": stats.get("republish"),
+        "run_id": stats.get("run_id"),
+        "rejected_foreign": stats.get("rejected_foreign"),
+        "rejected_undecodable": stats.get("rejected_undecodable"),
+        "rejected_by_firmware": stats.get("rejected_by_firmware"),
         "max_abs_pwm": stats.get("max_abs_pwm"),
         "max_abs_voltage_V": stats.get("max_abs_voltage_V"),
         "mode_transitions": [
@@ -682,6 +698,9 @@ def main(argv=None):
                          "400 MB on a default run, and it is best effort)")
     ap.add_argument("--no-live-log", action="store_true",
                     help="the default (kept for old command lines): no lcm-logger")
+    ap.add_argument("--run-id", type=int, metavar="N",
+                    help="the run identifier carried and checked in every lockstep message "
+                         "(default: random per two-process run, 0 in one process)")
     ap.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     ap.add_argument("--standin", action="store_true",
                     help="TEST ONLY: use the stand-in plant/firmware of tests/e2e")

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include "adcs_can_frame_t.h"
+#include "adcs_event_t.h"
+#include "adcs_telemetry_t.h"
 #include "hal/adcs_io.h"
 #include "sil/sil_cycle.h"
 #include "sil/sil_proto.h"
@@ -34,18 +36,58 @@ static int pending_stop_signal(void)
     return 0;
 }
 
+/* The channels of SilRunStats' rejection counts, by SIL_REJ_* index. */
+static const char *const rej_ch[4] = SIL_REJ_CHANNELS;
+
 typedef struct {
     SilLog  *log;
     int64_t *t_us;
+    int64_t  run_id;
+    SilRunStats *st;
     const int *exchange; /* this cycle's exchange is recorded (--sim-log-every) */
 } RecordCtx;
 
+/* The run identifier of a message on a recorded channel: 0 and *id, or -1 (undecodable). */
+static int record_run_id(int ch, const lcm_recv_buf_t *rbuf, int64_t *id)
+{
+    const int n = (int)rbuf->data_size;
+    if (ch == SIL_REJ_EVENT) {
+        adcs_event_t m;
+        if (adcs_event_t_decode(rbuf->data, 0, n, &m) < 0) return -1;
+        *id = m.run_id;
+        adcs_event_t_decode_cleanup(&m);
+    } else if (ch == SIL_REJ_TLM) {
+        adcs_telemetry_t m;
+        if (adcs_telemetry_t_decode(rbuf->data, 0, n, &m) < 0) return -1;
+        *id = m.run_id;
+    } else {
+        adcs_can_frame_t m;
+        if (adcs_can_frame_t_decode(rbuf->data, 0, n, &m) < 0) return -1;
+        *id = m.run_id;
+    }
+    return 0;
+}
+
 /* Firmware events, telemetry and CAN frames: into the sim-time log, stamped with the
- * simulated time of the cycle they belong to (CAN frames only in a recorded exchange). */
+ * simulated time of the cycle they belong to (CAN frames only in a recorded exchange).
+ * Only this run's: a message that does not decode, or carries another run identifier, is
+ * counted and left out. */
 static void on_record(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     RecordCtx *rc = user;
-    if (!*rc->exchange && strcmp(channel, SIL_CH_CAN) == 0) return;
+    const int ch = !strcmp(channel, SIL_CH_EVENT) ? SIL_REJ_EVENT
+                 : !strcmp(channel, SIL_CH_TLM)   ? SIL_REJ_TLM
+                                                  : SIL_REJ_CAN;
+    int64_t id = 0;
+    if (record_run_id(ch, rbuf, &id) != 0) {
+        rc->st->undecodable[ch]++;
+        return;
+    }
+    if (id != rc->run_id) {
+        rc->st->foreign[ch]++;
+        return;
+    }
+    if (!*rc->exchange && ch == SIL_REJ_CAN) return;
     sil_log_write(rc->log, *rc->t_us, channel, rbuf->data, (int)rbuf->data_size);
 }
 
@@ -56,6 +98,7 @@ static void on_can(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     adcs_can_frame_t f;
     (void)channel;
     if (adcs_can_frame_t_decode(rbuf->data, 0, (int)rbuf->data_size, &f) < 0) return;
+    if (f.run_id != ls->p.run_id) return; /* counted by on_record */
     if (f.sender == ADCS_CAN_FRAME_T_SENDER_ADCS) sil_lockstep_note_frame(ls, ls->want_seq);
 }
 
@@ -69,7 +112,7 @@ static void json_num(FILE *f, const char *key, const char *fmt, double v)
 }
 
 static int write_stats(const char *dir, const SilRunOptions *o, const SilRunParams *run,
-                       const SilRunStats *st, int status, const char *err)
+                       const SilRunStats *st, int64_t run_id, int status, const char *err)
 {
     char path[4096];
     snprintf(path, sizeof path, "%s/run_stats.json", dir);
@@ -100,6 +143,15 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
     json_num(f, "wall_exchange_s", "%.6f", st->wall_exchange_s);
     json_num(f, "wall_plant_s", "%.6f", st->wall_plant_s);
     if (o->fw_wall_s) json_num(f, "wall_fw_s", "%.6f", *o->fw_wall_s);
+    fprintf(f, "  \"run_id\": %lld,\n  \"rejected_foreign\": {", (long long)run_id);
+    for (int i = 0; i < 4; i++)
+        fprintf(f, "%s\"%s\": %llu", i ? ", " : "", rej_ch[i],
+                (unsigned long long)st->foreign[i]);
+    fprintf(f, "},\n  \"rejected_undecodable\": {");
+    for (int i = 0; i < 4; i++)
+        fprintf(f, "%s\"%s\": %llu", i ? ", " : "", rej_ch[i],
+                (unsigned long long)st->undecodable[i]);
+    fprintf(f, "},\n  \"rejected_by_firmware\": %d,\n", (int)st->fw_rejected);
     json_num(f, "max_abs_pwm", "%.9g", st->max_abs_pwm);
     json_num(f, "max_abs_voltage_V", "%.9g", st->max_abs_voltage_V);
     /* Written only when a scenario turns SRP or drag on (the default stats keep their keys). */
@@ -188,10 +240,11 @@ static void note_output(SilRunStats *st, long k, int64_t t_us, const adcs_cycle_
 /* The plant's truth at the sample instant: into the sim log (and, off memq, onto the bus
  * for a live view). */
 static void record_truth(lcm_t *lcm, const SilRunOptions *opt, SilLog *log, long k, int64_t t_us,
-                         adcs_truth_t *truth)
+                         int64_t run_id, adcs_truth_t *truth)
 {
     static uint8_t truth_raw[SIL_MSG_MAX];
     silp_truth(truth);
+    truth->run_id = run_id;
     truth->seq = (int32_t)k;
     truth->t_us = t_us;
     int n = adcs_truth_t_encode(truth_raw, 0, (int)sizeof truth_raw, truth);
@@ -286,10 +339,11 @@ static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t e
         return SIL_EXIT_FAIL;
     }
     c->ready = 1;
-    c->rctx = (RecordCtx){&c->log, &c->t_now_us, &c->log_exchange};
-    c->rsub = c->log.f ? lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx) : NULL;
+    c->rctx = (RecordCtx){&c->log, &c->t_now_us, lp->run_id, c->st, &c->log_exchange};
+    /* Also without a log: every message on the run's channels is checked and counted. */
+    c->rsub = lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx);
     if (c->opt->can) {
-        if (silp_can_attach(c->lcm, err, errlen) != 0) {
+        if (silp_can_attach(c->lcm, lp->run_id, err, errlen) != 0) {
             status = SIL_EXIT_USAGE;
             c->n_cycles_run = 0;
         } else {
@@ -342,7 +396,8 @@ static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errle
         sil_log_write(&c->log, s.t_us, SIL_CH_CYCLE, c->ls->answer_raw, c->ls->answer_len);
     silp_apply(&out);
     note_output(c->st, k, s.t_us, &out, &c->last_mode);
-    if (k % c->csv_every == 0) record_truth(c->lcm, c->opt, &c->log, k, s.t_us, &c->truth);
+    if (k % c->csv_every == 0)
+        record_truth(c->lcm, c->opt, &c->log, k, s.t_us, c->ls->p.run_id, &c->truth);
 
     const double w2 = timed ? sil_wall_s() : 0.0;
     long steps = integrate_cycle(c->n_sub, c->run->plant_dt_s, (double)out.coil_on_time_s, &c->coil, err, errlen);
@@ -352,6 +407,32 @@ static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errle
     if (steps < c->n_sub) return SIL_EXIT_FAIL;
     c->st->plant_steps += (uint64_t)c->n_sub;
     return SIL_EXIT_OK;
+}
+
+/* A run that saw messages not its own (another run's, forged, undecodable) on any of its
+ * channels, or whose firmware did, is not "ok": none was flown or logged, but the network
+ * was not the run's alone.  Sets SIL_EXIT_PROTOCOL and says what was seen. */
+static void rejected_status(const SilRunStats *st, char *err, size_t errlen, int *status)
+{
+    unsigned long long nf = 0, nu = 0;
+    char by[160] = "";
+    size_t len = 0;
+    for (int i = 0; i < 4; i++) {
+        nf += st->foreign[i];
+        nu += st->undecodable[i];
+        if ((st->foreign[i] || st->undecodable[i]) && len < sizeof by)
+            len += (size_t)snprintf(by + len, sizeof by - len, "%s%s %llu", len ? ", " : "",
+                                    rej_ch[i],
+                                    (unsigned long long)(st->foreign[i] + st->undecodable[i]));
+    }
+    if (nf == 0 && nu == 0 && st->fw_rejected == 0) return;
+    snprintf(err, errlen,
+             "messages not from this run were rejected: %llu with another run identifier "
+             "(another run on this LCM network, or forged) and %llu undecodable by the plant "
+             "(by channel: %s), %d by the firmware (samples / CAN frames); none was flown or "
+             "logged, but the run was not alone on its network",
+             nf, nu, len ? by : "none", (int)st->fw_rejected);
+    *status = SIL_EXIT_PROTOCOL;
 }
 
 /* Statistics, the end message, the outputs closed and run_stats.json written. */
@@ -366,8 +447,15 @@ static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_
     st->real_time_factor = st->wall_time_s > 0 ? st->sim_time_s / st->wall_time_s : 0.0;
     st->republish = c->ls->n_republish;
     st->duplicate = c->ls->n_duplicate;
+    st->foreign[SIL_REJ_CYCLE] = c->ls->n_foreign;
+    st->undecodable[SIL_REJ_CYCLE] = c->ls->n_bad;
+    st->fw_rejected = c->ls->fw_rejected;
+    /* The end sample before the rejection verdict: a run that flew all its cycles ends its
+     * firmware, whatever else was seen on the network (else the firmware would wait for its
+     * silence watchdog). */
     if (status == SIL_EXIT_OK || status == SIL_EXIT_SIGNAL)
         sil_lockstep_send_end(c->ls, k * c->period_us, (int32_t)k);
+    if (status == SIL_EXIT_OK) rejected_status(st, err, errlen, &status);
     if (c->rsub) lcm_unsubscribe(c->lcm, c->rsub);
     if (c->csub) lcm_unsubscribe(c->lcm, c->csub);
     sil_lockstep_fini(c->ls);
@@ -378,7 +466,8 @@ static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_
         snprintf(err, errlen, "writing the outputs in %s failed (disk full?)", c->opt->out_dir);
         status = SIL_EXIT_IO;
     }
-    if (c->opt->out_dir && write_stats(c->opt->out_dir, c->opt, c->run, st, status, err) != 0 &&
+    if (c->opt->out_dir &&
+        write_stats(c->opt->out_dir, c->opt, c->run, st, c->ls->p.run_id, status, err) != 0 &&
         status == SIL_EXIT_OK) {
         snprintf(err, errlen, "cannot write %s/run_stats.json", c->opt->out_dir);
         status = SIL_EXIT_IO;
