@@ -214,8 +214,8 @@ int plant_config_check(const PlantConfig *c, char *err, int err_len)
           isfinite(c->coil_sense.lsb_A) && c->coil_sense.lsb_A >= 0.0)) {
         CFG_FAIL("coil sense: noise and lsb must be finite and >= 0");
     }
-    if (!(c->sun_min_lit >= 0.0 && c->sun_min_lit <= 1.0)) {
-        CFG_FAIL("sun: minimum lit fraction %g outside [0, 1]", c->sun_min_lit);
+    if (!(c->sun_min_lit > 0.0 && c->sun_min_lit <= 1.0)) {
+        CFG_FAIL("sun: minimum lit fraction %g outside (0, 1]", c->sun_min_lit);
     }
     if (!(isfinite(c->disturb_cd) && c->disturb_cd >= 0.0 && c->disturb_cd <= 10.0)) {
         CFG_FAIL("disturb: drag coefficient %g outside [0, 10]", c->disturb_cd);

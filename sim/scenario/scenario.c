@@ -207,7 +207,7 @@ static const KeyDef KEYS[] = {
     {"sun.noise", T_NUM, U_ANGLE, 1, 0, 0.5, PC(sun.noise_rad), 0, SP_NONE, NULL},
     {"sun.boresight", T_NUM, U_DIMLESS, 3, -1, 1, PC(sun.boresight_B), 0, SP_NONE, NULL},
     {"sun.fov_half", T_NUM, U_ANGLE, 1, 1e-3, SCN_PI, PC(sun.fov_half_rad), 0, SP_NONE, NULL},
-    {"sun.min_lit_fraction", T_NUM, U_DIMLESS, 1, 0, 1, PC(sun_min_lit), 0, SP_NONE, NULL},
+    {"sun.min_lit_fraction", T_NUM, U_DIMLESS, 1, 1e-6, 1, PC(sun_min_lit), 0, SP_NONE, NULL},
 
     {"tach.enabled", T_BOOL, U_NONE, 1, 0, 0, PC(tach.enabled), 0, SP_NONE, NULL},
     {"tach.noise", T_NUM, U_RATE, 1, 0, 100, PC(tach.noise_rad_s), 0, SP_NONE, NULL},

@@ -291,6 +291,94 @@ START_TEST(test_eclipse_and_sun_validity)
 }
 END_TEST
 
+
+/* Dark time [s] of the sun sensor over one orbit of the beta ~ 0 orbit above, sampled every
+ * 0.1 s; the truth's lit fraction must stay in [0, 1] and take partial values in the
+ * penumbra when the shadow is conical. */
+static double sensor_dark_s(bool conical, double min_lit, int *n_partial)
+{
+    PlantConfig c;
+    base_config(&c);
+    c.orbit.raan_rad = 281.0 * PI / 180.0;
+    c.dt_s = 0.1;
+    c.shadow_conical = conical;
+    c.sun_min_lit = min_lit;
+    init_ok(&plant, &c);
+    double r = c.orbit.a_m, period = 2.0 * PI / sqrt(EARTH_MU_M3_S2 / (r * r * r));
+    long steps = (long)(period / c.dt_s);
+    PlantSensors s;
+    PlantTruth t;
+    int dark = 0;
+    *n_partial = 0;
+    for (long k = 0; k < steps; k++) {
+        plant_sample_sensors(&plant, &s);
+        plant_truth(&plant, &t);
+        ck_assert(t.lit_fraction >= 0.0 && t.lit_fraction <= 1.0);
+        *n_partial += t.lit_fraction > 0.0 && t.lit_fraction < 1.0;
+        ck_assert(s.sun_valid == !(conical ? t.lit_fraction < min_lit : t.eclipse));
+        dark += !s.sun_valid;
+        plant_step(&plant);
+    }
+    return dark * c.dt_s;
+}
+
+START_TEST(test_conical_shadow_sun_sensor)
+{
+    /* Tangent-cone geometry at 550 km, beta = 0 (test_sun.c): each penumbra boundary lies
+     * 0.269 deg of orbit (4.3 s) outside the cylinder's edge, the umbra's 0.264 deg (4.2 s)
+     * inside: a sensor that needs the whole disk is dark ~8.5 s longer per orbit than the
+     * cylinder, one that needs any light ~8.4 s shorter, one at half the disk within ~1 s. */
+    int np_cyl, np_all, np_any, np_half;
+    double t_cyl = sensor_dark_s(false, 0.5, &np_cyl);
+    double t_all = sensor_dark_s(true, 1.0, &np_all);
+    double t_any = sensor_dark_s(true, 1e-6, &np_any);
+    double t_half = sensor_dark_s(true, 0.5, &np_half);
+    printf("sun sensor dark per orbit: cylinder %.1f s, cone needing the whole disk %.1f s, "
+           "any light %.1f s, half %.1f s; %d penumbra samples\n",
+           t_cyl, t_all, t_any, t_half, np_all);
+    ck_assert_int_eq(np_cyl, 0);
+    ck_assert(np_all > 100 && np_all < 240); /* ~17 s of penumbra at 10 Hz */
+    ck_assert_msg(t_all - t_cyl > 7.0 && t_all - t_cyl < 10.0, "%g", t_all - t_cyl);
+    ck_assert_msg(t_cyl - t_any > 7.0 && t_cyl - t_any < 10.0, "%g", t_cyl - t_any);
+    ck_assert_msg(fabs(t_half - t_cyl) < 1.0, "%g", t_half - t_cyl);
+}
+END_TEST
+
+
+/* SRP and drag reach the dynamics: with every other external torque off and the body at
+ * rest in N, the total angular momentum changes by the truth's disturbance torque (now the
+ * SRP and drag ones alone) integrated over 10 s (trapezoid; the flow turns 0.011 rad). */
+START_TEST(test_env_torques_drive_the_body)
+{
+    PlantConfig c;
+    base_config(&c);
+    c.physics.gravity_gradient = false;
+    c.rate_frame = PLANT_RATE_INERTIAL;
+    c.omega0_B[0] = c.omega0_B[1] = c.omega0_B[2] = 0.0;
+    c.orbit.raan_rad = 281.0 * PI / 180.0; /* the Sun in the orbit plane, t = 0 on the day side */
+    c.disturb_srp = c.disturb_aero = true;
+    c.body_box_centre_m[0] = 0.1;
+    c.body_box_centre_m[1] = 0.05;
+    init_ok(&plant, &c);
+    PlantTruth t0, t1;
+    plant_truth(&plant, &t0);
+    for (int k = 0; k < 1000; k++) {
+        plant_step(&plant);
+    }
+    plant_truth(&plant, &t1);
+    double a0[3], a1[3];
+    body_to_inertial(t0.q_BN, t0.torque_dist_B, a0);
+    body_to_inertial(t1.q_BN, t1.torque_dist_B, a1);
+    ck_assert(t0.lit_fraction == 1.0 && norm3(t0.torque_srp_B) > 1e-7 &&
+              norm3(t0.torque_aero_B) > 1e-7);
+    for (int i = 0; i < 3; i++) {
+        ck_near(t0.torque_dist_B[i], t0.torque_srp_B[i] + t0.torque_aero_B[i], 1e-20);
+        double dh = t1.h_total_N[i] - t0.h_total_N[i], want = 0.5 * (a0[i] + a1[i]) * 10.0;
+        ck_near(dh, want, 0.01 * norm3(a0) * 10.0);
+    }
+}
+END_TEST
+
 START_TEST(test_ideal_sensors_match_truth)
 {
     PlantConfig c;
@@ -577,6 +665,8 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_momentum_change_equals_dipole_impulse);
     tcase_add_test(tc, test_gravity_gradient_pitch_libration);
     tcase_add_test(tc, test_eclipse_and_sun_validity);
+    tcase_add_test(tc, test_conical_shadow_sun_sensor);
+    tcase_add_test(tc, test_env_torques_drive_the_body);
     tcase_add_test(tc, test_ideal_sensors_match_truth);
     tcase_add_test(tc, test_determinism_by_seed);
     tcase_add_test(tc, test_field_hold_accuracy);
