@@ -91,7 +91,8 @@ void plant_set_wheel_voltage(Plant *p, const double v[3]);
  *  drive back on. */
 void plant_set_wheel_drive_off(Plant *p, const bool off[3]);
 /** Advances one fixed step dt: orbit and field evaluated once (at the step midpoint by
- *  default), then one coupled RK4 physics step.  Returns 0, or -1 if the physics refused
+ *  default), SRP and drag (when on) at that time with the start-of-step attitude as the
+ *  physics' external torque, then one coupled RK4 physics step.  Returns 0, or -1 if the physics refused
  *  the step (state unchanged, counted in step_errors). */
 int  plant_step(Plant *p);
 /** Samples every sensor at the current time (draws noise: call once per firmware cycle). */

@@ -38,7 +38,7 @@ void sun_vsop87_earth(double tau, double *l_rad, double *b_rad, double *r_au);
  *  UTC Julian date jd: VSOP87D, the FK5 correction, nutation (the four largest IAU 1980
  *  terms), annual aberration (Meeus, Astronomical Algorithms 2nd ed., ch. 25 "higher
  *  accuracy", ch. 22), then from the true equinox to the CIO by GAST - ERA.  Error against
- *  DE421 below 2" over 2000-2050 (tests/py/test_sun_oracle.py). */
+ *  DE421 0.3" at most over 2000-2050 (tests/py/test_sun_oracle.py; the Almanac: 36"). */
 void sun_position_precise_N(double jd, double r_N[3]);
 /** Unit vector of sun_position_precise_N. */
 void sun_direction_precise_N(double jd, double s_N[3]);
