@@ -284,6 +284,39 @@ static void dcm_BN_of(const Plant *p, double d[3][3])
     dq_to_dcm(p->st.q_BN, d);
 }
 
+/* The precise Sun (246 VSOP87 terms) is evaluated exactly on knots PLANT_SUN_KNOT_S apart and
+ * interpolated linearly in between: the Earth-Sun vector bends by r w^2 = 6e-3 m/s^2, so the
+ * chord's error is h^2/8 6e-3 = 3 m in 1.5e11 m (2e-11 rad), and the plant step no longer pays
+ * for the series (test_plant.c compares with the exact value). */
+#define PLANT_SUN_KNOT_S 60.0
+
+static void sun_position_exact(const Plant *p, double t, double r_sun_N[3])
+{
+    sun_position_precise_N(p->cfg.orbit.epoch_jd + t / 86400.0, r_sun_N);
+}
+
+/* Makes the precise Sun's knots bracket t (non-const callers: the step and the sensors). */
+static void sun_knots_refresh(Plant *p, double t)
+{
+    if (!p->cfg.sun_precise) {
+        return;
+    }
+    double ta = floor(t / PLANT_SUN_KNOT_S) * PLANT_SUN_KNOT_S;
+    if (p->sun_knots_valid && ta == p->sun_knot_t[0]) {
+        return;
+    }
+    if (p->sun_knots_valid && ta == p->sun_knot_t[1]) {
+        p->sun_knot_t[0] = p->sun_knot_t[1];
+        memcpy(p->sun_knot_r[0], p->sun_knot_r[1], sizeof p->sun_knot_r[0]);
+    } else {
+        p->sun_knot_t[0] = ta;
+        sun_position_exact(p, ta, p->sun_knot_r[0]);
+    }
+    p->sun_knot_t[1] = ta + PLANT_SUN_KNOT_S;
+    sun_position_exact(p, p->sun_knot_t[1], p->sun_knot_r[1]);
+    p->sun_knots_valid = true;
+}
+
 /* The Sun seen from r_N at t: unit direction s_N, Earth-to-Sun vector r_sun_N [m], and the lit
  * fraction (cylinder: 0 or 1).  The default (Almanac, cylinder) takes the same calls in the
  * same order as before the precise Sun existed, so its outputs are unchanged. */
@@ -292,7 +325,14 @@ static double sun_seen(const Plant *p, double t, const double r_N[3], double s_N
 {
     double jd = p->cfg.orbit.epoch_jd + t / 86400.0;
     if (p->cfg.sun_precise) {
-        sun_position_precise_N(jd, r_sun_N);
+        if (p->sun_knots_valid && t >= p->sun_knot_t[0] && t <= p->sun_knot_t[1]) {
+            double w = (t - p->sun_knot_t[0]) / PLANT_SUN_KNOT_S;
+            for (int k = 0; k < 3; k++) {
+                r_sun_N[k] = p->sun_knot_r[0][k] + w * (p->sun_knot_r[1][k] - p->sun_knot_r[0][k]);
+            }
+        } else {
+            sun_position_precise_N(jd, r_sun_N);
+        }
         double d[3] = {r_sun_N[0] - r_N[0], r_sun_N[1] - r_N[1], r_sun_N[2] - r_N[2]};
         double n = dv3_norm(d);
         for (int k = 0; k < 3; k++) {
@@ -730,6 +770,7 @@ int plant_step(Plant *p)
         OrbitSample os;
         double dcm_BN[3][3], t_srp[3], t_aero[3], lit;
         orbit_propagate(&p->orb, t_hold, &os);
+        sun_knots_refresh(p, t_hold);
         dcm_BN_of(p, dcm_BN);
         env_torques(p, t_hold, &os, CM(dcm_BN), t_srp, t_aero, &lit);
         for (int k = 0; k < 3; k++) {
@@ -800,6 +841,7 @@ void plant_sample_sensors(Plant *p, PlantSensors *o)
     p->gyro_since_s = 0.0;
 
     double s_N[3], s_B[3], r_sun[3];
+    sun_knots_refresh(p, t);
     double lit = sun_seen(p, t, r_N, s_N, r_sun);
     dm3_mulv(CM(dcm_BN), s_N, s_B);
     bool ecl = lit < (p->cfg.shadow_conical ? p->cfg.sun_min_lit : 0.5);

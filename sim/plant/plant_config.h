@@ -146,6 +146,9 @@ struct Plant {
     void          *field_src_ctx;  /**< plant_set_field_source() */
     DisturbPlate   plates[DISTURB_MAX_PLATES]; /**< the box's faces (plant_init) */
     PlantEnvStats  env;            /**< SRP and drag accounting over the steps */
+    double         sun_knot_t[2];  /**< [s] knots of the precise Sun (plant.c) */
+    double         sun_knot_r[2][3]; /**< [m] exact Earth-Sun vectors at the knots */
+    bool           sun_knots_valid;
     uint32_t       input_rejects;  /**< non-finite commands replaced by 0 */
     uint32_t       step_errors;    /**< physics_step refusals */
 };

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "plant/plant_config.h"
+#include "plant/sun.h"
 #include "test_util.h"
 
 #define PI 3.14159265358979323846
@@ -379,6 +380,40 @@ START_TEST(test_env_torques_drive_the_body)
 }
 END_TEST
 
+
+/* The precise Sun through the (noise-free) sun sensor: the direction from the spacecraft to
+ * sun_position_precise_N at the sample time, rotated into the body, within 1e-9 rad (the
+ * plant interpolates the Sun between 60 s knots: 2e-11 rad). */
+START_TEST(test_precise_sun_sensor)
+{
+    PlantConfig c;
+    base_config(&c);
+    c.orbit.raan_rad = 281.0 * PI / 180.0 + 0.5 * PI; /* Sun near the orbit normal: lit */
+    c.sun.fov_half_rad = PI;
+    c.sun_precise = true;
+    init_ok(&plant, &c);
+    for (int k = 0; k < 3000; k++) {
+        if (k % 97 == 0) {
+            PlantSensors s;
+            PlantTruth t;
+            plant_sample_sensors(&plant, &s);
+            plant_truth(&plant, &t);
+            double b_N[3], r_N[3], rs[3], sb_N[3];
+            plant_field_at(&plant, s.t_s, b_N, r_N);
+            sun_position_precise_N(c.orbit.epoch_jd + s.t_s / 86400.0, rs);
+            double d[3] = {rs[0] - r_N[0], rs[1] - r_N[1], rs[2] - r_N[2]};
+            ck_assert(s.sun_valid);
+            body_to_inertial(t.q_BN, s.sun_B, sb_N);
+            double cr[3];
+            cross3(sb_N, d, cr);
+            ck_assert_msg(norm3(cr) / norm3(d) < 1e-9, "t = %g s: %g rad", s.t_s,
+                          norm3(cr) / norm3(d));
+        }
+        plant_step(&plant);
+    }
+}
+END_TEST
+
 START_TEST(test_ideal_sensors_match_truth)
 {
     PlantConfig c;
@@ -667,6 +702,7 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_eclipse_and_sun_validity);
     tcase_add_test(tc, test_conical_shadow_sun_sensor);
     tcase_add_test(tc, test_env_torques_drive_the_body);
+    tcase_add_test(tc, test_precise_sun_sensor);
     tcase_add_test(tc, test_ideal_sensors_match_truth);
     tcase_add_test(tc, test_determinism_by_seed);
     tcase_add_test(tc, test_field_hold_accuracy);
