@@ -33,3 +33,11 @@ $(ORBIT_DUMP): $(BUILD)/host/obj/tools/orbit_dump.o $(BUILD)/host/lib/libplant.a
 	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
 ALL_TARGETS     += $(ORBIT_DUMP)
 EXTRA_TEST_DEPS += $(ORBIT_DUMP)
+# The plant's ephemerides and the firmware's almanac as a command-line printer, for the test
+# against an independent ephemeris (tests/py/test_sun_oracle.py).
+SUN_PRINT := $(BUILD)/host/tools/sun_print
+$(SUN_PRINT): $(BUILD)/host/obj/tools/sun_print.o $(BUILD)/host/lib/libplant.a \
+              $(BUILD)/host/lib/libadcs_fw.a
+	@mkdir -p $(@D)
+	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
+ALL_TARGETS += $(SUN_PRINT)

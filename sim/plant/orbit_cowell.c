@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "plant/sun.h"
+#include "plant/atmosphere.h"
 
 #define CW_TWO_PI 6.283185307179586476925287
 #define CW_DEG (CW_TWO_PI / 360.0)
@@ -84,31 +85,6 @@ void orbit_zonal_accel(const double r_N[3], int nmax, double a_N[3])
     a_N[2] += k * axial;
 }
 
-/* Vallado (4th ed.) table 8-4: base altitude [km], density [kg/m^3], scale height [km]. */
-static const double k_atm[][3] = {
-    {0, 1.225, 7.249},          {25, 3.899e-2, 6.349},      {30, 1.774e-2, 6.682},
-    {40, 3.972e-3, 7.554},      {50, 1.057e-3, 8.382},      {60, 3.206e-4, 7.714},
-    {70, 8.770e-5, 6.549},      {80, 1.905e-5, 5.799},      {90, 3.396e-6, 5.382},
-    {100, 5.297e-7, 5.877},     {110, 9.661e-8, 7.263},     {120, 2.438e-8, 9.473},
-    {130, 8.484e-9, 12.636},    {140, 3.845e-9, 16.149},    {150, 2.070e-9, 22.523},
-    {180, 5.464e-10, 29.740},   {200, 2.789e-10, 37.105},   {250, 7.248e-11, 45.546},
-    {300, 2.418e-11, 53.628},   {350, 9.518e-12, 53.298},   {400, 3.725e-12, 58.515},
-    {450, 1.585e-12, 60.828},   {500, 6.967e-13, 63.822},   {600, 1.454e-13, 71.835},
-    {700, 3.614e-14, 88.667},   {800, 1.170e-14, 124.64},   {900, 5.245e-15, 181.05},
-    {1000, 3.019e-15, 268.00},
-};
-#define N_ATM ((int)(sizeof k_atm / sizeof k_atm[0]))
-
-double orbit_cowell_density(double h_m)
-{
-    double h_km = h_m > 0.0 ? h_m * 1e-3 : 0.0;
-    int i = 0;
-    while (i + 1 < N_ATM && k_atm[i + 1][0] <= h_km) {
-        i++;
-    }
-    return k_atm[i][1] * exp(-(h_km - k_atm[i][0]) / k_atm[i][2]);
-}
-
 double orbit_cowell_altitude(const double r_N[3])
 {
     double r = sqrt(r_N[0] * r_N[0] + r_N[1] * r_N[1] + r_N[2] * r_N[2]);
@@ -180,7 +156,7 @@ void orbit_cowell_accel(const OrbitElements *el, double t_s, const double r_N[3]
     double vr[3] = {v_N[0] + EARTH_OMEGA_RAD_S * r_N[1], v_N[1] - EARTH_OMEGA_RAD_S * r_N[0],
                     v_N[2]};
     double vn = sqrt(vr[0] * vr[0] + vr[1] * vr[1] + vr[2] * vr[2]);
-    double k = -0.5 * orbit_cowell_density(orbit_cowell_altitude(r_N)) * c->drag_cd *
+    double k = -0.5 * atmos_density_exponential(orbit_cowell_altitude(r_N)) * c->drag_cd *
                c->drag_area_m2 / c->mass_kg * vn;
     for (int i = 0; i < 3; i++) {
         a_N[i] += k * vr[i];

@@ -69,9 +69,9 @@ double orbit_zonal_j(int n);
 void orbit_zonal_accel(const double r_N[3], int nmax, double a_N[3]);
 /** The zonal potential U [m^2/s^2] (a = grad U), for the tests' gradient and energy checks. */
 double orbit_zonal_potential(const double r_N[3], int nmax);
-/** Atmospheric density [kg/m^3] at altitude h_m [m] (table 8-4; h < 0 gives the 0 km band). */
-double orbit_cowell_density(double h_m);
-/** Altitude [m] above the ellipsoid (first order in the flattening) of r_N. */
+/** Altitude [m] above the ellipsoid (first order in the flattening) of r_N: the height the
+ *  density (atmosphere.h, the one table) is looked up at, for the orbit's drag and the
+ *  aerodynamic torque alike. */
 double orbit_cowell_altitude(const double r_N[3]);
 /** Moon position [m] from the Earth's centre in N at Julian date jd (low precision, see
  *  orbit_cowell.c). */

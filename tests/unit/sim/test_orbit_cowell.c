@@ -13,6 +13,7 @@
 #include "plant/orbit_cowell.h"
 #include "plant/sun.h"
 #include "test_util.h"
+#include "plant/atmosphere.h"
 
 #define TEST_PI 3.14159265358979323846
 #define DEG (TEST_PI / 180.0)
@@ -111,16 +112,17 @@ END_TEST
 
 START_TEST(test_density_table)
 {
-    ck_near(orbit_cowell_density(0.0), 1.225, 1e-12);
-    ck_near(orbit_cowell_density(-5.0), 1.225, 1e-12);
-    ck_near(orbit_cowell_density(500e3), 6.967e-13, 1e-20);
+    /* the one table (atmosphere.c) as the orbit's drag sees it */
+    ck_near(atmos_density_exponential(0.0), 1.225, 1e-12);
+    ck_near(atmos_density_exponential(-5.0), 1.225, 1e-12);
+    ck_near(atmos_density_exponential(500e3), 6.967e-13, 1e-20);
     /* 550 km: 500 km band, H = 63.822 km. */
-    ck_near(orbit_cowell_density(550e3), 6.967e-13 * exp(-50.0 / 63.822), 1e-22);
-    ck_near(orbit_cowell_density(1200e3), 3.019e-15 * exp(-200.0 / 268.0), 1e-24);
+    ck_near(atmos_density_exponential(550e3), 6.967e-13 * exp(-50.0 / 63.822), 1e-22);
+    ck_near(atmos_density_exponential(1200e3), 3.019e-15 * exp(-200.0 / 268.0), 1e-24);
     /* Continuous within 1.5 % at band edges (the table's own mismatch). */
     const double edges[] = {100e3, 200e3, 400e3, 600e3, 800e3};
     for (size_t i = 0; i < sizeof edges / sizeof edges[0]; i++) {
-        double lo = orbit_cowell_density(edges[i] - 1.0), hi = orbit_cowell_density(edges[i]);
+        double lo = atmos_density_exponential(edges[i] - 1.0), hi = atmos_density_exponential(edges[i]);
         ck_assert(fabs(lo / hi - 1.0) < 0.06);
     }
     /* Altitude above the ellipsoid: pole 21.4 km below the equator's radius. */
