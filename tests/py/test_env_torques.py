@@ -13,7 +13,9 @@ or the flow add to s x s = 0), so tau = c x F_total:
         |tau| <= |c| 1.990 P A = 9.38e-7 N m, and once the body holds the orbital frame
         (y radial) the Sun 10 deg off the orbit plane comes perpendicular to y each orbit:
         the maximum is at least ~|c| 1.233 P A = 5.8e-7 N m (bound taken at 0.4 x 9.38e-7).
-  Drag: rho(550 km) = 6.967e-13 exp(-50/63.822) = 3.183e-13 kg/m^3 (Vallado table 8-4),
+  Drag: rho at the height above the WGS-84 ellipsoid, which on this polar orbit of radius
+        6921 km runs from 542.9 km (equator) to 564.2 km (pole): 6.967e-13 exp(-(h - 500 km)
+        / 63.822 km) = 3.60e-13 .. 2.58e-13 kg/m^3 (Vallado table 8-4),
         |v_rel| between v - 0 and sqrt(v^2 + (omega_E a)^2) = 7589..7606 m/s (polar orbit),
         |F| = 1/2 rho C_d A |v|^2 sum cos, sum cos between 1 and sqrt 3; the stabilized body
         flies x along the flow, perpendicular to c, so the maximum lies between
@@ -46,9 +48,11 @@ def test_env_torques_in_hand_range(tmp_path):
     st = run(ROOT / "tests/e2e/env_torques.scn", tmp_path)
     srp_hi = C * P * A * 1.990
     srp_lo = 0.4 * srp_hi
-    rho = 6.967e-13 * math.exp(-50.0 / 63.822)
+    r_eq, f = 6378.137e3, 1.0 / 298.257223563
+    h_eq, h_pole = A_ORB - r_eq, A_ORB - r_eq * (1.0 - f)
+    rho_hi, rho_lo = (6.967e-13 * math.exp(-(h - 500e3) / 63.822e3) for h in (h_eq, h_pole))
     v = math.sqrt(MU / A_ORB)
-    q_lo, q_hi = 0.5 * rho * v**2, 0.5 * rho * (v**2 + (OMEGA_E * A_ORB) ** 2)
+    q_lo, q_hi = 0.5 * rho_lo * v**2, 0.5 * rho_hi * (v**2 + (OMEGA_E * A_ORB) ** 2)
     aero_lo, aero_hi = 0.9 * C * q_lo * CD * A, C * math.sqrt(3.0) * q_hi * CD * A
     print(f"SRP max {st['max_abs_torque_srp_Nm']:.4g} N m in [{srp_lo:.4g}, {srp_hi:.4g}]; "
           f"drag max {st['max_abs_torque_aero_Nm']:.4g} N m in [{aero_lo:.4g}, {aero_hi:.4g}]; "
