@@ -10,7 +10,8 @@ Every number in the report comes from the run that writes it:
      designed on the periodic linear dynamics (Floquet), checked by a plant grid;
   4. paper 001: the 100 deg slew with H0 = (20, 0, 0) N m s, planned and flown by the
      firmware's SLEW mode (firmware/core/slew), against the time-optimal bound;
-  5. the SIL run of the shipped scenario paper000_fig2.
+  5. the SIL run of the shipped scenario paper000_fig2;
+  6. seven days of the default spacecraft (tools/longrun.py default_7d): bounded error.
 Every run is the SIL's single-process runner (tools/sil_run.py --single-process); the
 controller-only cases add --truth-attitude, a ground mode command, --slew-plan and --fw-stats.
 Scenario variants are written to <out>/scenarios/ (the shipped sim/scenarios are read only).
@@ -34,7 +35,7 @@ import report_plots  # noqa: E402
 import report_run  # noqa: E402
 from report_run import ReportError, log  # noqa: E402
 
-SECTIONS = ("similarity", "paper000", "paper001", "sil")
+SECTIONS = ("similarity", "paper000", "paper001", "sil", "longrun")
 
 
 def run_report(build: Path, out: Path, only: set) -> dict:
@@ -46,7 +47,7 @@ def run_report(build: Path, out: Path, only: set) -> dict:
     res = {"generated_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "git": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                                  text=True, cwd=ROOT).stdout.strip()}
-    secs = {k: [] for k in ("factors", "similarity", "paper000", "paper001", "sil")}
+    secs = {k: [] for k in ("factors", "similarity", "paper000", "paper001", "sil", "longrun")}
     f = report_run.similarity_factors()
     res["similarity"] = f.table2()
     secs["factors"] = report_md.factors(f)
@@ -76,6 +77,12 @@ def run_report(build: Path, out: Path, only: set) -> dict:
         s = report_run.run_sil(R)
         res["sil"] = s["res"]
         secs["sil"] = report_md.sil(s)
+    if "longrun" in only:
+        log("section longrun")
+        lr = report_run.run_longrun(R)
+        res["longrun"] = {k: v for k, v in lr.items() if k != "per_orbit"}
+        res["longrun"]["worst_per_orbit_deg"] = [round(o["max_deg"], 3) for o in lr["per_orbit"]]
+        secs["longrun"] = report_md.longrun(lr)
     res["runs"] = R.n_runs
     res["wall_s"] = round(time.monotonic() - t0, 1)
     md = report_md.header(res)

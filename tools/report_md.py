@@ -297,6 +297,27 @@ def paper001(p1: dict, res: dict) -> list:
     return md
 
 
+def longrun(r: dict) -> list:
+    """Section 6: the week-long run of the default spacecraft (tools/longrun.py)."""
+    b = r.get("bounded") or {}
+    rows = r["per_orbit"]
+    pick = sorted({1, 2, 3, 5, 10, 20, 30, 50, 75, 100, len(rows)} & set(range(1, len(rows) + 1)))
+    md = ["## 6. Seven days of the default spacecraft (tools/longrun.py default_7d)", "",
+          f"{r['days']:.1f} days simulated in one process in {r['wall_s']:.0f} s "
+          f"({r['real_time_factor'] or 0:.0f}x real time), peak RSS {r['peak_rss_mb']:.0f} MB, "
+          f"no sim log, one CSV row per 10 s. Acquired (one orbit after the first STABILIZE) at "
+          f"{(r['acquired_s'] or 0) / 3600:.2f} h; worst attitude error after that "
+          f"{fmt(r['worst_after_acquisition_deg'] or float('nan'))} deg (orbit {r['worst_orbit']}); "
+          f"the last tenth of the orbits' worst {fmt(b.get('last_tenth_worst_deg', float('nan')))} deg "
+          f"against the first tenth's {fmt(b.get('first_tenth_worst_deg', float('nan')))} deg: "
+          f"**{'bounded' if b.get('ok') else 'GROWING'}**.", "",
+          "![attitude error per orbit](longrun_error_per_orbit.png)", "",
+          "| orbit | worst [deg] | mean [deg] |", "|---|---|---|"]
+    md += [f"| {rows[k - 1]['orbit']} | {fmt(rows[k - 1]['max_deg'])} | {fmt(rows[k - 1]['mean_deg'])} |"
+           for k in pick]
+    return md + [""]
+
+
 def sil(s: dict) -> list:
     md = []
     out = s["res"]

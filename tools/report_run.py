@@ -431,3 +431,22 @@ def run_sil(R: Runner) -> dict:
             entry["error"] = (r.stderr.strip().splitlines() or ["?"])[-1]
         out[name] = entry
     return {"res": out}
+
+
+def run_longrun(R: Runner) -> dict:
+    """Section 6: tools/longrun.py on default_7d, its PNG beside the report."""
+    import argparse
+    import shutil
+    import longrun
+    o = R.out / "runs" / "longrun"
+    args = argparse.Namespace(scenario="default_7d", duration_s=None, out=str(o),
+                              csv_every=100, build=str(R.build), no_plots=False)
+    t0 = time.monotonic()
+    try:
+        res, _ = longrun.run(args)
+    except longrun.LongRunError as e:
+        raise ReportError(f"long run: {e}")
+    R.wall_s += time.monotonic() - t0
+    R.n_runs += 1
+    shutil.copy(o / "error_per_orbit.png", R.out / "longrun_error_per_orbit.png")
+    return res

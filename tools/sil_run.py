@@ -315,6 +315,8 @@ def run_processes(args, name, scn, out, bins):
         common += ["--can"]
     if args.truth_attitude:
         common += ["--truth-attitude"]
+    if args.no_sim_log:
+        common += ["--no-sim-log"]
     if args.no_helpers and args.single_process:
         common += ["--no-helpers"]
     ground = ground_args(args, out)
@@ -702,6 +704,8 @@ def main(argv=None):
                     help="the run identifier carried and checked in every lockstep message "
                          "(default: random per two-process run, 0 in one process)")
     ap.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    ap.add_argument("--no-sim-log", action="store_true",
+                    help="do not write sil_sim.lcmlog (long runs: sil.csv and the summary only)")
     ap.add_argument("--standin", action="store_true",
                     help="TEST ONLY: use the stand-in plant/firmware of tests/e2e")
     ap.add_argument("--standin-fw", action="store_true",
@@ -1049,7 +1053,8 @@ def run_into(args, name, scn, bins, io, out, work, transport):
         f"detumble {s['detumble_time_s']} s, final attitude error "
         f"{fmt(s['final_attitude_error_deg'], '.3g')} deg, final rate "
         f"{fmt(s['final_rate_deg_s'], '.3g')} deg/s")
-    print(f"SIL outputs: {out}  (summary.json, sil.csv, sil_sim.lcmlog"
+    print(f"SIL outputs: {out}  (summary.json, sil.csv"
+          f"{', sil_sim.lcmlog' if not args.no_sim_log else ''}"
           f"{', sil_live.lcmlog' if args.live_log else ''}"
           f"{', *.png' if not args.no_plots else ''})")
     return 0
