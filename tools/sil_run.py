@@ -633,6 +633,10 @@ def summarize(figs, stats, name, transport, wall_total_s, modes):
              "to": modes.get(m["to"], m["to"])} for m in stats.get("mode_transitions", [])],
         "n_mode_transitions": stats.get("n_mode_transitions"),
     }
+    # environment torques, when the scenario switches them on (disturb.srp, disturb.aero)
+    for k in ("max_abs_torque_srp_Nm", "max_abs_torque_aero_Nm", "min_lit_fraction"):
+        if k in stats:
+            s[k] = stats[k]
     if figs is None:
         s.update(detumble_time_s=None, final_attitude_error_deg=None,
                  max_attitude_error_last_orbit_deg=None, final_rate_deg_s=None)
