@@ -7,7 +7,7 @@
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 
-USER_GOALS := all sil test flight pil pil-replay bench report fuzz coverage
+USER_GOALS := all sil mc test flight pil pil-replay bench report fuzz coverage
 .PHONY: $(USER_GOALS) deps clean help
 
 $(USER_GOALS): deps
@@ -21,6 +21,7 @@ clean:
 
 help:
 	@echo "make sil [SCENARIO=name]   build everything, run a SIL scenario (default: default)"
+	@echo "make mc [CAMPAIGN=name]    a Monte Carlo campaign of sim/campaigns (default: default_mc)"
 	@echo "make test                  build and run every test suite"
 	@echo "make flight                cross-compile the firmware for the Cortex-M4F board"
 	@echo "make pil                   fly the flight image closed loop on QEMU netduinoplus2 (vs the SIL)"
@@ -29,7 +30,7 @@ help:
 # In dependency order: a fragment may use in its prerequisite lists (expanded when a rule
 # is read) what the fragments before it define -- pil.mk needs sil.mk's binaries and
 # flight.mk's images, so it comes after both.
-MK_FRAGMENTS := common firmware sim tests io sil can flight pil report bench coverage
+MK_FRAGMENTS := common firmware sim tests io sil mc can flight pil report bench coverage
 include $(patsubst %,mk/%.mk,$(MK_FRAGMENTS))
 ifneq ($(sort $(MK_FRAGMENTS)),$(sort $(patsubst mk/%.mk,%,$(wildcard mk/*.mk))))
 $(error mk/ holds fragments not in MK_FRAGMENTS (or the list names missing ones): $(sort $(patsubst mk/%.mk,%,$(wildcard mk/*.mk))))

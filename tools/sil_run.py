@@ -317,6 +317,8 @@ def run_processes(args, name, scn, out, bins):
         common += ["--truth-attitude"]
     if args.no_helpers and args.single_process:
         common += ["--no-helpers"]
+    if args.no_sim_log and args.single_process:
+        common += ["--no-sim-log"]
     ground = ground_args(args, out)
     common += ground
     t0 = time.monotonic()
@@ -671,6 +673,9 @@ def main(argv=None):
     ap.add_argument("--no-helpers", action="store_true",
                     help="single process: no helper processes on the second core (orbit/field "
                          "knots ahead, file writer); for many runs in parallel, same outputs")
+    ap.add_argument("--no-sim-log", action="store_true",
+                    help="single process: no sil_sim.lcmlog (Monte Carlo runs, tools/mc.py: "
+                         "the CSV and summary.json are all a campaign reads)")
     ap.add_argument("--can", action="store_true",
                     help="the firmware commands coils and wheels only through CAN frames "
                          "(channel CAN_TCU) to the torquer control unit model in the plant")

@@ -1,0 +1,359 @@
+"""Run a Monte Carlo campaign (sim/campaigns/*.mc) of single-process SIL runs on Dask.
+
+Each run is `tools/sil_run.py <generated.scn> --single-process` on a scenario generated from
+the campaign: `include = <base scenario>`, the run's noise seed and its drawn dispersions
+(tools/mc_campaign.py documents the file format and how seeds derive from the master seed and
+the run index).  Runs go to dask.distributed in batches: by default an embedded LocalCluster
+(worker processes on 127.0.0.1, one per core, dashboard off); --scheduler tcp://HOST:PORT
+uses an existing cluster, whose workers need the same Python packages (.venv) and the
+repository, its build and the --out directory at the same paths (one machine, or a shared
+file system); this tool's Python code is shipped to them.
+
+Outputs in --out (default out/mc/<campaign>/):
+  runs.parquet    one row per finished run: index, seed, every dispersed input (vectors as
+                  key[i]), fault.<s>.<n>.active, every scalar summary.json figure, req.<name>
+                  (passed), status (ok, failed, timeout, nan, requirement_missed), error;
+                  independent of worker count and finishing order (wall-clock figures are in
+                  timing.parquet).  Always whole: written to a temporary name and renamed
+  parts/          results of finished batches not yet merged (JSON, each renamed into place)
+  scenarios/      run_NNNNNN.scn, the generated scenario of each run
+  runs/           run_NNNNNN/ outputs (sil.csv ...) of the runs that did not pass
+  state.json      campaign fingerprint and "status": complete | interrupted
+  report.md, *.png  tools/mc_report.py
+Ctrl-C (or SIGTERM) keeps every finished run; running the same command again on the same
+--out resumes and runs only what is missing.  A failed run is a result row, not an error.
+
+Exit status:
+  0    campaign complete, every requirement demonstrated
+  1    internal error
+  2    bad campaign file or option (nothing run)
+  3    campaign complete, a requirement not demonstrated (see report.md)
+  4    the outputs could not be written
+  5    the cluster failed (scheduler unreachable, runs lost after retries)
+  130  interrupted (SIGINT; 143: SIGTERM): finished runs kept, state.json "interrupted"
+"""
+import argparse
+import hashlib
+import json
+import math
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import mc_campaign  # noqa: E402
+import mc_worker  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+EXIT_REQ, EXIT_IO, EXIT_CLUSTER = 3, 4, 5
+
+
+class McError(Exception):
+    def __init__(self, msg, status):
+        super().__init__(msg)
+        self.status = status
+
+
+class Interrupted(Exception):
+    pass
+
+
+def log(msg):
+    print(f"[mc] {msg}", file=sys.stderr, flush=True)
+
+
+def _on_signal(sig, frame):
+    _on_signal.sig = sig
+    raise Interrupted()
+
+
+_on_signal.sig = None
+
+
+def fingerprint(c):
+    """What makes two invocations the same campaign: the file without its run count (--runs
+    extends a campaign) and the base scenario."""
+    lines = [ln for ln in c.path.read_text().splitlines()
+             if not ln.split("#", 1)[0].strip().startswith("campaign.runs")]
+    h = hashlib.sha256("\n".join(lines).encode())
+    h.update(c.scenario.read_bytes())
+    return h.hexdigest()
+
+
+def write_atomic(path, data):
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        raise McError(f"cannot write {path}: {e.strerror}", EXIT_IO)
+
+
+def load_done(out):
+    """Rows of the finished runs: runs.parquet plus unmerged batch parts -> {index: row}."""
+    rows = {}
+    rp = out / "runs.parquet"
+    if rp.exists():
+        import pandas as pd
+        df = pd.read_parquet(rp)
+        tp = out / "timing.parquet"
+        if tp.exists():
+            df = df.merge(pd.read_parquet(tp), on="index", how="left")
+        for r in df.to_dict("records"):
+            rows[int(r["index"])] = {k: _py(v) for k, v in r.items()}
+    for p in sorted((out / "parts").glob("*.json")):
+        try:
+            for r in json.loads(p.read_text()):
+                rows[int(r["index"])] = r
+        except (ValueError, KeyError):
+            log(f"ignoring unreadable part {p.name}")  # renamed in whole: not ours
+    return rows
+
+
+def _py(v):
+    """A pandas cell -> plain Python (NaN of a missing figure -> None)."""
+    if hasattr(v, "item"):
+        v = v.item()
+    if isinstance(v, float) and math.isnan(v):
+        return None
+    return v
+
+
+def merge(out, c, rows):
+    """All finished rows -> runs.parquet and timing.parquet (each renamed into place), then
+    the merged parts are removed."""
+    import pandas as pd
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    inputs = c.columns()
+    reqs = [f"req.{r.name}" for r in c.requirements]
+    first = ["index", "seed"] + inputs + reqs
+    last = ["status", "error", "sil_status", "exit_code"]
+    keys = sorted({k for r in rows.values() for k in r} - set(first) - set(last)
+                  - set(mc_worker.TIMING_KEYS))
+    order = sorted(rows)
+    df = pd.DataFrame([{k: rows[i].get(k) for k in first + keys + last} for i in order],
+                      columns=first + keys + last)
+    for col in df.columns:  # a figure missing in some runs stays numeric (null = missing)
+        if df[col].dtype == object:
+            vals = [v for v in df[col] if v is not None]
+            if vals and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                            for v in vals):
+                df[col] = pd.to_numeric(df[col], errors="coerce").astype("float64")
+    timing = pd.DataFrame([{k: rows[i].get(k) for k in ("index",) + mc_worker.TIMING_KEYS}
+                           for i in order], columns=("index",) + mc_worker.TIMING_KEYS)
+    for name, frame in (("runs.parquet", df), ("timing.parquet", timing)):
+        sink = pa.BufferOutputStream()
+        pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), sink)
+        write_atomic(out / name, sink.getvalue().to_pybytes())
+    for p in (out / "parts").glob("*.json"):
+        p.unlink()
+    return df, timing
+
+
+def sil_command(py, build, scn, seed, out, campaign_run=True):
+    cmd = [py, str(ROOT / "tools" / "sil_run.py"), str(scn), "--single-process",
+           "--build", str(build), "--seed", str(seed), "--out", str(out)]
+    if campaign_run:  # the same figures; no helpers (many runs share the cores), no log
+        cmd += ["--no-helpers", "--no-plots", "--no-sim-log", "--quiet"]
+    return cmd
+
+
+def repro_command(c, out, build, index, seed):
+    """The one command that re-runs run index alone, bit for bit, with all its outputs."""
+    scn = out / "scenarios" / f"run_{index:06d}.scn"
+    def rel(p):  # short when inside the repository (the command runs from its root)
+        p = Path(p)
+        return str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p)
+    return (f"{rel(ROOT / '.venv' / 'bin' / 'python')} tools/sil_run.py {rel(scn)} "
+            f"--single-process --build {rel(build)} --seed {seed} "
+            f"--out {rel(out / 'repro' / f'run_{index:06d}')}")
+
+
+def start_client(args):
+    import logging
+    from distributed import Client, LocalCluster
+    if args.scheduler:
+        try:
+            return Client(args.scheduler, timeout=args.connect_timeout_s), None
+        except (OSError, TimeoutError) as e:
+            raise McError(f"cannot reach the scheduler {args.scheduler}: {e}", EXIT_CLUSTER)
+    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                           host="127.0.0.1", dashboard_address=None,
+                           silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def progress(done, total, failed, t0, n0, final=False):
+    el = time.monotonic() - t0
+    ran = done - n0
+    rate = ran / el * 60 if el > 0 and ran else 0.0
+    eta = (total - done) / (rate / 60) if rate else float("nan")
+    eta_s = "--" if math.isnan(eta) else (f"{eta / 60:.1f} min" if eta >= 60 else f"{eta:.0f} s")
+    line = (f"[mc] {done}/{total} runs, {failed} not ok, {rate:.1f} runs/min, "
+            f"ETA {eta_s}")
+    # a bar redrawn in place on a terminal, one line per batch in a log
+    sys.stderr.write(("\r" + line + ("\n" if final else "")) if sys.stderr.isatty()
+                     else line + "\n")
+    sys.stderr.flush()
+
+
+def run_campaign(args):
+    c = mc_campaign.parse(args.campaign, runs=args.runs)
+    build = Path(args.build).resolve()
+    sil1 = build / "host" / "sil" / "adcs_sil1"
+    if not sil1.exists():
+        raise McError(f"{sil1} is missing: build it first (make all)", 2)
+    out = Path(args.out or ROOT / "out" / "mc" / c.name).resolve()
+    try:
+        for d in ("parts", "scenarios", "runs"):
+            (out / d).mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise McError(f"cannot create {out}: {e.strerror}", EXIT_IO)
+    mc_campaign.validate_keys(c, sil1, out)
+    fp = fingerprint(c)
+    sp = out / "state.json"
+    if sp.exists():
+        try:
+            old = json.loads(sp.read_text()).get("fingerprint")
+        except ValueError:
+            old = None
+        if old != fp:
+            raise McError(f"{out} holds the results of another campaign (or of an edited "
+                          f"{c.path.name}): use another --out or remove it", 2)
+    state = {"campaign": str(c.path), "fingerprint": fp, "runs": c.runs, "status": "running"}
+    write_atomic(sp, (json.dumps(state, indent=2) + "\n").encode())
+
+    rows = {i: r for i, r in load_done(out).items() if i < c.runs}
+    todo = [i for i in range(c.runs) if i not in rows]
+    if rows:
+        log(f"resuming: {len(rows)} of {c.runs} runs already done, {len(todo)} to run")
+    py = str(ROOT / ".venv" / "bin" / "python") if (ROOT / ".venv" / "bin" / "python").exists() \
+        else sys.executable
+    reqs = [(r.name, r.expr) for r in c.requirements]
+    specs = []
+    for i in todo:
+        seed, inputs, text = c.scenario_text(i)
+        scn = out / "scenarios" / f"run_{i:06d}.scn"
+        write_atomic(scn, text.encode())
+        specs.append({"index": i, "seed": seed, "inputs": inputs, "scenario": str(scn),
+                      "out": str(out / "runs" / f"run_{i:06d}"), "timeout_s": c.timeout_s,
+                      "cmd": sil_command(py, build, scn, seed, out / "runs" / f"run_{i:06d}")})
+    interrupted = False
+    ran_now = 0
+    t0 = time.monotonic()
+    if specs:
+        import cloudpickle
+        # The workers need no PYTHONPATH: this code travels with the tasks.
+        cloudpickle.register_pickle_by_value(mc_worker)
+        cloudpickle.register_pickle_by_value(mc_campaign)
+        client, cluster = start_client(args)
+        try:
+            nw = max(1, len(client.scheduler_info().get("workers", {})) or args.workers)
+            batch = c.batch or max(1, min(20, math.ceil(len(specs) / (nw * 8))))
+            log(f"{len(specs)} runs in batches of {batch} on {nw} workers "
+                f"({args.scheduler or 'local cluster'}); outputs in {out}")
+            from distributed import as_completed
+            futs = [client.submit(mc_worker.run_batch, specs[k:k + batch], reqs, pure=False,
+                                  retries=args.retries)
+                    for k in range(0, len(specs), batch)]
+            failed = sum(1 for r in rows.values() if r.get("status") != "ok")
+            n0 = len(rows)
+            lost = []
+            try:
+                for f in as_completed(futs):
+                    try:
+                        res = f.result()
+                    except Exception as e:  # the batch's runs failed on every worker tried
+                        lost.append(f"{type(e).__name__}: {e}")
+                        continue
+                    done = [r for r in res if r["status"] != "interrupted"]
+                    if done:
+                        part = out / "parts" / f"part_{done[0]['index']:06d}_{os.getpid()}.json"
+                        write_atomic(part, json.dumps(done).encode())
+                    for r in done:
+                        rows[r["index"]] = r
+                        failed += r["status"] != "ok"
+                    ran_now += len(done)
+                    progress(len(rows), c.runs, failed, t0, n0)
+            except Interrupted:
+                interrupted = True
+                sys.stderr.write("\n")
+                log("interrupted: keeping the finished runs")
+            finally:
+                for f in futs:
+                    f.cancel()
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+        if lost and not interrupted:
+            merge(out, c, rows)
+            state["status"] = "incomplete"
+            write_atomic(sp, (json.dumps(state, indent=2) + "\n").encode())
+            raise McError(f"{len(lost)} batch(es) lost on the cluster "
+                          f"({lost[0]}); finished runs kept in {out}, run again to resume",
+                          EXIT_CLUSTER)
+    df, timing = merge(out, c, rows)
+    complete = len(rows) == c.runs
+    state.update(status="complete" if complete else "interrupted", runs_done=len(rows),
+                 ran_now=ran_now)
+    write_atomic(sp, (json.dumps(state, indent=2) + "\n").encode())
+    import mc_report
+    verdicts = mc_report.write(c, df, timing, out, build, complete,
+                               lambda i, s: repro_command(c, out, build, i, s))
+    log(f"{len(rows)}/{c.runs} runs ({ran_now} now"
+        f"{f', {ran_now / (time.monotonic() - t0) * 60:.1f} runs/min' if ran_now else ''}); "
+        f"results {out / 'runs.parquet'}, report {out / 'report.md'}")
+    for v in verdicts:
+        log(v)
+    if interrupted or not complete:
+        sig = _on_signal.sig or signal.SIGINT
+        raise McError(f"interrupted by {signal.Signals(sig).name}: {len(rows)} of {c.runs} "
+                      f"runs kept in {out}; the same command resumes", 128 + sig)
+    return EXIT_REQ if any("NOT DEMONSTRATED" in v for v in verdicts) else 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("campaign", help="campaign name in sim/campaigns or a .mc path")
+    ap.add_argument("--runs", type=int, help="number of runs (overrides campaign.runs)")
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                    help="local cluster: worker processes (default: one per core)")
+    ap.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                    help="use this running Dask scheduler instead of a local cluster")
+    ap.add_argument("--out", help="output directory (default: out/mc/<campaign>)")
+    ap.add_argument("--build", default=str(ROOT / "build"), help="build directory")
+    ap.add_argument("--retries", type=int, default=3,
+                    help="times a batch is retried on another worker when its worker dies "
+                         "(default 3)")
+    ap.add_argument("--connect-timeout-s", type=float, default=10.0,
+                    help="--scheduler: give up connecting after S s (default 10)")
+    args = ap.parse_args(argv)
+    if args.workers < 1:
+        ap.error("--workers must be >= 1")
+    p = Path(args.campaign)
+    if not p.suffix and not p.exists():
+        p = ROOT / "sim" / "campaigns" / f"{args.campaign}.mc"
+    args.campaign = p
+    signal.signal(signal.SIGINT, _on_signal)
+    signal.signal(signal.SIGTERM, _on_signal)
+    try:
+        return run_campaign(args)
+    except mc_campaign.CampaignError as e:
+        print(f"mc: {e}", file=sys.stderr)
+        return 2
+    except McError as e:
+        print(f"mc: {e}", file=sys.stderr)
+        return e.status
+    except Interrupted:
+        print(f"mc: interrupted before any run started", file=sys.stderr)
+        return 128 + (_on_signal.sig or signal.SIGINT)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

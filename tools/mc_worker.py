@@ -1,0 +1,94 @@
+"""One batch of Monte Carlo runs, executed on a Dask worker (tools/mc.py).
+
+tools/mc.py ships this module to the workers by value (cloudpickle), so a worker needs no
+PYTHONPATH: only the same Python packages, and the repository and its build at the same
+path (each run is `python tools/sil_run.py <generated.scn> --single-process ...`).
+"""
+import ctypes
+import json
+import math
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+# Wall-clock figures: they vary run to run, so they stay out of runs.parquet (timing.parquet).
+TIMING_KEYS = ("wall_time_s", "real_time_factor", "wall_time_total_s", "run_wall_s")
+# Per-run outputs deleted once a run passed (kept for the failing ones).
+HEAVY = ("sil.csv", "run_stats.json", "sil_sim.lcmlog")
+
+
+def _die_with_parent():
+    """The run ends when its worker does (killed worker, cluster closed on Ctrl-C): no
+    orphaned SIL keeps running (Linux prctl PR_SET_PDEATHSIG)."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
+    except OSError:
+        pass
+
+
+def flatten(summary):
+    """summary.json -> its scalar figures (lists such as mode_transitions are left out;
+    n_mode_transitions counts them)."""
+    return {k: v for k, v in summary.items()
+            if v is None or isinstance(v, (bool, int, float, str))}
+
+
+def run_one(spec, requirements):
+    """spec: index, seed, scenario, out (run directory), cmd, timeout_s.  -> result row."""
+    out = Path(spec["out"])
+    out.parent.mkdir(parents=True, exist_ok=True)
+    t0 = time.monotonic()
+    row = {"index": spec["index"], "seed": spec["seed"], **spec["inputs"]}
+    try:
+        p = subprocess.run(spec["cmd"], capture_output=True, text=True,
+                           timeout=spec["timeout_s"], preexec_fn=_die_with_parent)
+        rc, err_tail = p.returncode, (p.stderr.strip().splitlines() or [""])[-1]
+    except subprocess.TimeoutExpired:
+        rc, err_tail = None, f"no result within {spec['timeout_s']:g} s (campaign.timeout)"
+    row["run_wall_s"] = round(time.monotonic() - t0, 3)
+    summary = {}
+    sp = out / "summary.json"
+    if sp.exists():
+        try:
+            summary = json.loads(sp.read_text())
+        except ValueError:
+            summary = {}
+    figs = flatten(summary)
+    sil_status = figs.pop("status", None)
+    error = figs.pop("error", None)
+    # the run's own index, seed and inputs win over the summary's (its seed is the same)
+    row.update({k: v for k, v in figs.items() if k not in row and k != "scenario"})
+    row["sil_status"] = sil_status
+    passed = {}
+    for name, expr in requirements:
+        passed[f"req.{name}"] = bool(expr.evaluate(summary)) if sil_status == "ok" else False
+    row.update(passed)
+    if rc is None:
+        status, error = "timeout", err_tail
+    elif rc in (130, 143) or sil_status == "interrupted":
+        status = "interrupted"  # not a result: the run is done again on resume
+    elif rc != 0 or sil_status != "ok":
+        status = "failed"
+        error = error or err_tail or f"sil_run.py exited {rc}"
+    elif summary.get("non_finite"):
+        status, error = "nan", "non-finite figures: " + ", ".join(summary["non_finite"])
+    elif not all(passed.values()):
+        status = "requirement_missed"
+        error = "missed: " + ", ".join(k[4:] for k, v in passed.items() if not v)
+    else:
+        status = "ok"
+    row["status"] = status
+    row["error"] = error if status != "ok" else None
+    row["exit_code"] = rc
+    if status == "ok":
+        for f in HEAVY:
+            (out / f).unlink(missing_ok=True)
+    for k, v in list(row.items()):
+        if isinstance(v, float) and not math.isfinite(v):
+            row[k] = None
+    return row
+
+
+def run_batch(specs, requirements):
+    return [run_one(s, requirements) for s in specs]
