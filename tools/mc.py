@@ -202,18 +202,22 @@ def progress(done, total, failed, t0, n0, final=False):
 
 
 def run_campaign(args):
-    c = mc_campaign.parse(args.campaign, runs=args.runs)
+    c = mc_campaign.parse(args.campaign, runs=args.runs, warn=lambda m: log(f"warning: {m}"))
     build = Path(args.build).resolve()
     sil1 = build / "host" / "sil" / "adcs_sil1"
     if not sil1.exists():
         raise McError(f"{sil1} is missing: build it first (make all)", 2)
+    mc_campaign.validate_keys(c, sil1)
+    if args.check:
+        print(f"{c.path}: valid: {c.runs} runs, {len(c.columns())} dispersed inputs, "
+              f"{len(c.requirements)} requirements")
+        return 0
     out = Path(args.out or ROOT / "out" / "mc" / c.name).resolve()
     try:
         for d in ("parts", "scenarios", "runs"):
             (out / d).mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise McError(f"cannot create {out}: {e.strerror}", EXIT_IO)
-    mc_campaign.validate_keys(c, sil1, out)
     fp = fingerprint(c)
     sp = out / "state.json"
     if sp.exists():
@@ -328,6 +332,9 @@ def main(argv=None):
                     help="use this running Dask scheduler instead of a local cluster")
     ap.add_argument("--out", help="output directory (default: out/mc/<campaign>)")
     ap.add_argument("--build", default=str(ROOT / "build"), help="build directory")
+    ap.add_argument("--check", action="store_true",
+                    help="validate the campaign (and every key through adcs_sil1 --check), "
+                         "run nothing; exit 0 = valid")
     ap.add_argument("--retries", type=int, default=3,
                     help="times a batch is retried on another worker when its worker dies "
                          "(default 3)")

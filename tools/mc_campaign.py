@@ -43,6 +43,7 @@ PCG64, the file's lines in order) and give the plant's noise seed (run.seed, 32 
 run depends on (master seed, i) only: not on the number of runs, workers or finishing order.
 """
 import math
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -196,6 +197,10 @@ _TOKEN = re.compile(rf"\s*(?:(?P<num>{_NUM[5:]})(?:\s*(?P<unit>deg/s|rad/s|orbit
                     r"|(?P<op><=|>=|==|!=|[<>()+\-*/])|(?P<name>[A-Za-z_][A-Za-z0-9_]*))")
 
 
+def _a(noun):
+    return ("an " if noun[0] in "aeiou" else "a ") + noun
+
+
 def key_dimension(name):
     """What a summary key's name says its unit is (the summary names end in it)."""
     if name.endswith("_deg_s"):
@@ -272,9 +277,10 @@ class Expr:
             b = self._sum()
             da, db = self._dim(a), self._dim(b)
             if da != db and None not in (da, db):
-                raise ValueError(f"compares a {da} with a {db}")
+                raise ValueError(f"compares {_a(da)} with {_a(db)}")
             if da != db:
-                raise ValueError(f"compares a {da or db} with a number without its unit")
+                raise ValueError(f"compares {_a(da or db)} with a number without its unit "
+                                 f"(units: {', '.join(u for u in _UNITS if u != '-')})")
             return ("cmp", t[1], a, b)
         return a
 
@@ -314,6 +320,10 @@ class Expr:
         if t[0] == "num":
             self.pos += 1
             v, unit = t[1]
+            nxt = self._peek()
+            if nxt[0] == "name" and nxt[1] not in ("and", "or", "not"):
+                raise ValueError(f"unknown unit '{nxt[1]}' (units: "
+                                 f"{', '.join(u for u in _UNITS if u != '-')})")
             return ("num", v, unit or "-")
         if t == ("name", "abs"):
             self.pos += 1
@@ -400,7 +410,9 @@ def summary_figures():
         def __missing__(self, k):
             return 0.0
     s = sil_run.summarize(AnyFig(), {}, "x", "memq", 0.0, {})
-    return {k for k, v in s.items() if not isinstance(v, (str, list)) and k != "error"}
+    # text that summarize copies from run_stats.json without a value to show for it here
+    return {k for k, v in s.items()
+            if not isinstance(v, (str, list)) and k not in ("error", "backend")}
 
 
 # ---------------------------------------------------------------------------------------
@@ -513,9 +525,10 @@ def _split_unit(value):
     return v, ""
 
 
-def parse(path, runs=None, summary_names=None):
+def parse(path, runs=None, summary_names=None, warn=print):
     """Read and validate a campaign (syntax, distributions, requirements); the scenario keys
-    themselves are checked by validate_keys.  runs overrides campaign.runs."""
+    themselves are checked by validate_keys.  runs overrides campaign.runs; warn(msg) says
+    what that override makes undemonstrable."""
     path = Path(path)
     try:
         text = path.read_text()
@@ -604,13 +617,19 @@ def parse(path, runs=None, summary_names=None):
         best = 0.05 ** (1.0 / c.runs)  # Clopper-Pearson lower bound of n/n passes
         if best < p:
             need = math.ceil(math.log(0.05) / math.log(p)) if p < 1 else None
-            raise CampaignError(
+            # the file's own run count makes the requirement impossible: an error; a smaller
+            # --runs (a quick look) only warns, the verdict then says "not demonstrated"
+            (warn if runs is not None else _raise)(
                 f"{c.where(pno, key + '.probability')}: {p:g} cannot be demonstrated with "
                 f"{c.runs} runs (even {c.runs}/{c.runs} passes give a 95 % lower bound of "
                 f"{best:.4g}); " + (f"it needs at least {need} runs" if need else
                                     "no finite number of runs demonstrates 1"))
         c.requirements.append(Requirement(rname, no, expr, p, pno))
     return c
+
+
+def _raise(msg):
+    raise CampaignError(msg)
 
 
 def _number(value, unit, what):
@@ -648,10 +667,12 @@ def _campaign_key(c, key, value, no):
     setattr(c, key.split(".")[1], int(v))
 
 
-def validate_keys(c, sil1, workdir):
+def validate_keys(c, sil1):
     """Every setting through the C scenario parser (adcs_sil1 --check) in a probe scenario;
     its error is reported at the campaign line that produced the probe line."""
     import subprocess
+    import tempfile
+    workdir = tempfile.mkdtemp(prefix="mc-probe-")
     head, lines = c.head(0, 0), [(s, t.rstrip()) for s, t in c.probe_lines()]
     probe = Path(workdir) / f"{c.name}.probe.scn"
     probe.write_text("\n".join(head + [t for _, t in lines]) + "\n")
@@ -659,6 +680,7 @@ def validate_keys(c, sil1, workdir):
                        capture_output=True, text=True)
     if r.returncode == 0:
         probe.unlink()
+        os.rmdir(workdir)
         return
     msg = (r.stderr.strip().splitlines() or ["(no message)"])[-1]
     m = re.match(r"^[^:]*: (?P<file>[^:]+):(?P<line>\d+): (?P<rest>.*)$", msg)
@@ -670,5 +692,6 @@ def validate_keys(c, sil1, workdir):
             if rest.startswith(s.key + ": "):
                 rest = rest[len(s.key) + 2:]
             probe.unlink()
+            os.rmdir(workdir)
             raise CampaignError(f"{c.where(s.line, s.key)}: {rest}")
     raise CampaignError(f"{c.path}: the scenario check failed: {msg} (probe scenario {probe})")

@@ -7,15 +7,16 @@ path (each run is `python tools/sil_run.py <generated.scn> --single-process ...`
 import ctypes
 import json
 import math
+import os
+import shutil
 import signal
+import socket
 import subprocess
 import time
 from pathlib import Path
 
 # Wall-clock figures: they vary run to run, so they stay out of runs.parquet (timing.parquet).
 TIMING_KEYS = ("wall_time_s", "real_time_factor", "wall_time_total_s", "run_wall_s")
-# Per-run outputs deleted once a run passed (kept for the failing ones).
-HEAVY = ("sil.csv", "run_stats.json", "sil_sim.lcmlog")
 
 
 def _die_with_parent():
@@ -38,17 +39,22 @@ def run_one(spec, requirements):
     """spec: index, seed, scenario, out (run directory), cmd, timeout_s.  -> result row."""
     out = Path(spec["out"])
     out.parent.mkdir(parents=True, exist_ok=True)
+    # A directory of this attempt's own: a retry elsewhere (its worker was killed) never
+    # meets the outputs or the lock of the attempt that died.
+    work = out.parent / f".{out.name}.{socket.gethostname()}-{os.getpid()}-{time.time_ns()}"
+    cmd = list(spec["cmd"])
+    cmd[cmd.index("--out") + 1] = str(work)
     t0 = time.monotonic()
     row = {"index": spec["index"], "seed": spec["seed"], **spec["inputs"]}
     try:
-        p = subprocess.run(spec["cmd"], capture_output=True, text=True,
+        p = subprocess.run(cmd, capture_output=True, text=True,
                            timeout=spec["timeout_s"], preexec_fn=_die_with_parent)
         rc, err_tail = p.returncode, (p.stderr.strip().splitlines() or [""])[-1]
     except subprocess.TimeoutExpired:
         rc, err_tail = None, f"no result within {spec['timeout_s']:g} s (campaign.timeout)"
     row["run_wall_s"] = round(time.monotonic() - t0, 3)
     summary = {}
-    sp = out / "summary.json"
+    sp = work / "summary.json"
     if sp.exists():
         try:
             summary = json.loads(sp.read_text())
@@ -82,8 +88,12 @@ def run_one(spec, requirements):
     row["error"] = error if status != "ok" else None
     row["exit_code"] = rc
     if status == "ok":
-        for f in HEAVY:
-            (out / f).unlink(missing_ok=True)
+        shutil.rmtree(work, ignore_errors=True)
+    elif status != "interrupted" and work.exists():  # kept: the outputs of a run that failed
+        shutil.rmtree(out, ignore_errors=True)
+        work.rename(out)
+    else:
+        shutil.rmtree(work, ignore_errors=True)
     for k, v in list(row.items()):
         if isinstance(v, float) and not math.isfinite(v):
             row[k] = None

@@ -27,5 +27,5 @@ sun.noise                = uniform(0.5, 1.5) deg
 
 require.detumble             = detumble_time_s < 1.5 orbit
 require.detumble.probability = 0.997 -
-require.pointing             = max_attitude_error_last_orbit_deg < 10
+require.pointing             = max_attitude_error_last_orbit_deg < 10 deg
 require.pointing.probability = 0.95 -

@@ -12,5 +12,5 @@ fw.slew.axis_x      = normal(-0.8, 0.05) -     # the firmware normalizes the axi
 fw.slew.axis_y      = normal(0.33, 0.05) -
 fw.slew.axis_z      = normal(0.47, 0.05) -
 
-require.pointing             = final_attitude_error_deg < 1
+require.pointing             = final_attitude_error_deg < 1 deg
 require.pointing.probability = 0.99 -
