@@ -82,6 +82,18 @@ def fingerprint(c):
     return h.hexdigest()
 
 
+class _Call:
+    """A call that runs when unpickled: the task is cloudpickle.loads(bytes), which every
+    Dask node can import, so neither the scheduler (which unpickles task graphs) nor a
+    worker needs tools/ on its path; the code travels by value in the bytes."""
+
+    def __init__(self, f, *args):
+        self.f, self.args = f, args
+
+    def __reduce__(self):
+        return self.f, self.args
+
+
 def write_atomic(path, data):
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
@@ -137,12 +149,12 @@ def merge(out, c, rows):
     order = sorted(rows)
     df = pd.DataFrame([{k: rows[i].get(k) for k in first + keys + last} for i in order],
                       columns=first + keys + last)
-    for col in df.columns:  # a figure missing in some runs stays numeric (null = missing)
-        if df[col].dtype == object:
-            vals = [v for v in df[col] if v is not None]
-            if vals and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                            for v in vals):
-                df[col] = pd.to_numeric(df[col], errors="coerce").astype("float64")
+    # Every figure and input is float64 whatever the runs so far hold (null = missing), so
+    # that the table's types never depend on which runs are in it.
+    numeric = (mc_campaign.summary_figures() | set(inputs) | {"exit_code"}) - {"seed"}
+    for col in df.columns:
+        if col in numeric and not col.endswith(".active"):
+            df[col] = pd.to_numeric(df[col], errors="coerce").astype("float64")
     timing = pd.DataFrame([{k: rows[i].get(k) for k in ("index",) + mc_worker.TIMING_KEYS}
                            for i in order], columns=("index",) + mc_worker.TIMING_KEYS)
     for name, frame in (("runs.parquet", df), ("timing.parquet", timing)):
@@ -237,7 +249,8 @@ def run_campaign(args):
         log(f"resuming: {len(rows)} of {c.runs} runs already done, {len(todo)} to run")
     py = str(ROOT / ".venv" / "bin" / "python") if (ROOT / ".venv" / "bin" / "python").exists() \
         else sys.executable
-    reqs = [(r.name, r.expr) for r in c.requirements]
+    reqs = [(r.name, r.expr.text) for r in c.requirements]
+    names = sorted(c.requirements[0].expr.names) if c.requirements else []
     specs = []
     for i in todo:
         seed, inputs, text = c.scenario_text(i)
@@ -247,11 +260,12 @@ def run_campaign(args):
                       "out": str(out / "runs" / f"run_{i:06d}"), "timeout_s": c.timeout_s,
                       "cmd": sil_command(py, build, scn, seed, out / "runs" / f"run_{i:06d}")})
     interrupted = False
+    run_token = os.urandom(4).hex()  # task keys unique per invocation on a shared scheduler
     ran_now = 0
     t0 = time.monotonic()
     if specs:
         import cloudpickle
-        # The workers need no PYTHONPATH: this code travels with the tasks.
+        # The workers need no PYTHONPATH: this code travels with the tasks (_Call).
         cloudpickle.register_pickle_by_value(mc_worker)
         cloudpickle.register_pickle_by_value(mc_campaign)
         client, cluster = start_client(args)
@@ -261,8 +275,9 @@ def run_campaign(args):
             log(f"{len(specs)} runs in batches of {batch} on {nw} workers "
                 f"({args.scheduler or 'local cluster'}); outputs in {out}")
             from distributed import as_completed
-            futs = [client.submit(mc_worker.run_batch, specs[k:k + batch], reqs, pure=False,
-                                  retries=args.retries)
+            futs = [client.submit(cloudpickle.loads, cloudpickle.dumps(
+                        _Call(mc_worker.run_batch, specs[k:k + batch], reqs, names)),
+                        pure=False, retries=args.retries, key=f"mc-{c.name}-{run_token}-{specs[k]['index']}")
                     for k in range(0, len(specs), batch)]
             failed = sum(1 for r in rows.values() if r.get("status") != "ok")
             n0 = len(rows)

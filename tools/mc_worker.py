@@ -15,6 +15,8 @@ import subprocess
 import time
 from pathlib import Path
 
+import mc_campaign
+
 # Wall-clock figures: they vary run to run, so they stay out of runs.parquet (timing.parquet).
 TIMING_KEYS = ("wall_time_s", "real_time_factor", "wall_time_total_s", "run_wall_s")
 
@@ -100,5 +102,9 @@ def run_one(spec, requirements):
     return row
 
 
-def run_batch(specs, requirements):
-    return [run_one(s, requirements) for s in specs]
+def run_batch(specs, requirements, names):
+    """requirements: (name, expression text) pairs, parsed here against the summary figure
+    names: plain data travels to any scheduler, objects of this code's classes would not
+    (distributed unpickles them on the scheduler, which has no tools/ on its path)."""
+    reqs = [(n, mc_campaign.Expr(text, names)) for n, text in requirements]
+    return [run_one(s, reqs) for s in specs]
