@@ -193,9 +193,15 @@ def start_client(args):
             return Client(args.scheduler, timeout=args.connect_timeout_s), None
         except (OSError, TimeoutError) as e:
             raise McError(f"cannot reach the scheduler {args.scheduler}: {e}", EXIT_CLUSTER)
-    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
-                           host="127.0.0.1", dashboard_address=None,
-                           silence_logs=logging.ERROR)
+    # The worker processes ignore SIGINT (inherited): Ctrl-C reaches the whole process
+    # group, and this process, not each worker (with a traceback), ends the campaign.
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None,
+                               silence_logs=logging.ERROR)
+    finally:
+        signal.signal(signal.SIGINT, old)
     return Client(cluster), cluster
 
 
