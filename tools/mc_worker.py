@@ -48,11 +48,19 @@ def run_one(spec, requirements):
     cmd[cmd.index("--out") + 1] = str(work)
     t0 = time.monotonic()
     row = {"index": spec["index"], "seed": spec["seed"], **spec["inputs"]}
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=_die_with_parent)
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True,
-                           timeout=spec["timeout_s"], preexec_fn=_die_with_parent)
-        rc, err_tail = p.returncode, (p.stderr.strip().splitlines() or [""])[-1]
+        _, err = p.communicate(timeout=spec["timeout_s"])
+        rc, err_tail = p.returncode, (err.strip().splitlines() or [""])[-1]
     except subprocess.TimeoutExpired:
+        # SIGTERM first: sil_run.py then stops its adcs_sil1 (a SIGKILL would orphan it)
+        p.terminate()
+        try:
+            p.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.communicate()
         rc, err_tail = None, f"no result within {spec['timeout_s']:g} s (campaign.timeout)"
     row["run_wall_s"] = round(time.monotonic() - t0, 3)
     summary = {}

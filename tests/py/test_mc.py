@@ -303,3 +303,18 @@ def test_other_campaign_in_the_same_out_is_refused(reference, tmp_path):
                  .replace("../../sim", f"{ROOT}/sim"))
     r = mc(f, "--out", out)
     assert r.returncode == 2 and "holds the results of another campaign" in r.stderr
+
+
+@needs_sil
+def test_a_run_past_its_timeout_is_a_result_row(tmp_path):
+    # 4 orbits in 0.05 s of wall clock: no machine is that fast
+    f = tmp_path / "slow.mc"
+    f.write_text(HEAD.replace("campaign.runs = 20 -", "campaign.runs = 2 -") +
+                 "campaign.timeout = 0.05 s\nmag.noise = uniform(40, 60) nT\n")
+    r = mc(f, "--workers", 1, "--out", tmp_path / "o")
+    assert r.returncode == 0, r.stderr
+    df = table(tmp_path / "o")
+    assert list(df["index"]) == [0, 1] and set(df["status"]) == {"timeout"}
+    assert df["error"].str.contains("campaign.timeout").all()
+    left = subprocess.run(["pgrep", "-f", str(tmp_path / "o")], capture_output=True, text=True)
+    assert left.stdout == ""  # no orphaned SIL
