@@ -324,6 +324,10 @@ def run_campaign(args):
                           EXIT_CLUSTER)
     df, timing = merge(out, c, rows)
     complete = len(rows) == c.runs
+    if complete:  # the directories of attempts that died with their worker
+        import shutil
+        for d in (out / "runs").glob(".run_*"):
+            shutil.rmtree(d, ignore_errors=True)
     state.update(status="complete" if complete else "interrupted", runs_done=len(rows),
                  ran_now=ran_now)
     write_atomic(sp, (json.dumps(state, indent=2) + "\n").encode())

@@ -16,3 +16,6 @@ fault.gyro.0.start       = uniform(50, 200) s
 
 require.rate             = final_rate_deg_s < 3 deg/s
 require.rate.probability = 0.8 -
+# met by about half the runs: some rows are requirement_missed (their outputs are kept)
+require.calm             = final_rate_deg_s < 1.5 deg/s
+require.calm.probability = 0.1 -

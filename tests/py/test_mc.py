@@ -217,16 +217,28 @@ def external_cluster(tmp_path):
 def test_local_campaign_records_what_the_plant_flew(reference):
     out, df = reference
     assert list(df["index"]) == list(range(20))
-    assert set(df["status"]) <= {"ok", "requirement_missed"} and df["error"].isna().all()
+    assert df["exit_code"].eq(0).all()
     # the plant's own initial rate (relative to the orbital frame, which turns at 360/T
     # deg/s) against the drawn inertial rate
     w = np.linalg.norm(df[[f"init.omega_BN[{k}]" for k in range(3)]].to_numpy(), axis=1)
     orbit_rate = 360.0 / df["orbit_period_s"].to_numpy()
     assert np.all(np.abs(df["initial_rate_deg_s"] - w) <= 1.05 * orbit_rate + 1e-3)
     assert 0 < df["fault.gyro.0.active"].sum() < 20
+    # requirement_missed exactly where the plant's final rate is not below 1.5 deg/s; the
+    # outputs of those runs are kept, those of the passing ones are not
+    missed = df["final_rate_deg_s"] >= 1.5
+    assert 0 < missed.sum() < 20
+    assert list(df["status"]) == ["requirement_missed" if m else "ok" for m in missed]
+    assert list(df["req.calm"]) == list(~missed)
+    for i, m in zip(df["index"], missed):
+        assert (out / "runs" / f"run_{i:06d}" / "sil.csv").exists() == m
     assert json.loads((out / "state.json").read_text())["status"] == "complete"
     rep = (out / "report.md").read_text()
     assert "Clopper-Pearson" in rep and "| rate |" in rep
+    k = int((~missed).sum())
+    from scipy.stats import binom  # the bound by its definition, not by the report's code
+    lb = float(re.search(r"\| calm \|[^\n]*\| (0\.\d+) \| met \|", rep).group(1))
+    assert binom.sf(k - 1, 20, lb) == pytest.approx(0.05, abs=5e-4)
 
 
 @needs_sil
