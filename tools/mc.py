@@ -66,6 +66,9 @@ def log(msg):
 
 def _on_signal(sig, frame):
     _on_signal.sig = sig
+    # once: what follows (closing the cluster, writing the table) is short and must finish
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     raise Interrupted()
 
 
@@ -249,7 +252,10 @@ def run_campaign(args):
     state = {"campaign": str(c.path), "fingerprint": fp, "runs": c.runs, "status": "running"}
     write_atomic(sp, (json.dumps(state, indent=2) + "\n").encode())
 
-    rows = {i: r for i, r in load_done(out).items() if i < c.runs}
+    done = load_done(out)
+    # runs beyond a smaller --runs stay in the table (a later, larger --runs uses them)
+    beyond = {i: r for i, r in done.items() if i >= c.runs}
+    rows = {i: r for i, r in done.items() if i < c.runs}
     todo = [i for i in range(c.runs) if i not in rows]
     if rows:
         log(f"resuming: {len(rows)} of {c.runs} runs already done, {len(todo)} to run")
@@ -316,13 +322,14 @@ def run_campaign(args):
             if cluster is not None:
                 cluster.close()
         if lost and not interrupted:
-            merge(out, c, rows)
+            merge(out, c, {**rows, **beyond})
             state["status"] = "incomplete"
             write_atomic(sp, (json.dumps(state, indent=2) + "\n").encode())
             raise McError(f"{len(lost)} batch(es) lost on the cluster "
                           f"({lost[0]}); finished runs kept in {out}, run again to resume",
                           EXIT_CLUSTER)
-    df, timing = merge(out, c, rows)
+    df, timing = merge(out, c, {**rows, **beyond})
+    df, timing = df[df["index"] < c.runs], timing[timing["index"] < c.runs]
     complete = len(rows) == c.runs
     if complete:  # the directories of attempts that died with their worker
         import shutil
@@ -383,7 +390,8 @@ def main(argv=None):
         print(f"mc: {e}", file=sys.stderr)
         return e.status
     except Interrupted:
-        print(f"mc: interrupted before any run started", file=sys.stderr)
+        print("mc: interrupted; finished runs are kept in their batch files, the same "
+              "command resumes", file=sys.stderr)
         return 128 + (_on_signal.sig or signal.SIGINT)
 
 
