@@ -155,14 +155,24 @@ def merge(out, c, rows):
     # Every figure and input is float64 whatever the runs so far hold (null = missing), so
     # that the table's types never depend on which runs are in it.
     numeric = (mc_campaign.summary_figures() | set(inputs) | {"exit_code"}) - {"seed"}
+
+    def kind(col):  # the table's schema: by column name, never by the values so far
+        if col in ("index", "seed"):
+            return pa.int64()
+        if col.endswith(".active") or col in reqs:
+            return pa.bool_()
+        return pa.float64() if col in numeric else pa.string()
+    schema = pa.schema([(col, kind(col)) for col in df.columns])
     for col in df.columns:
-        if col in numeric and not col.endswith(".active"):
+        if schema.field(col).type == pa.float64():
             df[col] = pd.to_numeric(df[col], errors="coerce").astype("float64")
     timing = pd.DataFrame([{k: rows[i].get(k) for k in ("index",) + mc_worker.TIMING_KEYS}
                            for i in order], columns=("index",) + mc_worker.TIMING_KEYS)
-    for name, frame in (("runs.parquet", df), ("timing.parquet", timing)):
+    tschema = pa.schema([("index", pa.int64())] +
+                        [(k, pa.float64()) for k in mc_worker.TIMING_KEYS])
+    for name, frame, sch in (("runs.parquet", df, schema), ("timing.parquet", timing, tschema)):
         sink = pa.BufferOutputStream()
-        pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), sink)
+        pq.write_table(pa.Table.from_pandas(frame, schema=sch, preserve_index=False), sink)
         write_atomic(out / name, sink.getvalue().to_pybytes())
     for p in (out / "parts").glob("*.json"):
         p.unlink()
