@@ -97,12 +97,11 @@ class Dist:
             return [float(x) for x in a[0] + u * (a[1] - a[0])]
         # normal, optionally truncated to [lo, hi] by inverse CDF (one variate per element
         # whatever the bounds, so the draws of later keys do not depend on them)
+        from scipy.stats import norm
         u = np.full(n, rng.random()) if self.common else rng.random(n)
         if len(a) == 4:
-            from scipy.stats import norm
             lo, hi = norm.cdf((a[2] - a[0]) / a[1]), norm.cdf((a[3] - a[0]) / a[1])
             u = lo + u * (hi - lo)
-        from scipy.stats import norm
         return [float(x) for x in a[0] + a[1] * norm.ppf(u)]
 
 
@@ -252,24 +251,30 @@ class Expr:
             raise ValueError(f"expected '{val}'" + (f" at '{t[1]}'" if t[1] else " at the end"))
         self.pos += 1
 
+    @staticmethod
+    def _truth(n, op):
+        if n[0] not in ("cmp", "and", "or", "not"):
+            raise ValueError(f"'{op}' needs comparisons on both sides")
+        return n
+
     def _or(self):
         n = self._and()
         while self._peek() == ("name", "or"):
             self.pos += 1
-            n = ("or", n, self._and())
+            n = ("or", self._truth(n, "or"), self._truth(self._and(), "or"))
         return n
 
     def _and(self):
         n = self._not()
         while self._peek() == ("name", "and"):
             self.pos += 1
-            n = ("and", n, self._not())
+            n = ("and", self._truth(n, "and"), self._truth(self._not(), "and"))
         return n
 
     def _not(self):
         if self._peek() == ("name", "not"):
             self.pos += 1
-            return ("not", self._not())
+            return ("not", self._truth(self._not(), "not"))
         a = self._sum()
         t = self._peek()
         if t[0] == "op" and t[1] in ("<", "<=", ">", ">=", "==", "!="):
@@ -348,9 +353,8 @@ class Expr:
             return key_dimension(n[1])
         if n[0] in ("neg", "abs"):
             return self._dim(n[1])
-        if n[0] == "bin":
-            return self._dim(n[2]) or self._dim(n[3]) if n[1] in "+-" else \
-                self._dim(n[2]) or self._dim(n[3])
+        if n[0] == "bin":  # + and - have equal dimensions, * and / one plain number
+            return self._dim(n[2]) or self._dim(n[3])
         return "truth value"
 
     def evaluate(self, s):

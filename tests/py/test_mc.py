@@ -127,6 +127,7 @@ def test_draws_follow_their_distributions(tmp_path):
     ("require.x = detumble_time_s < 1.5", "require.x: compares a time with a number"),
     ("require.x = no_such_figure_s < 3 s", "require.x: 'no_such_figure_s' is not a summary"),
     ("require.x = __import__('os').system('true') < 3", "require.x: cannot read"),
+    ("require.x = detumble_time_s < 3 s and final_rate_deg_s", "require.x: 'and' needs"),
     ("run.seed = uniform(0, 9) -", "run.seed: the noise seed is derived per run"),
 ])
 def test_malformed_campaign_is_one_clear_line(tmp_path, line, msg):
