@@ -284,7 +284,7 @@ def run_campaign(args):
     interrupted = False
     run_token = os.urandom(4).hex()  # task keys unique per invocation on a shared scheduler
     ran_now = 0
-    t0 = time.monotonic()
+    t0 = t_end = time.monotonic()
     if specs:
         import cloudpickle
         # The workers need no PYTHONPATH: this code travels with the tasks (_Call).
@@ -297,6 +297,7 @@ def run_campaign(args):
             log(f"{len(specs)} runs in batches of {batch} on {nw} workers "
                 f"({args.scheduler or 'local cluster'}); outputs in {out}")
             from distributed import as_completed
+            t0 = time.monotonic()  # runs/min from here: the cluster's start-up not counted
             futs = [client.submit(cloudpickle.loads, cloudpickle.dumps(
                         _Call(mc_worker.run_batch, specs[k:k + batch], reqs, names)),
                         pure=False, retries=args.retries, key=f"mc-{c.name}-{run_token}-{specs[k]['index']}")
@@ -325,6 +326,7 @@ def run_campaign(args):
                 sys.stderr.write("\n")
                 log("interrupted: keeping the finished runs")
             finally:
+                t_end = time.monotonic()
                 for f in futs:
                     f.cancel()
         finally:
@@ -352,7 +354,7 @@ def run_campaign(args):
     verdicts = mc_report.write(c, df, timing, out, build, complete,
                                lambda i, s: repro_command(c, out, build, i, s))
     log(f"{len(rows)}/{c.runs} runs ({ran_now} now"
-        f"{f', {ran_now / (time.monotonic() - t0) * 60:.1f} runs/min' if ran_now else ''}); "
+        f"{f', {ran_now / max(t_end - t0, 1e-9) * 60:.1f} runs/min' if ran_now else ''}); "
         f"results {out / 'runs.parquet'}, report {out / 'report.md'}")
     for v in verdicts:
         log(v)
