@@ -233,6 +233,7 @@ def test_local_campaign_records_what_the_plant_flew(reference):
     assert list(df["req.calm"]) == list(~missed)
     for i, m in zip(df["index"], missed):
         assert (out / "runs" / f"run_{i:06d}" / "sil.csv").exists() == m
+        assert not (out / "runs" / f"run_{i:06d}" / "sil_sim.lcmlog").exists()  # --no-sim-log
     assert json.loads((out / "state.json").read_text())["status"] == "complete"
     rep = (out / "report.md").read_text()
     assert "Clopper-Pearson" in rep and "| rate |" in rep
