@@ -11,7 +11,7 @@ file system); this tool's Python code is shipped to them.
 
 Outputs in --out (default out/mc/<campaign>/):
   runs.parquet    one row per finished run: index, seed, every dispersed input (vectors as
-                  key[i]), fault.<s>.<n>.active, every scalar summary.json figure, req.<name>
+                  key[i]; direction() also as key.magnitude), fault.<s>.<n>.active, every scalar summary.json figure, req.<name>
                   (passed), status (ok, failed, timeout, nan, requirement_missed), error;
                   independent of worker count and finishing order (wall-clock figures are in
                   timing.parquet).  Always whole: written to a temporary name and renamed

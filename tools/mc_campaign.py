@@ -464,6 +464,8 @@ class Campaign:
             if s.dist is not None:
                 n = s.dist.size()
                 cols += [s.key] if n == 1 else [f"{s.key}[{i}]" for i in range(n)]
+                if s.dist.kind == "direction":  # the drawn magnitude: the input that matters
+                    cols.append(f"{s.key}.magnitude")
         cols += [f"{g}.active" for g in self.faults]
         return cols
 
@@ -482,6 +484,8 @@ class Campaign:
                     inputs[s.key] = v[0]
                 else:
                     inputs.update({f"{s.key}[{i}]": x for i, x in enumerate(v)})
+                if s.dist.kind == "direction":
+                    inputs[f"{s.key}.magnitude"] = math.sqrt(sum(x * x for x in v))
                 text = " ".join(f"{x:.17g}" for x in v)
             else:
                 text = s.text
