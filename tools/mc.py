@@ -56,8 +56,10 @@ class McError(Exception):
         self.status = status
 
 
-class Interrupted(Exception):
-    pass
+class Interrupted(BaseException):
+    """Raised by the signal handler wherever the main thread is: a BaseException, like
+    KeyboardInterrupt, so that no `except Exception` (ours around a batch's result, or
+    one inside distributed) takes it for a failure."""
 
 
 def log(msg):
@@ -298,14 +300,16 @@ def run_campaign(args):
                 f"({args.scheduler or 'local cluster'}); outputs in {out}")
             from distributed import as_completed
             t0 = time.monotonic()  # runs/min from here: the cluster's start-up not counted
-            futs = [client.submit(cloudpickle.loads, cloudpickle.dumps(
-                        _Call(mc_worker.run_batch, specs[k:k + batch], reqs, names)),
-                        pure=False, retries=args.retries, key=f"mc-{c.name}-{run_token}-{specs[k]['index']}")
-                    for k in range(0, len(specs), batch)]
             failed = sum(1 for r in rows.values() if r.get("status") != "ok")
             n0 = len(rows)
-            lost = []
+            lost, futs = [], []
             try:
+                for k in range(0, len(specs), batch):
+                    futs.append(client.submit(
+                        cloudpickle.loads, cloudpickle.dumps(
+                            _Call(mc_worker.run_batch, specs[k:k + batch], reqs, names)),
+                        pure=False, retries=args.retries,
+                        key=f"mc-{c.name}-{run_token}-{specs[k]['index']}"))
                 for f in as_completed(futs):
                     try:
                         res = f.result()
