@@ -677,6 +677,9 @@ def main(argv=None):
     ap.add_argument("--no-helpers", action="store_true",
                     help="single process: no helper processes on the second core (orbit/field "
                          "knots ahead, file writer); for many runs in parallel, same outputs")
+    ap.add_argument("--no-sim-log", action="store_true",
+                    help="no sil_sim.lcmlog (long runs, Monte Carlo runs: the CSV and "
+                         "summary.json are all they read)")
     ap.add_argument("--can", action="store_true",
                     help="the firmware commands coils and wheels only through CAN frames "
                          "(channel CAN_TCU) to the torquer control unit model in the plant")
@@ -708,8 +711,6 @@ def main(argv=None):
                     help="the run identifier carried and checked in every lockstep message "
                          "(default: random per two-process run, 0 in one process)")
     ap.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
-    ap.add_argument("--no-sim-log", action="store_true",
-                    help="do not write sil_sim.lcmlog (long runs: sil.csv and the summary only)")
     ap.add_argument("--standin", action="store_true",
                     help="TEST ONLY: use the stand-in plant/firmware of tests/e2e")
     ap.add_argument("--standin-fw", action="store_true",
