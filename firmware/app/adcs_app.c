@@ -83,19 +83,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
 
     memset(&d->estP, 0, sizeof d->estP);
     est_field_params_default(&d->estP.field); /* the on-board IGRF coefficients: data, not tuning */
-    d->estP.orbit.a_m = p->orbit_sma_m;
-    d->estP.orbit.e = p->orbit_ecc;
-    d->estP.orbit.i_rad = p->orbit_inc_deg * DEG;
-    d->estP.orbit.raan_rad = p->orbit_raan_deg * DEG;
-    d->estP.orbit.argp_rad = p->orbit_argp_deg * DEG;
-    d->estP.orbit.m0_rad = p->orbit_ma0_deg * DEG;
-    d->estP.orbit.j2 = adcs_param_flag(p->orbit_j2);
-    /* JD -> microseconds since J2000.0 (JD 2451545.0), whole days and fraction kept apart.
-     * Conversions go through 32-bit integers: float -> 64-bit casts pull libgcc's
-     * double-precision helpers into the flight image (the values fit: validated ranges). */
-    int64_t days = (int64_t)(int32_t)p->orbit_epoch_jd_day - 2451545;
-    d->estP.orbit.epoch_j2000_us = days * 86400000000LL + (int64_t)(int32_t)(p->orbit_epoch_jd_frac * 86400.0f) * 1000000LL;
-    d->estP.orbit.epoch_t_us = (uint64_t)(uint32_t)p->orbit_epoch_t_s * 1000000u;
+    adcs_params_est_orbit(p, &d->estP.orbit);
     d->estP.sigma_mag_T = p->est_sigma_mag_T;
     d->estP.sigma_mag_model_T = p->est_sigma_model_T;
     d->estP.sigma_sun_rad = p->est_sigma_sun_rad;

@@ -96,6 +96,24 @@ float adcs_params_orbit_rate(const AdcsParams *p)
     return sqrtf(ADCS_MU_EARTH / a) / a;
 }
 
+void adcs_params_est_orbit(const AdcsParams *p, EstOrbitParams *o)
+{
+    const float deg = 0.017453292519943295f; /* as adcs_app.c DEG: the same float */
+    o->a_m = p->orbit_sma_m;
+    o->e = p->orbit_ecc;
+    o->i_rad = p->orbit_inc_deg * deg;
+    o->raan_rad = p->orbit_raan_deg * deg;
+    o->argp_rad = p->orbit_argp_deg * deg;
+    o->m0_rad = p->orbit_ma0_deg * deg;
+    o->j2 = adcs_param_flag(p->orbit_j2);
+    /* JD -> microseconds since J2000.0 (JD 2451545.0), whole days and fraction kept apart.
+     * Conversions go through 32-bit integers: float -> 64-bit casts pull libgcc's
+     * double-precision helpers into the flight image (the values fit: validated ranges). */
+    int64_t days = (int64_t)(int32_t)p->orbit_epoch_jd_day - 2451545;
+    o->epoch_j2000_us = days * 86400000000LL + (int64_t)(int32_t)(p->orbit_epoch_jd_frac * 86400.0f) * 1000000LL;
+    o->epoch_t_us = (uint64_t)(uint32_t)p->orbit_epoch_t_s * 1000000u;
+}
+
 float adcs_params_bdot_gain(const AdcsParams *p)
 {
     if (p->bdot_gain > 0.0f) {

@@ -18,6 +18,7 @@
 
 #include "core/math/adcs_math.h"
 #include "core/math/adcs_status.h"
+#include "core/estimation/est_orbit.h"
 #include "hal/adcs_io.h"
 
 /* X(field, "name", "units", kind, min, max, default, "what it is").  kind: REAL; INT (a whole
@@ -211,5 +212,8 @@ static inline uint32_t adcs_param_count(float v) { return v > 0.0f ? (uint32_t)v
 /** Derived values used by several modules. */
 float adcs_params_orbit_rate(const AdcsParams *p);   /**< [rad/s] sqrt(mu / a^3) */
 float adcs_params_bdot_gain(const AdcsParams *p);    /**< [N*m*s] bdot.gain or the formula */
+/** The on-board propagator's elements from the orbit.* parameters (the epoch truncated to
+ *  whole seconds of the day, the on-board clock at it to whole seconds). */
+void  adcs_params_est_orbit(const AdcsParams *p, EstOrbitParams *o);
 
 #endif
