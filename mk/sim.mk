@@ -28,8 +28,21 @@ ALL_TARGETS += $(SGP4_PRINT)
 # The truth orbit sampled at fixed times (tools/orbit_dump.c), for the Cowell oracle test
 # (tests/py/test_orbit_cowell.py) and its step study.
 ORBIT_DUMP := $(BUILD)/host/tools/orbit_dump
-$(ORBIT_DUMP): $(BUILD)/host/obj/tools/orbit_dump.o $(BUILD)/host/lib/libplant.a
+$(ORBIT_DUMP): $(BUILD)/host/obj/tools/orbit_dump.o $(BUILD)/host/lib/libscenario.a \
+               $(BUILD)/host/lib/libplant.a
 	@mkdir -p $(@D)
 	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
 ALL_TARGETS     += $(ORBIT_DUMP)
 EXTRA_TEST_DEPS += $(ORBIT_DUMP)
+
+# The on-board orbit's error against the truth after one uplink (tools/orbit_error.c): the
+# plant's truth beside the firmware's float est_orbit / est_field / est_sun (issue 16 item 3).
+ORBIT_ERROR := $(BUILD)/host/tools/orbit_error
+$(ORBIT_ERROR): $(BUILD)/host/obj/tools/orbit_error.o \
+                $(BUILD)/host/obj/firmware/bsp/host/fw_scenario_params.o \
+                $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libscenario.a \
+                $(BUILD)/host/lib/libplant.a
+	@mkdir -p $(@D)
+	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
+ALL_TARGETS     += $(ORBIT_ERROR)
+EXTRA_TEST_DEPS += $(ORBIT_ERROR)

@@ -6,13 +6,17 @@
  *                              moon) cd area mass
  *                              step (Cowell RK4 step) tend dt (output spacing) time (1: only
  *                              print the wall time per orbit_propagate call)
- * Prints "t x y z vx vy vz" per line (%.17g), t = 0, dt, ... <= tend. */
+ *                              scenario (a .scn file: its truth orbit and epoch, as the plant
+ *                              sees them; keys after it override)
+ * Prints "t x y z vx vy vz" per line (%.17g), t = 0, dt, ... <= tend; with scenario=, a first
+ * line "# epoch_jd JD" (the Julian date of t = 0). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "plant/orbit.h"
+#include "scenario/scenario.h"
 
 static double now_s(void)
 {
@@ -27,7 +31,7 @@ int main(int argc, char **argv)
     orbit_elements_default(&el);
     el.model = ORBIT_MODEL_COWELL;
     double tend = 86400.0, dt = 60.0;
-    int timing = 0;
+    int timing = 0, scn_epoch = 0;
     for (int i = 1; i < argc; i++) {
         const char *eq = strchr(argv[i], '=');
         if (eq == NULL) {
@@ -37,7 +41,17 @@ int main(int argc, char **argv)
         size_t n = (size_t)(eq - argv[i]);
         double v = strtod(eq + 1, NULL);
 #define K(name) (n == strlen(name) && strncmp(argv[i], name, n) == 0)
-        if (K("a")) el.a_m = v;
+        if (K("scenario")) {
+            static PlantConfig pc;
+            static RunConfig rc;
+            char err[SCN_ERR_MAX];
+            if (scenario_load(eq + 1, &pc, &rc, err, (int)sizeof err) != 0) {
+                fprintf(stderr, "orbit_dump: %s\n", err);
+                return 2;
+            }
+            el = pc.orbit;
+            scn_epoch = 1;
+        } else if (K("a")) el.a_m = v;
         else if (K("e")) el.e = v;
         else if (K("i")) el.i_rad = v;
         else if (K("raan")) el.raan_rad = v;
@@ -77,6 +91,9 @@ int main(int argc, char **argv)
         printf("calls %ld wall_s %.6f per_call_ns %.1f rk4_steps %lu restarts %lu\n",
                n_out + 1, w, 1e9 * w / (double)(n_out + 1), p.steps, p.restarts);
         return 0;
+    }
+    if (scn_epoch) {
+        printf("# epoch_jd %.17g\n", el.epoch_jd); /* t = 0 of the samples (UTC ~ UT1) */
     }
     for (long k = 0; k <= n_out; k++) {
         double t = (double)k * dt;
