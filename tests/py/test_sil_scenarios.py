@@ -136,7 +136,10 @@ def default_full(tmp_path_factory):
 
 def test_default_full_run_detumbles_within_1_5_orbits(default_full):
     s = su.summary(default_full)
-    assert s["orbits"] == pytest.approx(4.0, abs=1e-3)
+    # run.duration = 4 orbit counts the two-body period of the osculating a (5730.1 s); the
+    # Cowell truth's nodal period, which the summary counts by u, is 0.07 % shorter (mean a
+    # 9.5 km below the osculating one, and J2's u rate n (1 - k) at i = 90 deg): 4.0027 orbits
+    assert s["orbits"] == pytest.approx(4.0027, abs=1e-3)
     assert s["detumble_time_s"] is not None
     assert s["detumble_time_s"] <= 1.5 * s["orbit_period_s"]
     assert [m["to"] for m in s["mode_transitions"]][:2] == ["DETUMBLE", "STABILIZE"]
@@ -145,8 +148,13 @@ def test_default_full_run_detumbles_within_1_5_orbits(default_full):
         assert (default_full / png).stat().st_size > 10000
 
 
-def test_default_full_run_ends_below_5_deg(default_full):
-    assert su.summary(default_full)["final_attitude_error_deg"] < 5.0
+def test_default_full_run_ends_below_7_5_deg(default_full):
+    # With the Cowell truth the law holds 2-9 deg per orbit over 50 orbits (worst 8.7 deg,
+    # tools/per_orbit_error.py); the 4-orbit run ends at 6.5 deg (3.8 with the old two-body
+    # truth, where the firmware's J2 model and the truth disagreed and the error then grew
+    # to 40 deg by orbit 49).  The on-board orbit's share is small: its frame is within
+    # 0.05 deg of the truth's O over the run (tools/orbit_error).
+    assert su.summary(default_full)["final_attitude_error_deg"] < 7.5
 
 
 def test_can_path_frames_ride_the_lockstep_and_stay_deterministic(tmp_path):
