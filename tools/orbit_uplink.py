@@ -11,11 +11,12 @@ Omega' = -k n0 cos i, omega' = k n0 (2 - 2.5 sin^2 i), M' = n0 (1 + k sqrt(1 - e
 (1 - 1.5 sin^2 i)), Kepler's equation, no short-period terms.  The fit parameters are
 non-singular for the near-circular orbits flown (a, e cos w, e sin w, i, Omega, w + M0).
 
-Why 2 orbits by default: the truth's J2 short-period terms (period T/2, ~6 km in position)
-average out over whole orbits; a longer span pins the mean motion better, but drag and the J3
-long-period terms the model lacks then bend the fit.  Measured on `default` (Cowell, drag):
-the along-track error 7 days on is smallest for 2 orbits (see tests/py/test_orbit_uplink.py
-and the note in issue 16).
+Why 3 orbits by default: the truth's J2 short-period terms (period T/2, ~5 km in position,
+the fit's RMS residual) average out over whole orbits, and a longer span pins the mean motion
+better; the error days on is then along-track drag, which the on-board model cannot carry.
+Measured on `default` (Cowell with drag), 7 days on: span 0.5 orbit 7152 km, 1: 1207 km,
+2: 314 km, 3: 199 km, 5: 144 km, 10: 116 km.  3 orbits is the best of 1-3 (~5 h of tracking);
+beyond, each doubling gains less than a day of drag costs.
 
 The epoch: the scenario's t = 0, rounded to a whole UTC second and handed as the middle of that
 second (tools/tle_uplink.py: the firmware truncates orbit.epoch_jd_frac * 86400); the on-board
