@@ -151,9 +151,10 @@ def test_orbit_error_table_against_an_independent_computation():
                 "cross_km": d @ hh, "radial_km": d @ rh}
         for c, want in comp.items():
             assert abs(tab[c][k] - want / 1e3) < 0.01 * abs(want / 1e3) + 0.3, (day, c)
-        # the float propagator against the double one
+        # the float propagator against the double one: 39 m at 7 days, nearly all of it the
+        # uplinked parameters' rounding to float (a to 0.5 m); the arithmetic adds ~1.5 m
         fw_c = np.array([tab[c][k] for c in ("fw_x_m", "fw_y_m", "fw_z_m")])
-        assert np.linalg.norm(fw_c - rf[day]) < 300.0, day
+        assert np.linalg.norm(fw_c - rf[day]) < 100.0, day
         jd = epoch_jd + day
         ang = math.degrees(math.acos(np.clip(ecef_field_dir(r[day], jd) @
                                              ecef_field_dir(rf[day], jd), -1, 1)))
