@@ -17,6 +17,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "app/adcs_params.h"
 #include "bsp/host/fw_scenario_params.h"
@@ -67,6 +68,13 @@ static int on_board(const OnBoard *ob, double t_s, double r[3], double b[3], dou
 
 int main(int argc, char **argv)
 {
+    if (argc == 2 && (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0)) {
+        printf("usage: orbit_error SCENARIO [DAYS [STEP_H]]\n"
+               "The on-board orbit (the scenario's fw.orbit.* uplink, float est_orbit /\n"
+               "est_field / est_sun) against the plant's truth, a row each STEP_H hours\n"
+               "(default 6) up to DAYS (default 7).\n");
+        return 0;
+    }
     if (argc < 2 || argc > 4 || argv[1][0] == '-') {
         fprintf(stderr, "usage: orbit_error SCENARIO [DAYS [STEP_H]]\n");
         return 2;
