@@ -31,22 +31,13 @@ class LongRunError(Exception):
     pass
 
 
-def per_orbit(t, u, att):
-    """-> list of {orbit, t_start_s, t_end_s, max_deg, mean_deg}: orbit k holds the rows whose
-    unwrapped argument of latitude lies in [u0 + 2 pi k, u0 + 2 pi (k + 1)); the last, partial
-    orbit is left out unless it is the only one."""
-    import numpy as np
-    uu = np.unwrap(u)
-    k = np.floor((uu - uu[0]) / (2 * math.pi)).astype(int)
-    n_whole = int(k[-1])  # orbits 0 .. n_whole-1 are complete
-    out = []
-    for i in range(max(n_whole, 1)):
-        m = k == i
-        if not m.any():
-            continue
-        out.append({"orbit": i + 1, "t_start_s": float(t[m][0]), "t_end_s": float(t[m][-1]),
-                    "max_deg": float(att[m].max()), "mean_deg": float(att[m].mean())})
-    return out
+def per_orbit(csv_path):
+    """The whole orbits of the run (tools/per_orbit_error.py: orbit 0 is the first, by the
+    unwrapped argument of latitude); the last, partial one only if it is the only one."""
+    import per_orbit_error
+    rows = per_orbit_error.per_orbit_stats(csv_path)
+    whole = [o for o in rows if o["whole"]]
+    return whole or rows[:1]
 
 
 def run(args):
@@ -70,7 +61,7 @@ def run(args):
     if cols is None or len(cols["t_s"]) < 2:
         raise LongRunError(f"{out / 'sil.csv'} has no rows")
     summary = json.loads((out / "summary.json").read_text())
-    orbits = per_orbit(cols["t_s"], cols["u_rad"], cols["att_err_deg"])
+    orbits = per_orbit(out / "sil.csv")
     det = summary.get("detumble_time_s")
     # acquired: one orbit after the first entry into a pointing mode (law (7) captures the
     # orbital frame within about an orbit); the bound is judged on the orbits after that
@@ -116,7 +107,8 @@ def plot(orbits, acq, path, name, days):
         first = next((o["orbit"] for o in orbits if o["t_start_s"] >= acq), None)
         if first is not None:
             ax.axvline(first - 0.5, color="gray", ls=":", label="acquired")
-    ax.set_xlabel("orbit")
+    ax.set_xlim(left=-0.5)
+    ax.set_xlabel("orbit (0 = the first)")
     ax.set_ylabel("attitude error [deg]")
     ax.set_yscale("log")
     ax.grid(alpha=0.3)

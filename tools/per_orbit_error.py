@@ -17,28 +17,45 @@ from pathlib import Path
 
 def per_orbit_max(csv_path: Path) -> list[float]:
     """Max att_err_deg per whole or partial orbit (index 0 = the first orbit)."""
+    return [o["max_deg"] for o in per_orbit_stats(csv_path)]
+
+
+def per_orbit_stats(csv_path: Path) -> list[dict]:
+    """Per whole or partial orbit (index 0 = the first): {orbit, t_start_s, t_end_s, max_deg,
+    mean_deg, whole}, streamed (the memory does not grow with the run)."""
     with open(csv_path, newline="") as f:
         rd = csv.reader(f)
         head = next(rd, None)
         if head is None or "u_rad" not in head or "att_err_deg" not in head:
             raise ValueError(f"{csv_path}: no u_rad / att_err_deg columns")
         iu, ie = head.index("u_rad"), head.index("att_err_deg")
-        worst: list[float] = []
+        it = head.index("t_s") if "t_s" in head else None
+        out: list[dict] = []
         u0 = prev = None
         turns = 0.0
-        for row in rd:
+        for j, row in enumerate(rd):
             u, err = float(row[iu]), float(row[ie])
+            t = float(row[it]) if it is not None else float(j)
             if prev is None:
                 u0 = prev = u
             d = u - prev
             turns += d - 2.0 * math.pi * round(d / (2.0 * math.pi))  # unwrap
             prev = u
             k = int(math.floor(turns / (2.0 * math.pi)))
-            while len(worst) <= k:
-                worst.append(-math.inf)
+            while len(out) <= k:
+                out.append({"orbit": len(out), "t_start_s": t, "t_end_s": t, "max_deg": -math.inf,
+                            "sum": 0.0, "n": 0, "whole": False})
+            o = out[k]
+            o["t_end_s"] = t
             if math.isfinite(err):
-                worst[k] = max(worst[k], err)
-    return worst
+                o["max_deg"] = max(o["max_deg"], err)
+                o["sum"] += err
+                o["n"] += 1
+    for i, o in enumerate(out):
+        o["whole"] = i + 1 < len(out)  # the last orbit is the run's partial one
+        o["mean_deg"] = o.pop("sum") / o["n"] if o["n"] else math.nan
+        o.pop("n")
+    return out
 
 
 def main(argv=None) -> int:

@@ -301,7 +301,7 @@ def longrun(r: dict) -> list:
     """Section 6: the week-long run of the default spacecraft (tools/longrun.py)."""
     b = r.get("bounded") or {}
     rows = r["per_orbit"]
-    pick = sorted({1, 2, 3, 5, 10, 20, 30, 50, 75, 100, len(rows)} & set(range(1, len(rows) + 1)))
+    pick = sorted({0, 1, 2, 3, 5, 10, 20, 30, 49, 75, 100, len(rows) - 1} & set(range(len(rows))))
     md = ["## 6. Seven days of the default spacecraft (tools/longrun.py default_7d)", "",
           f"{r['days']:.1f} days simulated in one process in {r['wall_s']:.0f} s "
           f"({r['real_time_factor'] or 0:.0f}x real time), peak RSS {r['peak_rss_mb']:.0f} MB, "
@@ -312,8 +312,8 @@ def longrun(r: dict) -> list:
           f"against the first tenth's {fmt(b.get('first_tenth_worst_deg', float('nan')))} deg: "
           f"**{'bounded' if b.get('ok') else 'GROWING'}**.", "",
           "![attitude error per orbit](longrun_error_per_orbit.png)", "",
-          "| orbit | worst [deg] | mean [deg] |", "|---|---|---|"]
-    md += [f"| {rows[k - 1]['orbit']} | {fmt(rows[k - 1]['max_deg'])} | {fmt(rows[k - 1]['mean_deg'])} |"
+          "| orbit (0 = the first) | worst [deg] | mean [deg] |", "|---|---|---|"]
+    md += [f"| {rows[k]['orbit']} | {fmt(rows[k]['max_deg'])} | {fmt(rows[k]['mean_deg'])} |"
            for k in pick]
     return md + [""]
 

@@ -15,14 +15,17 @@ import longrun  # noqa: E402
 TOOL = ROOT / "tools" / "longrun.py"
 
 
-def test_per_orbit_split_against_a_built_series():
+def test_per_orbit_split_against_a_built_series(tmp_path):
     P, dt = 5700.0, 10.0
     t = np.arange(0.0, 3.5 * P, dt)
     u = np.mod(0.3 + 2 * math.pi * t / P, 2 * math.pi)  # starts mid-turn, wraps each orbit
     att = 1.0 + np.floor(t / P)                           # orbit k (from 0) holds k + 1 ...
-    att[int(1.5 * P / dt)] = 50.0                         # ... and one spike in orbit 2
-    orbits = longrun.per_orbit(t, u, att)
-    assert [o["orbit"] for o in orbits] == [1, 2, 3]      # the half orbit at the end: left out
+    att[int(1.5 * P / dt)] = 50.0                         # ... and one spike in orbit 1
+    f = tmp_path / "sil.csv"
+    f.write_text("t_s,u_rad,att_err_deg\n" + "".join(
+        f"{float(a)!r},{float(b)!r},{float(c)!r}\n" for a, b, c in zip(t, u, att)))
+    orbits = longrun.per_orbit(f)
+    assert [o["orbit"] for o in orbits] == [0, 1, 2]      # the half orbit at the end: left out
     assert [o["max_deg"] for o in orbits] == [1.0, 50.0, 3.0]
     assert orbits[0]["t_start_s"] == 0.0 and orbits[1]["t_start_s"] == pytest.approx(P, abs=dt)
     assert orbits[2]["mean_deg"] == pytest.approx(3.0)
@@ -44,6 +47,7 @@ def test_tool_on_two_orbits(tmp_path):
     assert max(o["max_deg"] for o in res["per_orbit"]) <= c["att_err_deg"].max()
     assert res["per_orbit"][0]["max_deg"] == pytest.approx(
         c["att_err_deg"][c["t_s"] < res["per_orbit"][1]["t_start_s"]].max())
+    assert [o["orbit"] for o in res["per_orbit"]] == [0, 1, 2]
 
 
 def test_errors_are_one_line(tmp_path):
