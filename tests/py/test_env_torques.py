@@ -14,8 +14,9 @@ or the flow add to s x s = 0), so tau = c x F_total:
         (y radial) the Sun 10 deg off the orbit plane comes perpendicular to y each orbit:
         the maximum is at least ~|c| 1.233 P A = 5.8e-7 N m (bound taken at 0.4 x 9.38e-7).
   Drag: rho at the height above the WGS-84 ellipsoid, which on this polar orbit of radius
-        6921 km runs from 542.9 km (equator) to 564.2 km (pole): 6.967e-13 exp(-(h - 500 km)
-        / 63.822 km) = 3.60e-13 .. 2.58e-13 kg/m^3 (Vallado table 8-4),
+        6921 km +- 15 km (the J2 swing of the Cowell truth's radius) runs from 527.9 km
+        (equator) to 579.2 km (pole): 6.967e-13 exp(-(h - 500 km) / 63.822 km)
+        (Vallado table 8-4),
         |v_rel| between v - 0 and sqrt(v^2 + (omega_E a)^2) = 7589..7606 m/s (polar orbit),
         |F| = 1/2 rho C_d A |v|^2 sum cos, sum cos between 1 and sqrt 3; the stabilized body
         flies x along the flow, perpendicular to c, so the maximum lies between
@@ -49,7 +50,10 @@ def test_env_torques_in_hand_range(tmp_path):
     srp_hi = C * P * A * 1.990
     srp_lo = 0.4 * srp_hi
     r_eq, f = 6378.137e3, 1.0 / 298.257223563
-    h_eq, h_pole = A_ORB - r_eq, A_ORB - r_eq * (1.0 - f)
+    # the truth is a Cowell orbit started circular (osculating) at 6921 km: J2 makes the
+    # radius swing by some km (J2 R^2 / a ~ 6.3 km); the heights are taken 15 km either way
+    dr = 15e3
+    h_eq, h_pole = A_ORB - dr - r_eq, A_ORB + dr - r_eq * (1.0 - f)
     rho_hi, rho_lo = (6.967e-13 * math.exp(-(h - 500e3) / 63.822e3) for h in (h_eq, h_pole))
     v = math.sqrt(MU / A_ORB)
     q_lo, q_hi = 0.5 * rho_lo * v**2, 0.5 * rho_hi * (v**2 + (OMEGA_E * A_ORB) ** 2)
