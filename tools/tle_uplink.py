@@ -10,9 +10,23 @@ omega' = k n0 (2 - 2.5 sin^2 i), M' = n0 (1 + k sqrt(1 - e^2) (1 - 1.5 sin^2 i))
 k = 1.5 J2 (R_eq / p)^2).  SGP4's secular part has the same first-order terms with n0 = the
 Brouwer mean motion recovered from the TLE's Kozai one ("un-Kozai'd", Vallado et al. 2006,
 initl) and the TLE's e, i, Omega, omega, M: so those are handed over, with a from the Brouwer
-n through the firmware's mu (the firmware's n0 is then SGP4's).  Osculating elements would
-put the J2 short-period terms (~10 km in a) into the mean motion: kilometres of along-track
-drift per orbit.  Not carried over: drag (B*), the J3 long-period and the short-period terms.
+n through the firmware's mu (the firmware's n0 is then SGP4's), and with SGP4's J3
+long-period terms of the epoch added to e, omega and M (long_period_j3).  Osculating elements
+would put the J2 short-period terms (~10 km in a) into the mean motion: kilometres of
+along-track drift per orbit.  Not carried over: drag (B*) and the short-period terms.
+
+Measured (tle_sso's TLE, 550 km, i = 97.6 deg; the on-board model against SGP4 itself, in N):
+the J3 long-period term is the frozen-orbit eccentricity, -J3/J2 R/(2p) sin i = 1.07e-3 along
+omega = 90 deg, nearly as large as the TLE's e = 0.0012; without it the model was 16.0 km
+off at the epoch (14.8 along-track = 2 a de, 6.1 radial), 13.1 / 4.6 / 20.4 km after
+1 / 3 / 7 days.  With it: 6.1 km at the epoch (radial only: SGP4's radius carries the
+short-period J2 terms, a constant +4.5 km over the Kepler radius of the mean motion and
++-1.7 km at 2u, which the on-board model cannot hold without a wrong mean motion), 6.5 / 7.1 /
+11.4 km after 1 / 3 / 7 days.  Neither the epoch (+-0.5 s moves 3.8 km along-track, and the
+firmware's epoch is the elements' to the microsecond) nor the frame (cross-track 0.00 km at
+the epoch: node and inclination agree) contributes.  Against tle_sso's truth (Cowell from
+SGP4's state at the epoch, its own force model) add SGP4's own departure from it: 0.3 / 11 /
+75 km after 1 / 3 / 7 days, along-track (see README).
 The node is rotated from TEME into the firmware's (and plant's) N: Omega_N = Omega_TEME -
 (GMST82 - ERA) at the epoch (sim/plant/sgp4.h).
 
@@ -36,6 +50,7 @@ PARAMS_H = ROOT / "firmware" / "app" / "adcs_params.h"
 MU72_KM3_S2 = 398600.8
 RE72_KM = 6378.135
 J2_72 = 0.001082616
+J3_72 = -0.00000253881
 # The firmware's own (est_orbit.h): WGS-84 / EGM-96
 MU_FW = 3.986004418e14
 R_EQ_FW = 6378.137e3
@@ -147,11 +162,36 @@ def fw_rates(a: float, e: float, i: float) -> tuple[float, float, float]:
             n0 * (1.0 + k * math.sqrt(1.0 - e * e) * (1.0 - 1.5 * si2)))
 
 
+def long_period_j3(n: float, e: float, i: float, argp: float, ma: float) -> tuple[float, float, float]:
+    """(e, argp, M) with SGP4's J3 long-period terms added at the epoch (Vallado et al. 2006,
+    sgp4: axnl = e cos w, aynl = e sin w + aycof / (a (1 - e^2)), L += xlcof axnl / (a (1 - e^2)),
+    a in WGS-72 earth radii from the Brouwer n [rad/s]).  For a LEO the aycof term is the
+    frozen-orbit eccentricity, -J3/J2 R/(2p) sin i ~ 1e-3: 7 km of radius, 15 km along-track
+    if left out.  It varies with the perigee (weeks to months), a constant over the days the
+    on-board model is flown."""
+    xke = 60.0 / math.sqrt(RE72_KM ** 3 / MU72_KM3_S2)
+    a_er = (xke / (n * 60.0)) ** (2.0 / 3.0)
+    j3oj2 = J3_72 / J2_72
+    si, ci = math.sin(i), math.cos(i)
+    aycof = -0.5 * j3oj2 * si
+    den = 1.0 + ci if abs(1.0 + ci) > 1.5e-12 else 1.5e-12
+    xlcof = -0.25 * j3oj2 * si * (3.0 + 5.0 * ci) / den
+    temp = 1.0 / (a_er * (1.0 - e * e))
+    axnl = e * math.cos(argp)
+    aynl = e * math.sin(argp) + temp * aycof
+    lam = ma + argp + temp * xlcof * axnl
+    e2 = math.hypot(axnl, aynl)
+    w2 = math.atan2(aynl, axnl)
+    return e2, w2, lam - w2
+
+
 def uplink_elements(tle: dict, epoch_jd: float | None = None, epoch_t_s: float = 0.0) -> dict:
     """The orbit.* parameters (name without 'orbit.' -> value) for the firmware."""
     n = brouwer_mean_motion(tle["n_rev_day"], tle["ecc"], tle["inc_deg"])
     a = (MU_FW / n ** 2) ** (1.0 / 3.0)
-    e, i = tle["ecc"], math.radians(tle["inc_deg"])
+    i = math.radians(tle["inc_deg"])
+    e, argp0, ma0 = long_period_j3(n, tle["ecc"], i, math.radians(tle["argp_deg"]),
+                                   math.radians(tle["ma_deg"]))
     jd0 = tle["epoch_jd"]
     want = jd0 if epoch_jd is None else epoch_jd
     day = math.floor(want)
@@ -162,8 +202,8 @@ def uplink_elements(tle: dict, epoch_jd: float | None = None, epoch_t_s: float =
     dt = (day - math.floor(jd0)) * 86400.0 + sec - (jd0 - math.floor(jd0)) * 86400.0
     od, wd, md = fw_rates(a, e, i)
     raan = math.radians(tle["raan_deg"]) - teme_n_angle(jd0) + od * dt
-    argp = math.radians(tle["argp_deg"]) + wd * dt
-    ma = math.radians(tle["ma_deg"]) + md * dt
+    argp = argp0 + wd * dt
+    ma = ma0 + md * dt
     wrap = lambda x: math.degrees(x) % 360.0  # noqa: E731
     return {"sma_m": a, "ecc": e, "inc_deg": tle["inc_deg"], "raan_deg": wrap(raan),
             "argp_deg": wrap(argp), "ma0_deg": wrap(ma), "j2": 1,

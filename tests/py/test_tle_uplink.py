@@ -12,6 +12,8 @@ import sys
 import numpy as np
 import pytest
 from sgp4.api import WGS72, Satrec
+from sgp4.earth_gravity import wgs72
+from sgp4.io import twoline2rv
 from sgp4.propagation import gstime
 
 from conftest import BUILD, ROOT
@@ -69,7 +71,15 @@ def test_elements_are_sgp4s_mean_elements_in_N(name):
     xke = 60.0 / math.sqrt(6378.135 ** 3 / 398600.8)
     n_brouwer = xke / sat.a ** 1.5 / 60.0
     assert math.sqrt(MU / v["sma_m"] ** 3) == pytest.approx(n_brouwer, rel=2e-9)
-    assert v["ecc"] == pytest.approx(sat.ecco, abs=1e-12)
+    # e, w, M: SGP4's mean ones with its J3 long-period terms at the epoch (sat.aycof,
+    # sat.xlcof: the package's own coefficients, from its pure-python model)
+    lp = twoline2rv(l1, l2, wgs72)
+    temp = 1.0 / (sat.a * (1.0 - sat.ecco ** 2))
+    ex = sat.ecco * math.cos(sat.argpo)
+    ey = sat.ecco * math.sin(sat.argpo) + temp * lp.aycof
+    assert v["ecc"] == pytest.approx(math.hypot(ex, ey), rel=1e-8)
+    assert (v["argp_deg"] - math.degrees(math.atan2(ey, ex)) + 180) % 360 - 180 == \
+        pytest.approx(0.0, abs=1e-4)
     assert math.radians(v["inc_deg"]) == pytest.approx(sat.inclo, abs=1e-9)
     # moved to the whole second: at most 0.5 s of the secular rates
     dt = (v["epoch_jd_day"] + v["epoch_jd_frac"] - 0.5 / 86400 - jd) * 86400.0
@@ -78,7 +88,7 @@ def test_elements_are_sgp4s_mean_elements_in_N(name):
     assert abs(s - round(s)) < 1e-3
     node = math.degrees(sat.nodeo - (gstime(jd) - era(jd)))
     assert (v["raan_deg"] - node + 180) % 360 - 180 == pytest.approx(0.0, abs=1e-4 + 1e-6 * abs(dt))
-    lam = math.degrees(sat.argpo + sat.mo + n_brouwer * dt)
+    lam = math.degrees(sat.argpo + sat.mo + temp * lp.xlcof * ex + n_brouwer * dt)
     # (the J2 part of the rates over <= 0.5 s: < 1e-4 deg)
     assert (v["argp_deg"] + v["ma0_deg"] - lam + 180) % 360 - 180 == pytest.approx(0.0, abs=1e-4)
     assert v["j2"] == 1 and v["epoch_t_s"] == 0
@@ -103,6 +113,38 @@ def kepler_j2_secular(v, t_s):
     px = np.array([co * cw - so * sw * ci, so * cw + co * sw * ci, sw * si])
     qx = np.array([-co * sw - so * cw * ci, -so * sw + co * cw * ci, cw * si])
     return xp * px + yp * qx
+
+
+def sgp4_N_and_on_board(name, t_min):
+    """(SGP4's positions in N [m], the on-board model's from the tool's elements) at t_min."""
+    l1, l2 = TLES[name]
+    v = scn_values(tool(l1, l2).stdout)
+    sat = Satrec.twoline2rv(l1, l2, WGS72)
+    t_epoch = (v["epoch_jd_day"] + v["epoch_jd_frac"] - 0.5 / 86400 - sat.jdsatepoch
+               - sat.jdsatepochF) * 86400.0
+    rs, rf = [], []
+    for tm in t_min:
+        jd = sat.jdsatepoch + sat.jdsatepochF + tm / 1440.0
+        err, r, _ = sat.sgp4_tsince(float(tm))
+        assert err == 0
+        g = gstime(jd) - era(jd)
+        rs.append(1e3 * np.array([math.cos(g) * r[0] + math.sin(g) * r[1],
+                                  -math.sin(g) * r[0] + math.cos(g) * r[1], r[2]]))
+        rf.append(kepler_j2_secular(v, tm * 60.0 - t_epoch))
+    return np.array(rs), np.array(rf)
+
+
+@pytest.mark.parametrize("name,tol_km", [("sso", 7.0), ("iss", 7.0)])
+def test_on_board_model_at_the_epoch_lacks_only_short_period_terms(name, tol_km):
+    """Over the first orbit the on-board model is off SGP4 by the J2 short-period terms only
+    (sso: 6.1 km, radial: SGP4's mean radius is 4.5 km above the Kepler one of its mean
+    motion, plus the 2u term).  Handing SGP4's Brouwer e, w, M without its J3 long-period
+    terms (the frozen eccentricity, 1.07e-3 here) was 16 km off at the epoch (14.8 km
+    along-track, 2 a de)."""
+    rs, rf = sgp4_N_and_on_board(name, np.linspace(0.0, 100.0, 41))
+    worst = np.linalg.norm(rs - rf, axis=1).max()
+    print(f"{name}: first orbit, on-board model vs SGP4: max {worst / 1e3:.2f} km")
+    assert worst < tol_km * 1e3
 
 
 @pytest.mark.parametrize("name,tol_km", [("sso", 25.0), ("iss", 25.0), ("eccentric", 25.0)])
