@@ -7,6 +7,8 @@ UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
 $(BUILD)/gen/golden_%.h: tools/golden/gen_%.py
 	@mkdir -p $(@D)
 	$(VENV_PY) $< > $@.tmp && mv $@.tmp $@
+# gen_est_mekf.py takes its orbit and sun from gen_est_orbit.py
+$(BUILD)/gen/golden_est_mekf.h: tools/golden/gen_est_orbit.py
 
 define UNIT_RULE
 $(BUILD)/$(1)/tests/$(2): $(BUILD)/$(1)/obj/tests/unit/$(2).o $(BUILD)/$(1)/obj/tests/unit/check_main.o \

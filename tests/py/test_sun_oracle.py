@@ -4,9 +4,11 @@ DE421 from the skyfield-data package, loaded offline from its local file).
 
 Truth: skyfield's apparent geocentric Sun (light time, annual aberration, deflection) in the
 ITRS without polar motion, rotated back by the Earth rotation angle: N = R3(-ERA) E, the
-plant's N (equator of date, x at the CIO, E = R3(ERA) N).  The firmware's est_sun gives
-mean equator and equinox of date axes, compared there (its ephemeris error) and in N (what
-its use with ERA costs: the equinox-CIO offset, 0.36 deg in 2026).  The plant's dates are UTC."""
+plant's N (equator of date, x at the CIO, E = R3(ERA) N), which is also the firmware's (it
+rotates its field into N by its ERA).  The firmware's est_sun almanac in its mean equator and
+equinox of date axes is compared there (its ephemeris error); its est_sun_dir_N, the almanac
+rotated by GMST - ERA, in N (the reference the estimator uses); taking the equinox-of-date
+vector as N would cost the equinox-CIO offset (0.36 deg in 2026).  The plant's dates are UTC."""
 import datetime as dt
 import subprocess
 import warnings
@@ -56,6 +58,20 @@ def oracle(cal):
     return unit(n), unit(mod), np.linalg.norm(g, axis=0)
 
 
+def gmst_minus_era(cal):
+    """skyfield's GMST - ERA [rad] (its IERS 2000 GMST less its ERA, both from UT1), wrapped."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        import skyfield_data
+        from skyfield.api import Loader
+        from skyfield.earthlib import earth_rotation_angle
+        ts = Loader(skyfield_data.get_skyfield_data_path()).timescale(builtin=True)
+        t = ts.utc([c.year for c in cal], [c.month for c in cal], [c.day for c in cal],
+                   [c.hour for c in cal], [c.minute for c in cal], [c.second for c in cal])
+        turns = t.gmst / 24.0 - earth_rotation_angle(t.whole, t.ut1_fraction)
+    return 2.0 * np.pi * ((turns + 0.5) % 1.0 - 0.5)
+
+
 def ours(jd):
     p = subprocess.run([str(PRINT), *[repr(float(j)) for j in jd]], capture_output=True,
                        text=True, timeout=60)
@@ -91,17 +107,32 @@ def test_models_2026_2030():
     e_old = angle(o[:, 4:7], n) / ARCSEC
     e_old_mod = angle(o[:, 7:10], mod) / ARCSEC
     e_fw_mod = angle(o[:, 10:13], mod) / ARCSEC
-    e_fw_n = angle(o[:, 10:13], n) / ARCSEC
+    e_fw_eqx_as_n = angle(o[:, 10:13], n) / ARCSEC
+    e_fw_n = angle(o[:, 14:17], n) / ARCSEC
     for name, e in (("precise (N)", e_new), ("plant almanac (N)", e_old),
                     ("plant almanac (mean of date)", e_old_mod),
                     ("firmware est_sun (mean of date)", e_fw_mod),
-                    ("firmware est_sun taken as N", e_fw_n)):
+                    ("firmware est_sun_dir_N (N)", e_fw_n),
+                    ("firmware mean-of-date vector taken as N", e_fw_eqx_as_n)):
         print(f"2026-2030 {name}: max {e.max():.2f}\" = {e.max() / 3600:.5f} deg, "
               f"rms {np.sqrt(np.mean(e**2)):.2f}\"")
     assert e_new.max() < 3.6
     assert e_old.max() < 0.01 * 3600 * 1.5  # the Almanac's stated ~0.01 deg
     assert e_fw_mod.max() < 0.01 * 3600 * 1.5
-    assert e_fw_n.max() > 0.3 * 3600  # the equinox-CIO offset dominates
+    assert e_fw_n.max() < 0.011 * 3600  # the reference the MEKF uses, in its N
+    assert e_fw_eqx_as_n.max() > 0.3 * 3600  # without the rotation: the equinox-CIO offset
+
+
+def test_firmware_gmst_minus_era_2000_2100():
+    """The firmware's float GMST - ERA (the rotation from its almanac's axes into N) against
+    skyfield's; 1" = 4.8e-6 rad would be 3e-4 deg on the sun reference."""
+    cal, jd = dates(2000, 2100, 500, 3)
+    d_fw = ours(jd)[:, 17]
+    d_sf = gmst_minus_era(cal)
+    err = np.abs(d_fw - d_sf) / ARCSEC
+    print(f"GMST - ERA 2000-2100: firmware vs skyfield max {err.max():.2e}\" "
+          f"(value {d_sf.min() / ARCSEC:.1f}..{d_sf.max() / ARCSEC:.1f}\")")
+    assert err.max() < 0.01
 
 
 R_E = 6371.0e3        # the plant's spherical Earth (EARTH_R_MEAN_M)

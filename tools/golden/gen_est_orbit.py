@@ -3,7 +3,8 @@
 
 Independent double-precision (numpy) implementation of the same physics: Kepler's
 equation solved to 1e-15, J2 secular rates, IERS 2003 Earth rotation angle, the orbital
-frame O, and the Astronomical Almanac low-precision sun.  The element values are
+frame O, and the Astronomical Almanac low-precision sun (in its equinox of date axes and
+rotated into N by the IERS 2003 GMST - ERA).  The element values are
 rounded to float32 first, so the test measures only the error of the on-board float
 arithmetic, not the rounding of the uploaded elements.  Also imported by gen_est_mekf.py.
 """
@@ -91,13 +92,27 @@ def dcm_EN(theta):
     return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def sun_N(t_j2000_us):
+def sun_eqx(t_j2000_us):
+    """The Almanac's sun in mean equator and equinox of date."""
     d = t_j2000_us / US_PER_DAY
     L = math.radians((280.460 + 0.9856474 * d) % 360)
     g = math.radians((357.528 + 0.9856003 * d) % 360)
     lam = L + math.radians(1.915) * math.sin(g) + math.radians(0.020) * math.sin(2 * g)
     eps = math.radians(23.439 - 4e-7 * d)
     return np.array([math.cos(lam), math.cos(eps) * math.sin(lam), math.sin(eps) * math.sin(lam)])
+
+
+def gmst_minus_era(t_j2000_us):
+    """IERS Conventions 2003 eq. 5.32 (all terms) [rad]: the equinox's angle east of the CIO."""
+    t = t_j2000_us / US_PER_DAY / 36525.0
+    arcsec = 0.014506 + t * (4612.156534 + t * (1.3915817 + t * (-0.00000044 - t * 0.000029956)))
+    return math.radians(arcsec / 3600.0)
+
+
+def sun_N(t_j2000_us):
+    """The sun in N (equator of date, x at the CIO the ERA starts from, as the field is):
+    the equinox-of-date direction's right ascension less GMST - ERA."""
+    return dcm_EN(gmst_minus_era(t_j2000_us)) @ sun_eqx(t_j2000_us)
 
 
 def arr(name, a):
@@ -157,7 +172,9 @@ def main():
     sun_t = [int(k * 97.3 * US_PER_DAY + k * 3_600_000_123) for k in range(-10, 135)]
     print(f"#define GOLDEN_SUN_N {len(sun_t)}")
     print("static const int64_t golden_sun_t_us[] = {" + ", ".join(f"{t}LL" for t in sun_t) + "};")
+    print(arr("golden_sun_eqx", [sun_eqx(t) for t in sun_t]))
     print(arr("golden_sun_N", [sun_N(t) for t in sun_t]))
+    print(arr("golden_sun_gmst_minus_era", [[gmst_minus_era(t)] for t in sun_t]))
     print("#endif")
 
 

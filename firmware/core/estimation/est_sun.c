@@ -28,7 +28,7 @@ static float mean_rate_deg(float rate_hi, float rate_lo, int64_t days)
     return wrap360(red + p.lo + rate_lo * d);
 }
 
-Vec3f est_sun_dir_N(int64_t t_j2000_us)
+Vec3f est_sun_dir_equinox_of_date(int64_t t_j2000_us)
 {
     /* Days since J2000 split into whole days (exact in int64) and a fraction so that the
      * ~1 deg/day rates are reduced before the float sum loses resolution. */
@@ -44,6 +44,26 @@ Vec3f est_sun_dir_N(int64_t t_j2000_us)
     float eps = (23.439f - 4.0e-7f * d) * DEG_F;
     float cl = cosf(lam), sl = sinf(lam);
     return v3_make(cl, cosf(eps) * sl, sinf(eps) * sl);
+}
+
+float est_sun_gmst_minus_era(int64_t t_j2000_us)
+{
+    /* IERS Conventions 2003 eq. 5.32 to T^2 (T^3, T^4: < 4e-5" before 2100), T in Julian
+     * centuries; float's relative 6e-8 of the ~1200" (2026) is 7e-5". */
+    float t = est_i64_to_f(t_j2000_us) * (1.0f / (36525.0f * 8.64e10f));
+    return (0.014506f + t * (4612.156534f + t * 1.3915817f)) * (DEG_F / 3600.0f);
+}
+
+Vec3f est_sun_dir_N(int64_t t_j2000_us)
+{
+    Vec3f e = est_sun_dir_equinox_of_date(t_j2000_us);
+    /* N's x axis (the CIO, where est_earth_rotation_angle() starts) lies GMST - ERA east of
+     * the equinox: right ascensions shift by -(GMST - ERA).  d <= 0.0078 rad before 2035
+     * (0.022 in 2100): sin and cos by their series to d^3 and d^2 (error d^4/24 < 1e-8). */
+    float d = est_sun_gmst_minus_era(t_j2000_us);
+    float d2 = d * d;
+    float c = 1.0f - 0.5f * d2, sn = d * (1.0f - d2 * (1.0f / 6.0f));
+    return v3_make(c * e.v[0] + sn * e.v[1], c * e.v[1] - sn * e.v[0], e.v[2]);
 }
 
 bool est_sun_eclipse(Vec3f r_N_m, Vec3f s_N_unit)
