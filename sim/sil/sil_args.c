@@ -40,6 +40,9 @@ static void usage(FILE *f, const char *prog, int single)
     if (!single) fprintf(f, "  --lcm-url URL      LCM provider (default: LCM's default udpm)\n");
     else
         fprintf(f, "  --tlm-every N      firmware telemetry every N cycles (10)\n"
+                   "  --transport T      memq (LCM memq://, default) or direct (no message bus:\n"
+                   "                     the plant calls the firmware's cycle; same outputs;\n"
+                   "                     not with --can)\n"
                    "  --no-helpers       no helper processes on the second core (knots ahead,\n"
                    "                     file writer): for many runs in parallel; same outputs\n"
                    "  --command-mode T:MODE  ground-command firmware mode MODE (0..4 or SAFE,\n"
@@ -111,6 +114,7 @@ static const OptDef OPTS[] = {
     {"--name", FOR_ALL, A_STR, F(opt.scenario), 0, 0},
     {"--lcm-url", FOR_PLANT, A_STR, F(lcm_url), 0, 0},
     {"--plan", FOR_SINGLE, A_STR, F(plan_path), 0, 0},
+    {"--transport", FOR_SINGLE, A_STR, F(opt.transport), 0, 0},
     {"--fw-stats", FOR_SINGLE, A_STR, F(fw_stats_path), 0, 0},
     {"--command-mode", FOR_SINGLE, A_GROUND_CMD, 0, 0, 0},
     {"--command-params", FOR_SINGLE, A_GROUND_PARAMS, 0, 0, 0},
@@ -276,5 +280,12 @@ int sil_args_parse(SilArgs *a, int argc, char **argv, const char *prog, int sing
         fprintf(stderr, "%s: --scenario FILE is required\n", prog);
         return SIL_EXIT_USAGE;
     }
+    if (single && strcmp(a->opt.transport, "memq") != 0 &&
+        strcmp(a->opt.transport, "direct") != 0) {
+        fprintf(stderr, "%s: --transport wants memq or direct, got '%s'\n", prog,
+                a->opt.transport);
+        return SIL_EXIT_USAGE;
+    }
+    a->lp.memq = single && strcmp(a->opt.transport, "memq") == 0;
     return -1;
 }

@@ -2,6 +2,7 @@
 #include "sil/sil_lockstep.h"
 
 #include <poll.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -23,6 +24,8 @@ void sil_lockstep_params_default(SilLockstepParams *p)
     p->first_timeout_s = 20.0;
     p->memq = 0;
     p->answers_published = NULL;
+    p->direct = NULL;
+    p->direct_ctx = NULL;
     p->stop_pending = NULL;
     p->run_id = 0;
 }
@@ -67,6 +70,15 @@ static void on_answer(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     }
 }
 
+void sil_lockstep_answer(SilLockstep *ls, const void *data, int len)
+{
+    lcm_recv_buf_t rb;
+    memset(&rb, 0, sizeof rb);
+    rb.data = (void *)(uintptr_t)data;
+    rb.data_size = (uint32_t)len;
+    on_answer(&rb, SIL_CH_CYCLE, ls);
+}
+
 int sil_lockstep_init(SilLockstep *ls, lcm_t *lcm, const SilLockstepParams *p, char *err,
                       size_t errlen)
 {
@@ -79,6 +91,7 @@ int sil_lockstep_init(SilLockstep *ls, lcm_t *lcm, const SilLockstepParams *p, c
         snprintf(err, errlen, "lockstep: retry_ms must be >= 1 and timeouts > 0");
         return -1;
     }
+    if (p->direct) return 0; /* no bus: nothing to subscribe to */
     ls->sub = host_lcm_deep(lcm_subscribe(lcm, SIL_CH_CYCLE, on_answer, ls));
     if (!ls->sub) {
         snprintf(err, errlen, "lockstep: cannot subscribe to %s", SIL_CH_CYCLE);
@@ -126,7 +139,9 @@ int sil_lockstep_publish(SilLockstep *ls, const adcs_sensor_sample_t *s_in, char
     ls->have_answer = 0;
     ls->aux_seen = 0;
     ls->sample_delivered = 0;
-    lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)ls->sample_len);
+    /* direct: delivered in sil_lockstep_wait, after the caller logged the sample */
+    if (!ls->p.direct)
+        lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)ls->sample_len);
     return SIL_EXIT_OK;
 }
 
@@ -162,6 +177,18 @@ int sil_lockstep_wait(SilLockstep *ls, const adcs_sensor_sample_t *s,
     double t_start = -1.0, t_pub = 0.0; /* wall clock read only when an answer is late */
     unsigned tries = 0;
 
+    if (ls->p.direct) {
+        /* The firmware's cycle runs in this call; its messages reach the plant within it. */
+        ls->p.direct(ls->p.direct_ctx, ls->sample_raw, ls->sample_len);
+        if (ls->protocol_error_seq >= 0 || !answer_complete(ls)) {
+            snprintf(err, errlen, "lockstep: the in-process firmware gave no answer to seq %d "
+                     "(t = %.3f s)", (int)s->seq, 1e-6 * (double)s->t_us);
+            return SIL_EXIT_PROTOCOL;
+        }
+        ls->n_exchanges++;
+        *out = ls->answer;
+        return SIL_EXIT_OK;
+    }
     for (;;) {
         /* Fast path: the answer usually arrives within one handle call, and no clock is read. */
         int rc = memq_handle(ls);
@@ -223,6 +250,10 @@ void sil_lockstep_send_end(SilLockstep *ls, int64_t t_us, int32_t seq)
     s.flags = ADCS_SENSOR_SAMPLE_T_FLAG_END;
     s.run_id = ls->p.run_id;
     int n = adcs_sensor_sample_t_encode(ls->sample_raw, 0, (int)sizeof ls->sample_raw, &s);
+    if (ls->p.direct) {
+        if (n > 0) ls->p.direct(ls->p.direct_ctx, ls->sample_raw, n);
+        return;
+    }
     /* UDP may drop one; the firmware also has its own silence watchdog. */
     for (int i = 0; i < 3 && n > 0; i++)
         lcm_publish(ls->lcm, SIL_CH_SENSORS, ls->sample_raw, (unsigned)n);

@@ -28,6 +28,10 @@ typedef struct {
     const uint32_t *answers_published; /**< memq, optional: the in-process firmware's
                                  count of answers it published; while it is ahead of the
                                  answers dispatched to us, one is queued: no poll() either */
+    void (*direct)(void *ctx, const void *data, int len); /**< direct transport (no LCM):
+                                 hands the encoded sample to the in-process firmware, whose
+                                 answer comes back through sil_lockstep_answer() */
+    void  *direct_ctx;
     int  (*stop_pending)(void); /**< optional: the stop signal pending (0 = none), asked
                                  while an answer is late -- a hung firmware must not keep a
                                  Ctrl-C waiting for the timeout (the caller blocks SIGINT) */
@@ -75,6 +79,8 @@ int  sil_lockstep_wait(SilLockstep *ls, const adcs_sensor_sample_t *s,
 void sil_lockstep_send_end(SilLockstep *ls, int64_t t_us, int32_t seq);
 /** For the CAN frame path: call once per frame received for the cycle in flight. */
 void sil_lockstep_note_frame(SilLockstep *ls, int32_t seq);
+/** Direct transport: an encoded answer from the in-process firmware. */
+void sil_lockstep_answer(SilLockstep *ls, const void *data, int len);
 /** Wall clock [s], monotonic. */
 double sil_wall_s(void);
 

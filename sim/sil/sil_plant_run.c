@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -250,7 +251,7 @@ static void record_truth(lcm_t *lcm, const SilRunOptions *opt, SilLog *log, long
     truth->t_us = t_us;
     int n = adcs_truth_t_encode(truth_raw, 0, (int)sizeof truth_raw, truth);
     if (n > 0) {
-        if (opt->transport && strcmp(opt->transport, "memq") != 0)
+        if (lcm && opt->transport && strcmp(opt->transport, "memq") != 0)
             lcm_publish(lcm, SIL_CH_TRUTH, truth_raw, (unsigned)n); /* live view */
         sil_log_write(log, t_us, SIL_CH_TRUTH, truth_raw, n);
     }
@@ -341,9 +342,16 @@ static int run_setup(RunCtx *c, const SilLockstepParams *lp, char *err, size_t e
     }
     c->ready = 1;
     c->rctx = (RecordCtx){&c->log, &c->t_now_us, lp->run_id, c->st, &c->log_exchange};
-    /* Also without a log: every message on the run's channels is checked and counted. */
-    c->rsub = host_lcm_deep(lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx));
-    if (c->opt->can) {
+    /* Also without a log: every message on the run's channels is checked and counted (the
+     * direct transport: sil_plant_run_receive). */
+    if (c->lcm)
+        c->rsub = host_lcm_deep(lcm_subscribe(c->lcm, SIL_CH_RECORD_RE, on_record, &c->rctx));
+    if (c->opt->can && !c->lcm) {
+        snprintf(err, errlen, "--can needs a message bus (the TCU model's frames): not with "
+                              "the direct transport");
+        status = SIL_EXIT_USAGE;
+        c->n_cycles_run = 0;
+    } else if (c->opt->can) {
         if (silp_can_attach(c->lcm, lp->run_id, err, errlen) != 0) {
             status = SIL_EXIT_USAGE;
             c->n_cycles_run = 0;
@@ -476,6 +484,23 @@ static int run_finish(RunCtx *c, long k, int status, double t0, char *err, size_
     return status;
 }
 
+static RunCtx *g_direct_run; /* the run the direct transport's messages belong to */
+
+void sil_plant_run_receive(const char *channel, const void *data, unsigned len)
+{
+    RunCtx *c = g_direct_run;
+    if (!c || !c->ready) return;
+    if (strcmp(channel, SIL_CH_CYCLE) == 0) {
+        sil_lockstep_answer(c->ls, data, (int)len);
+        return;
+    }
+    lcm_recv_buf_t rb;
+    memset(&rb, 0, sizeof rb);
+    rb.data = (void *)(uintptr_t)data;
+    rb.data_size = len;
+    on_record(&rb, channel, &c->rctx);
+}
+
 int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *lp,
                   const SilRunOptions *opt, volatile int *stop, SilRunStats *st, char *err,
                   size_t errlen)
@@ -494,6 +519,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
 
     int status = run_setup(&c, lp, err, errlen);
     if (!c.ready) return status;
+    g_direct_run = lcm ? NULL : &c;
     sigset_t stop_sigs, old_mask;
     sigemptyset(&stop_sigs);
     sigaddset(&stop_sigs, SIGINT);
@@ -530,6 +556,7 @@ int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *
         if (opt->progress && (k & 1023) == 0) progress_line(run, c.t_now_us + c.period_us, t0, &t_next_progress);
     }
     status = run_finish(&c, k, status, t0, err, errlen);
+    g_direct_run = NULL;
     if (masked) sigprocmask(SIG_SETMASK, &old_mask, NULL); /* a pending signal runs its handler */
     return status;
 }

@@ -16,7 +16,7 @@
 typedef struct {
     const char *out_dir;     /**< sil_sim.lcmlog, sil.csv, run_stats.json go here; NULL = none */
     const char *scenario;    /**< name for the stats file */
-    const char *transport;   /**< "udpm" or "memq" */
+    const char *transport;   /**< "udpm", "memq" or "direct" (adcs_sil1: no bus, lcm NULL) */
     int         csv_every;   /**< CSV row (and truth message) every N cycles */
     int         progress;    /**< progress lines on stderr */
     int         sim_log;     /**< write the sim-time LCM log */
@@ -58,6 +58,10 @@ enum { SIL_REJ_CYCLE, SIL_REJ_EVENT, SIL_REJ_TLM, SIL_REJ_CAN };
  *  wait or write is ever interrupted); one pending, or *stop set, stops it at that cycle
  *  boundary with SIL_EXIT_SIGNAL, *stop = the signal and the outputs complete up to the last
  *  whole cycle.  The caller's handler runs when the mask is restored, before the return. */
+/** Direct transport (lcm NULL in sil_plant_run): a message of the in-process firmware (its
+ *  answer, events, telemetry), in the order a bus would deliver them. */
+void sil_plant_run_receive(const char *channel, const void *data, unsigned len);
+
 int sil_plant_run(lcm_t *lcm, const SilRunParams *run, const SilLockstepParams *lp,
                   const SilRunOptions *opt, volatile int *stop, SilRunStats *st, char *err,
                   size_t errlen);

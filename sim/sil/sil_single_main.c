@@ -1,6 +1,9 @@
 /* adcs_sil1: plant and firmware in one process, lockstep over LCM's memq:// provider.
  * Same plant loop (sil_plant_run.c) and same firmware link (firmware/bsp/host/host_link.c)
- * as the two-process run: the firmware's handler runs inside the plant's lcm_handle call. */
+ * as the two-process run: the firmware's handler runs inside the plant's lcm_handle call.
+ * --transport direct: no bus at all; the lockstep hands each encoded sample to the link
+ * (host_link_deliver) and the link's messages go straight to the plant's receiver, in the
+ * order memq would dispatch them: the same sil.csv and sil_sim.lcmlog. */
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -11,9 +14,22 @@
 #include "bsp/host/host_link.h"
 #include "bsp/host/host_signal.h"
 #include "sil/sil_args.h"
+#include "sil/sil_plant_run.h"
 #include "sil/sil_proto.h"
 
 static volatile int g_stop;
+
+/* The direct transport's two ends. */
+static void direct_to_fw(void *ctx, const void *data, int len)
+{
+    host_link_deliver(ctx, data, len);
+}
+
+static void direct_to_plant(void *ctx, const char *channel, const void *data, unsigned len)
+{
+    (void)ctx;
+    sil_plant_run_receive(channel, data, len);
+}
 static void on_signal(int sig) { g_stop = sig; }
 
 int main(int argc, char **argv)
@@ -76,13 +92,26 @@ int main(int argc, char **argv)
      * itself, with the same results, so a failure costs speed only. */
     if (a.helpers && silp_field_ahead(err, sizeof err) != 0)
         fprintf(stderr, "adcs_sil1: warning: %s (continuing without it)\n", err);
-    lcm_t *lcm = lcm_create("memq://");
+    const int direct = strcmp(a.opt.transport, "direct") == 0;
+    if (direct && a.opt.can) {
+        fprintf(stderr, "adcs_sil1: --can needs the memq transport (the TCU model's frames "
+                        "travel on the bus)\n");
+        fwb_close();
+        silp_close();
+        return SIL_EXIT_USAGE;
+    }
+    lcm_t *lcm = direct ? NULL : lcm_create("memq://");
     static HostLink hl;
-    if (!lcm || host_link_init(&hl, lcm, a.tlm_every) != 0) {
+    if ((!direct && !lcm) || host_link_init(&hl, lcm, a.tlm_every) != 0) {
         fprintf(stderr, "adcs_sil1: cannot create the memq:// LCM instance\n");
         return SIL_EXIT_FAIL;
     }
     hl.run_id = a.lp.run_id; /* both sides of the lockstep: one run, one id */
+    if (direct) {
+        hl.publish = direct_to_plant;
+        a.lp.direct = direct_to_fw;
+        a.lp.direct_ctx = &hl;
+    }
     if (a.opt.can && host_can_attach(&hl, err, sizeof err) != 0) {
         fprintf(stderr, "adcs_sil1: CAN: %s\n", err);
         return SIL_EXIT_FAIL;
@@ -112,7 +141,7 @@ int main(int argc, char **argv)
     host_can_detach(&hl);
     host_link_fini(&hl);
     silp_close(); /* before lcm_destroy: the TCU endpoint unsubscribes */
-    lcm_destroy(lcm);
+    if (lcm) lcm_destroy(lcm);
     fwb_close();
     if (rc == SIL_EXIT_SIGNAL && g_stop) rc = host_signal_exit_status(g_stop);
     return rc;

@@ -11,6 +11,14 @@
 #include "bsp/host/fw_backend.h"
 #include "bsp/host/lcm_queue.h"
 
+/* Over the link's LCM instance, or to the direct transport's receiver (adcs_sil1
+ * --transport direct: the plant's, called in the order the bus would have delivered). */
+static void link_publish(HostLink *hl, const char *channel, const void *data, unsigned len)
+{
+    if (hl->publish) hl->publish(hl->publish_ctx, channel, data, len);
+    else lcm_publish(hl->lcm, channel, data, len);
+}
+
 static void publish_event(HostLink *hl, const AdcsSensorInput *in, uint8_t from, uint8_t to)
 {
     static uint8_t buf[HOST_MSG_MAX];
@@ -32,7 +40,7 @@ static void publish_event(HostLink *hl, const AdcsSensorInput *in, uint8_t from,
     ev.arg2 = reason;
     ev.text = text;
     int n = adcs_event_t_encode(buf, 0, (int)sizeof buf, &ev);
-    if (n > 0) lcm_publish(hl->lcm, HOST_CH_EVENT, buf, (unsigned)n);
+    if (n > 0) link_publish(hl, HOST_CH_EVENT, buf, (unsigned)n);
 }
 
 static void publish_tlm(HostLink *hl, const AdcsSensorInput *in, const AdcsCycleOutput *out)
@@ -52,7 +60,7 @@ static void publish_tlm(HostLink *hl, const AdcsSensorInput *in, const AdcsCycle
     t.n_gap = hl->n_gap;
     fwb_health(t.counters, &reason);
     int n = adcs_telemetry_t_encode(buf, 0, (int)sizeof buf, &t);
-    if (n > 0) lcm_publish(hl->lcm, HOST_CH_TLM, buf, (unsigned)n);
+    if (n > 0) link_publish(hl, HOST_CH_TLM, buf, (unsigned)n);
 }
 
 static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
@@ -102,7 +110,7 @@ static void run_cycle(HostLink *hl, const adcs_sensor_sample_t *s)
 
 static void publish_answer(HostLink *hl)
 {
-    lcm_publish(hl->lcm, HOST_CH_CYCLE, hl->answer_raw, (unsigned)hl->answer_len);
+    link_publish(hl, HOST_CH_CYCLE, hl->answer_raw, (unsigned)hl->answer_len);
     hl->n_answers_published++;
 }
 
@@ -114,14 +122,12 @@ int32_t host_link_rejected(const HostLink *hl)
     return (int32_t)n;
 }
 
-static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+void host_link_deliver(HostLink *hl, const void *data, int len)
 {
-    HostLink *hl = user;
     adcs_sensor_sample_t msg;
     const adcs_sensor_sample_t *s = &msg;
-    (void)channel;
     hl->cycles_since_poll++;
-    if (adcs_sensor_sample_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
+    if (adcs_sensor_sample_t_decode(data, 0, len, &msg) < 0) {
         hl->n_undecodable++;
         return;
     }
@@ -156,12 +162,19 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     if (hl->answer_len > 0) publish_answer(hl);
 }
 
+static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)channel;
+    host_link_deliver(user, rbuf->data, (int)rbuf->data_size);
+}
+
 int host_link_init(HostLink *hl, lcm_t *lcm, int32_t tlm_every)
 {
     memset(hl, 0, sizeof *hl);
     hl->lcm = lcm;
     hl->tlm_every = tlm_every;
     hl->last_seq = -1;
+    if (lcm == NULL) return 0; /* direct transport: host_link_deliver, publish */
     hl->sub = host_lcm_deep(lcm_subscribe(lcm, HOST_CH_SENSORS, on_sample, hl));
     return hl->sub ? 0 : -1;
 }

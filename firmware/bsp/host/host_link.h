@@ -65,9 +65,17 @@ typedef struct {
     double   fw_wall_s;        /**< [s] wall time inside fwb_cycle (benchmark only; measured
                                     on every HOST_TIMING_EVERY-th cycle and scaled) */
     lcm_subscription_t *sub;
+    /* Direct transport (adcs_sil1 --transport direct): no LCM instance; the plant hands each
+     * sample to host_link_deliver and every message the link sends goes to publish, in the
+     * order a bus would deliver it (event, telemetry, answer). */
+    void   (*publish)(void *ctx, const char *channel, const void *data, unsigned len);
+    void    *publish_ctx;
 } HostLink;
 
+/** lcm NULL: the direct transport (no subscription; set publish before the first sample). */
 int  host_link_init(HostLink *hl, lcm_t *lcm, int32_t tlm_every);
+/** One encoded sample, as the sensor channel's handler takes it (direct transport). */
+void host_link_deliver(HostLink *hl, const void *data, int len);
 /** Every message this link rejected: samples (n_foreign + n_undecodable) and CAN frames;
  *  reported to the plant in each answer (cycle_output_t.n_rejected). */
 int32_t host_link_rejected(const HostLink *hl);
