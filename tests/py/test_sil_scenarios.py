@@ -203,8 +203,18 @@ def test_can_run_with_a_late_firmware_matches_the_single_process_run(tmp_path):
                         "--duration-s", "30", "--can"], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 0, r.stderr
-    for name in ("sil.csv", "sil_sim.lcmlog"):
-        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+    assert (a / "sil.csv").read_bytes() == (b / "sil.csv").read_bytes()
+    # The sim log too, byte for byte, but for the telemetry's n_repeat: when the firmware
+    # subscribes in the middle of the re-publishes it may get sample 0 twice and answer the
+    # second from its cache, and n_repeat honestly counts that (seen 2 in 25 loaded runs).
+    def events(d):
+        out = []
+        for t, ch, m in su.read_log(d / "sil_sim.lcmlog"):
+            if ch == "ADCS_TLM":
+                m.n_repeat = 0
+            out.append((t, ch, m if isinstance(m, bytes) else m.encode()))
+        return out
+    assert events(a) == events(b)
 
 
 def test_truth_attitude_reaches_the_firmware(tmp_path):
