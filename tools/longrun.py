@@ -4,7 +4,8 @@
   tools/longrun.py [SCENARIO] [--duration-s S] [--out DIR] [--csv-every N]
 
 Runs SCENARIO (default: default_7d, the default spacecraft for 7 days) through
-tools/sil_run.py --single-process without the sim log, then splits sil.csv into orbits by the
+tools/sil_run.py --single-process --direct (no message bus: the same bytes as memq) without
+the sim log, then splits sil.csv into orbits by the
 argument of latitude (one orbit = one turn of u from the first row) and writes to DIR
 (default out/longrun-<scenario>/):
   longrun.json          wall time, peak RSS of the run, per orbit the worst and the mean
@@ -44,7 +45,7 @@ def run(args):
     import numpy as np
     out = Path(args.out) if args.out else ROOT / "out" / f"longrun-{Path(args.scenario).stem}"
     cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), args.scenario, "--build",
-           str(args.build), "--single-process", "--no-sim-log", "--no-plots", "--quiet",
+           str(args.build), "--single-process", "--direct", "--no-sim-log", "--no-plots", "--quiet",
            "--csv-every", str(args.csv_every), "--out", str(out)]
     if args.duration_s is not None:
         cmd += ["--duration-s", str(args.duration_s)]

@@ -317,6 +317,8 @@ def run_processes(args, name, scn, out, bins):
         common += ["--truth-attitude"]
     if args.no_sim_log:
         common += ["--no-sim-log"]
+    if args.direct:
+        common += ["--transport", "direct"]
     if args.no_helpers and args.single_process:
         common += ["--no-helpers"]
     ground = ground_args(args, out)
@@ -674,6 +676,10 @@ def main(argv=None):
                     help="fail when the firmware does not answer within S s (default 5)")
     ap.add_argument("--single-process", action="store_true",
                     help="plant and firmware in one process over memq:// (no live log)")
+    ap.add_argument("--direct", action="store_true",
+                    help="single process with no message bus between plant and firmware "
+                         "(adcs_sil1 --transport direct: the same bytes as memq, ~1.9x as "
+                         "fast; not with --can)")
     ap.add_argument("--no-helpers", action="store_true",
                     help="single process: no helper processes on the second core (orbit/field "
                          "knots ahead, file writer); for many runs in parallel, same outputs")
@@ -741,7 +747,7 @@ def main(argv=None):
 
 
 def transport_name(args):
-    t = "pil-netduinoplus2" if args.pil else "memq" if args.single_process else (
+    t = "pil-netduinoplus2" if args.pil else "direct" if args.direct else "memq" if args.single_process else (
         "udpm-host-net" if args.host_net else "udpm-netns")
     if args.can:
         t += "+can"
@@ -860,6 +866,8 @@ def run_checked(args, argv):
         raise SilError("--csv-every must be >= 1", 2)
     if args.sim_log_every < 1:
         raise SilError("--sim-log-every must be >= 1", 2)
+    if args.direct and (not args.single_process or args.can or args.pil):
+        raise SilError("--direct needs --single-process and no --can / --pil", 2)
     name, scn = resolve_scenario(args.scenario)
     if args.pil_reset_at_s is not None and not args.pil:
         raise SilError("--pil-reset-at-s needs --pil", 2)

@@ -51,3 +51,21 @@ def test_direct_refuses_can_and_unknown_transports(tmp_path):
     assert r.returncode == 2 and "--can needs the memq transport" in r.stderr
     r = sil1("--transport", "udpm", "--scenario", SCN / "default.scn", "--check")
     assert r.returncode == 2 and "--transport wants memq or direct" in r.stderr
+
+
+def test_runner_direct_equals_memq_and_refuses_what_it_cannot_do(tmp_path):
+    """tools/sil_run.py --direct (tools/longrun.py's transport): the memq run's outputs, the
+    transport named in summary.json; with --can or two processes a one-line refusal."""
+    outs = {}
+    for name, extra in (("memq", []), ("direct", ["--direct"])):
+        r = su.sil_run("--single-process", *extra, "--out", tmp_path / name, "--duration-s",
+                       600, "--no-plots", "default")
+        assert r.returncode == 0, r.stderr
+        outs[name] = tmp_path / name
+    for f in ("sil.csv", "sil_sim.lcmlog"):
+        assert (outs["direct"] / f).read_bytes() == (outs["memq"] / f).read_bytes(), f
+    assert json.loads((outs["direct"] / "summary.json").read_text())["transport"] == "direct"
+    for bad in (["--direct", "--single-process", "--can"], ["--direct"]):
+        r = su.sil_run(*bad, "--out", tmp_path / "bad", "--duration-s", 10, "default")
+        assert r.returncode == 2 and "--direct needs --single-process" in r.stderr, r.stderr
+        assert "Traceback" not in r.stderr
