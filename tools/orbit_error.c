@@ -1,6 +1,7 @@
 /* orbit_error: the on-board orbit's error against the truth after one uplink (issue 16,
  * item 3).  The truth is the scenario's plant (its orbit, Cowell or closed form, its IGRF at
- * the true position, its sun); the on-board side is the flown float code: the firmware's
+ * the true position, its apparent Sun: sun_direction_precise_N); the on-board side is the
+ * flown float code: the firmware's
  * parameter set from the scenario's fw.* lines (fw_scenario_load_params), est_orbit from
  * those elements (one uplink at the epoch, never refreshed), est_field at the firmware's own
  * position and time, est_sun at its time.
@@ -146,7 +147,7 @@ int main(int argc, char **argv)
         OrbitSample s;
         orbit_propagate(&tp, t, &s);
         double st[3];
-        sun_direction_N(pc.orbit.epoch_jd + t / 86400.0, st);
+        sun_direction_precise_N(pc.orbit.epoch_jd + t / 86400.0, st); /* the best truth */
         double h[3] = {s.r_N[1] * s.v_N[2] - s.r_N[2] * s.v_N[1],
                        s.r_N[2] * s.v_N[0] - s.r_N[0] * s.v_N[2],
                        s.r_N[0] * s.v_N[1] - s.r_N[1] * s.v_N[0]};

@@ -131,8 +131,9 @@ def ecef_field_dir(r_N: np.ndarray, jd: float) -> np.ndarray:
 def test_orbit_error_table_against_an_independent_computation():
     """default: the tool's errors at 1, 3, 7 days are the numpy model's against orbit_dump's
     truth (position within 1 % + 0.3 km: the on-board float), the field angle ppigrf's between
-    the two positions (within 0.3 deg: the on-board field stops at degree 8), the sun's the
-    GMST - ERA offset of est_sun's equinox axes; and every error grows from 1 to 3 to 7 days."""
+    the two positions (within 0.3 deg: the on-board field stops at degree 8), the sun's within
+    the almanac's 0.01 deg of the plant's apparent Sun; and every error grows from 1 to 3 to
+    7 days."""
     scn = SCN / "default.scn"
     tab = run_orbit_error(scn)
     fw = fw_orbit(scn_lines(scn))
@@ -159,14 +160,10 @@ def test_orbit_error_table_against_an_independent_computation():
         ang = math.degrees(math.acos(np.clip(ecef_field_dir(r[day], jd) @
                                              ecef_field_dir(rf[day], jd), -1, 1)))
         assert abs(tab["field_deg"][k] - ang) < 0.3, (day, tab["field_deg"][k], ang)
-        # est_sun's axes are N turned about z by GMST - ERA: the angle is that turn times
-        # cos(declination) (the Almanac's sun, degrees)
-        n = jd - 2451545.0
-        g = math.radians(357.528 + 0.9856003 * n)
-        lam = math.radians(280.460 + 0.9856474 * n + 1.915 * math.sin(g) + 0.020 * math.sin(2 * g))
-        dec = math.asin(math.sin(math.radians(23.439 - 4e-7 * n)) * math.sin(lam))
-        want = abs(math.degrees(tu.teme_n_angle(jd))) * math.cos(dec)
-        assert abs(tab["sun_deg"][k] - want) < 0.005, (day, tab["sun_deg"][k], want)
+        # est_sun (the almanac, turned into N by GMST - ERA) against the plant's apparent Sun:
+        # within the almanac's accuracy (0.01 deg; both ends checked against DE421 in
+        # test_sun_oracle.py) -- before est_sun was in N it was 0.31 deg off here
+        assert 0.0 < tab["sun_deg"][k] < 0.011, (day, tab["sun_deg"][k])
     at = {d: int(np.flatnonzero(np.isclose(tab["t_h"], 24.0 * d))[0]) for d in (1, 3, 7)}
     for c in ("pos_km", "field_max_orbit_deg"):
         assert tab[c][at[1]] < tab[c][at[3]] < tab[c][at[7]], c
