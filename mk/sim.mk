@@ -23,7 +23,8 @@ SGP4_PRINT := $(BUILD)/host/tools/sgp4_print
 $(SGP4_PRINT): $(BUILD)/host/obj/tools/sgp4_print.o $(BUILD)/host/lib/libplant.a
 	@mkdir -p $(@D)
 	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
-ALL_TARGETS += $(SGP4_PRINT)
+ALL_TARGETS     += $(SGP4_PRINT)
+EXTRA_TEST_DEPS += $(SGP4_PRINT)
 
 # The truth orbit sampled at fixed times (tools/orbit_dump.c), for the Cowell oracle test
 # (tests/py/test_orbit_cowell.py) and its step study.
@@ -41,7 +42,8 @@ $(SUN_PRINT): $(BUILD)/host/obj/tools/sun_print.o $(BUILD)/host/lib/libplant.a \
               $(BUILD)/host/lib/libadcs_fw.a
 	@mkdir -p $(@D)
 	$(CC) $(VLDFLAGS_host) -o $@ $^ -lm
-ALL_TARGETS += $(SUN_PRINT)
+ALL_TARGETS     += $(SUN_PRINT)
+EXTRA_TEST_DEPS += $(SUN_PRINT)
 
 # The on-board orbit's error against the truth after one uplink (tools/orbit_error.c): the
 # plant's truth beside the firmware's float est_orbit / est_field / est_sun (issue 16 item 3).

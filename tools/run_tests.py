@@ -85,7 +85,9 @@ def main():
         xml = logdir / "pytest.xml"
         xml.unlink(missing_ok=True)
         cmd = [sys.executable, "-m", "pytest", "-q", "-rs", f"--junitxml={xml}", *args.pytest]
-        rc, _, log, dt = run_logged("pytest", cmd, logdir)
+        # under make test every binary is built first: a test skipped as "not built" is a
+        # missing EXTRA_TEST_DEPS entry, failed by tests/py/conftest.py instead of skipped
+        rc, _, log, dt = run_logged("pytest", cmd, logdir, env_extra={"ADCS_TESTS_BUILT": "1"})
         counts = None
         if xml.exists():
             root = ET.parse(xml).getroot()
