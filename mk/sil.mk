@@ -19,7 +19,7 @@ SCENARIO ?= default
 SIL_ARGS ?= --can
 # The sim log of `make sil` holds the lockstep exchange (sample, CAN frames, answer) of every
 # SIL_LOG_EVERY-th cycle -- the cycles of sil.csv's rows -- beside all telemetry, events and
-# truth: the default run's outputs 215 MB -> 47 MB.  SIL_LOG_EVERY=1 records every cycle
+# truth: the default run's outputs 215 MB -> 50 MB.  SIL_LOG_EVERY=1 records every cycle
 # (what tools/sil_run.py does unless told otherwise, and what a firmware replay needs).
 SIL_LOG_EVERY ?= 10
 
