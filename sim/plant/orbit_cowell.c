@@ -7,6 +7,7 @@
 
 #include "plant/sun.h"
 #include "plant/atmosphere.h"
+#include "plant/dynamics.h"
 
 #define CW_TWO_PI 6.283185307179586476925287
 #define CW_DEG (CW_TWO_PI / 360.0)
@@ -258,18 +259,6 @@ static void advance_to(OrbitPropagator *p, long k)
     }
 }
 
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 void orbit_cowell_propagate(OrbitPropagator *p, double t_s, OrbitSample *out)
 {
     const double h = p->el.cowell.step_s;
@@ -309,14 +298,14 @@ void orbit_cowell_propagate(OrbitPropagator *p, double t_s, OrbitSample *out)
     memcpy(out->v_N, v, sizeof v);
 
     /* O from r and v: y_O = r^, z_O = -h^, x_O = h^ x r^ (transverse). */
-    double hv[3], rn = sqrt(dot3(r, r)), rh[3], hh[3], th[3];
-    cross3(r, v, hv);
-    double hn = sqrt(dot3(hv, hv));
+    double hv[3], rn = sqrt(dv3_dot(r, r)), rh[3], hh[3], th[3];
+    dv3_cross(r, v, hv);
+    double hn = sqrt(dv3_dot(hv, hv));
     for (int i = 0; i < 3; i++) {
         rh[i] = r[i] / rn;
         hh[i] = hv[i] / hn;
     }
-    cross3(hh, rh, th);
+    dv3_cross(hh, rh, th);
     for (int i = 0; i < 3; i++) {
         out->dcm_ON[0][i] = th[i];
         out->dcm_ON[1][i] = rh[i];
@@ -324,7 +313,7 @@ void orbit_cowell_propagate(OrbitPropagator *p, double t_s, OrbitSample *out)
     }
     /* omega_ON = (r a_W / |h|) r^ + (|h| / r^2) h^: r^ turns in the plane at |h|/r^2, the
      * plane about r^ at the out-of-plane acceleration's rate.  In O (y = r^, z = -h^). */
-    double a_s = dot3(acc, th), a_w = dot3(acc, hh), v_r = dot3(v, rh), j_w = dot3(jerk, hh);
+    double a_s = dv3_dot(acc, th), a_w = dv3_dot(acc, hh), v_r = dv3_dot(v, rh), j_w = dv3_dot(jerk, hh);
     double w_r = rn * a_w / hn, w_h = hn / (rn * rn);
     out->omega_ON_O[0] = 0.0;
     out->omega_ON_O[1] = w_r;
@@ -345,8 +334,8 @@ void orbit_cowell_propagate(OrbitPropagator *p, double t_s, OrbitSample *out)
         ny /= nn;
     }
     double nvec[3] = {nx, ny, 0.0}, m[3];
-    cross3(hh, nvec, m);
-    double u = atan2(dot3(rh, m), dot3(rh, nvec));
+    dv3_cross(hh, nvec, m);
+    double u = atan2(dv3_dot(rh, m), dv3_dot(rh, nvec));
     out->u_rad = u < 0.0 ? u + CW_TWO_PI : u;
     orbit_fill_earth(p, out);
 }

@@ -4,19 +4,9 @@
 
 #include <math.h>
 
+#include "plant/dynamics.h"
+
 #define TWO_PI_D 6.28318530717958647692
-
-static double dot(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 static double wrap(double x)
 {
@@ -33,10 +23,10 @@ int orbit_elements_from_rv(double mu, const double r_N[3], const double v_N[3], 
             return -1;
         }
     }
-    const double r = sqrt(dot(r_N, r_N)), v2 = dot(v_N, v_N), rv = dot(r_N, v_N);
+    const double r = sqrt(dv3_dot(r_N, r_N)), v2 = dv3_dot(v_N, v_N), rv = dv3_dot(r_N, v_N);
     double h[3];
-    cross(r_N, v_N, h);
-    const double hn = sqrt(dot(h, h));
+    dv3_cross(r_N, v_N, h);
+    const double hn = sqrt(dv3_dot(h, h));
     if (!(r > 0.0) || !(mu > 0.0) || !(hn > 1e-9 * r * sqrt(v2))) {
         return -1;
     }
@@ -44,7 +34,7 @@ int orbit_elements_from_rv(double mu, const double r_N[3], const double v_N[3], 
     for (int k = 0; k < 3; k++) {
         e_vec[k] = ((v2 - mu / r) * r_N[k] - rv * v_N[k]) / mu;
     }
-    const double e = sqrt(dot(e_vec, e_vec));
+    const double e = sqrt(dv3_dot(e_vec, e_vec));
     const double inv_a = 2.0 / r - v2 / mu;
     if (!(e < 1.0) || !(inv_a > 0.0)) {
         return -1;
@@ -59,9 +49,9 @@ int orbit_elements_from_rv(double mu, const double r_N[3], const double v_N[3], 
         p[1] = h[0] / nn;
         raan = atan2(p[1], p[0]);
     }
-    cross(hu, p, q);
-    const double u = atan2(dot(r_N, q), dot(r_N, p)); /* argument of latitude */
-    const double argp = e > 1e-12 ? atan2(dot(e_vec, q), dot(e_vec, p)) : 0.0;
+    dv3_cross(hu, p, q);
+    const double u = atan2(dv3_dot(r_N, q), dv3_dot(r_N, p)); /* argument of latitude */
+    const double argp = e > 1e-12 ? atan2(dv3_dot(e_vec, q), dv3_dot(e_vec, p)) : 0.0;
     const double nu = u - argp;
     const double ecc_anom = atan2(sqrt(1.0 - e * e) * sin(nu), e + cos(nu));
     el->a_m = 1.0 / inv_a;
