@@ -36,7 +36,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
-from tle_uplink import J2_FW, MU_FW, R_EQ_FW, fmt, param_rows  # noqa: E402
+from tle_uplink import J2_FW, MU_FW, R_EQ_FW, fmt, param_rows, range_error  # noqa: E402
 
 ORBIT_DUMP = ROOT / "build" / "host" / "tools" / "orbit_dump"
 SPAN_ORBITS = 3.0
@@ -197,12 +197,10 @@ def main(argv=None) -> int:
     except (UplinkError, OSError, ValueError) as e:
         print(f"orbit_uplink: {e}", file=sys.stderr)
         return 1
-    for k, v in params.items():
-        units, lo, hi = rows[k]
-        if not lo <= v <= hi:
-            print(f"orbit_uplink: orbit.{k} = {fmt(v)} {units} is outside the firmware's range "
-                  f"[{lo:g}, {hi:g}]", file=sys.stderr)
-            return 1
+    bad = range_error(params, rows)
+    if bad:
+        print(f"orbit_uplink: {bad}", file=sys.stderr)
+        return 1
     if args.residual:
         print(f"orbit_uplink: fit RMS position residual {rms:.1f} m over "
               f"{args.span_orbits:g} orbits", file=sys.stderr)

@@ -224,6 +224,20 @@ def fmt(v) -> str:
     return str(v) if isinstance(v, int) else f"{v:.9g}"
 
 
+def range_error(params: dict, rows: dict) -> str | None:
+    """The first uplink value the firmware's table has no row for or refuses by its range,
+    as a message; None when all are in (tle_uplink and orbit_uplink both check)."""
+    missing = sorted(set(params) - set(rows))
+    if missing:
+        return f"{PARAMS_H.name} has no orbit.{missing[0]} row"
+    for k, v in params.items():
+        units, lo, hi = rows[k]
+        if not lo <= v <= hi:
+            return (f"orbit.{k} = {fmt(v)} {units} is outside the firmware's range "
+                    f"[{lo:g}, {hi:g}]")
+    return None
+
+
 def read_lines(args: list[str]) -> tuple[str, str]:
     if len(args) == 2:
         return args[0], args[1]
@@ -276,16 +290,10 @@ def main(argv=None) -> int:
     except (TleError, OSError) as e:
         print(f"tle_uplink: {e}", file=sys.stderr)
         return 1
-    missing = sorted(set(el) - set(rows))
-    if missing:
-        print(f"tle_uplink: {PARAMS_H.name} has no orbit.{missing[0]} row", file=sys.stderr)
+    bad = range_error(el, rows)
+    if bad:
+        print(f"tle_uplink: {bad}", file=sys.stderr)
         return 1
-    for k, v in el.items():
-        units, lo, hi = rows[k]
-        if not lo <= v <= hi:
-            print(f"tle_uplink: orbit.{k} = {fmt(v)} {units} is outside the firmware's range "
-                  f"[{lo:g}, {hi:g}]", file=sys.stderr)
-            return 1
     if args.format in ("scn", "both"):
         for k, v in el.items():
             print(f"fw.orbit.{k:<14s}= {fmt(v)} {rows[k][0]}")
