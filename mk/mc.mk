@@ -4,6 +4,7 @@
 #                                 in out/mc/<name>/ (runs.parquet, report.md); the same
 #                                 command again resumes an interrupted campaign
 #   MC_ARGS='--runs 100 --workers 2'  or  MC_ARGS='--scheduler tcp://127.0.0.1:8786'
+#   make bench-mc                 (part of make bench) runs/min serial vs 1 and 2 workers
 
 CAMPAIGN ?= default_mc
 MC_ARGS ?=
@@ -11,3 +12,11 @@ MC_ARGS ?=
 .PHONY: _mc
 _mc: $(SIL_REAL_BINS) $(IO_JSON)
 	@$(VENV_PY) tools/mc.py --build $(BUILD) $(MC_ARGS) $(CAMPAIGN)
+
+# make bench: campaign throughput (tools/bench_mc.py): runs/min of a serial loop and of 1 and
+# 2 Dask workers on the same short runs, the scheduler's task rate and the batch size a
+# 100 x 32-core cluster needs not to saturate it (printed, not asserted)
+.PHONY: bench-mc
+bench-mc: $(SIL_REAL_BINS) $(IO_JSON)
+	@$(VENV_PY) tools/bench_mc.py --build $(BUILD)
+_bench: bench-mc

@@ -18,6 +18,9 @@ Outputs in --out (default out/mc/<campaign>/):
   parts/          results of finished batches not yet merged (JSON, each renamed into place)
   scenarios/      run_NNNNNN.scn, the generated scenario of each run
   runs/           run_NNNNNN/ outputs (sil.csv ...) of the runs that did not pass
+  worst/          run_NNNNNN/ every output (sil.csv, sim log, plots) of the --worst K runs of
+                  smallest margin of the first requirement, re-run after the campaign by
+                  their reproduce command (--out changed)
   state.json      campaign fingerprint and "status": complete | interrupted
   report.md, *.png  tools/mc_report.py
 Ctrl-C (or SIGTERM) keeps every finished run; running the same command again on the same
@@ -37,6 +40,7 @@ import hashlib
 import json
 import math
 import os
+import shutil
 import signal
 import sys
 import time
@@ -200,6 +204,53 @@ def repro_command(c, out, build, index, seed):
             f"--out {rel(out / 'repro' / f'run_{index:06d}')}")
 
 
+def worst_runs(c, df, k):
+    """The indices of the k runs of smallest margin of the first requirement
+    (Expr.margin: a missing figure is the worst; a compound first requirement ranks by
+    passed-or-not alone), ties by index."""
+    if k <= 0 or not c.requirements or not len(df):
+        return []
+    r = c.requirements[0]
+    col = f"req.{r.name}"
+    ranked = []
+    for row in df.to_dict("records"):
+        s = {key: _py(v) for key, v in row.items()}
+        m = r.expr.margin(s) if s.get("status") not in ("failed", "timeout") else -math.inf
+        if m is None:
+            m = 0.0 if s.get(col) else -math.inf
+        ranked.append((m, int(row["index"]), int(row["seed"])))
+    ranked.sort()
+    return ranked[:k]
+
+
+def rerun_worst(c, out, build, py, df, k):
+    """Re-run the k worst runs with every output (sil.csv, the sim log, plots: the report's
+    reproduce command) into out/worst/run_NNNNNN/; a run already there (summary.json) is
+    kept.  -> [(index, margin, directory, ok)]."""
+    import subprocess
+    done = []
+    worst = worst_runs(c, df, k)
+    if worst:
+        log(f"re-running the {len(worst)} worst runs (by {c.requirements[0].name}'s margin) "
+            f"with full outputs into {out / 'worst'}")
+    for m, i, seed in worst:
+        d = out / "worst" / f"run_{i:06d}"
+        ok = (d / "summary.json").exists()
+        if not ok:
+            shutil.rmtree(d, ignore_errors=True)
+            d.parent.mkdir(parents=True, exist_ok=True)
+            cmd = sil_command(py, build, out / "scenarios" / f"run_{i:06d}.scn", seed, d,
+                              campaign_run=False)
+            try:
+                r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                   text=True, timeout=c.timeout_s)
+                ok = r.returncode == 0 or (d / "summary.json").exists()
+            except subprocess.TimeoutExpired:
+                ok = False
+        done.append((i, m, d, ok))
+    return done
+
+
 def start_client(args):
     import logging
     from distributed import Client, LocalCluster
@@ -354,9 +405,10 @@ def run_campaign(args):
     state.update(status="complete" if complete else "interrupted", runs_done=len(rows),
                  ran_now=ran_now)
     write_atomic(sp, (json.dumps(state, indent=2) + "\n").encode())
+    worst = rerun_worst(c, out, build, py, df, args.worst) if complete else []
     import mc_report
     verdicts = mc_report.write(c, df, timing, out, build, complete,
-                               lambda i, s: repro_command(c, out, build, i, s))
+                               lambda i, s: repro_command(c, out, build, i, s), worst)
     log(f"{len(rows)}/{c.runs} runs ({ran_now} now"
         f"{f', {ran_now / max(t_end - t0, 1e-9) * 60:.1f} runs/min' if ran_now else ''}); "
         f"results {out / 'runs.parquet'}, report {out / 'report.md'}")
@@ -386,6 +438,10 @@ def main(argv=None):
     ap.add_argument("--retries", type=int, default=3,
                     help="times a batch is retried on another worker when its worker dies "
                          "(default 3)")
+    ap.add_argument("--worst", type=int, default=3, metavar="K",
+                    help="after a complete campaign, re-run the K runs of smallest margin of "
+                         "the first requirement with all outputs into <out>/worst/ "
+                         "(default 3; 0: none)")
     ap.add_argument("--connect-timeout-s", type=float, default=10.0,
                     help="--scheduler: give up connecting after S s (default 10)")
     args = ap.parse_args(argv)

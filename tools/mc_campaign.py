@@ -363,6 +363,19 @@ class Expr:
         except _Missing:
             return False
 
+    def margin(self, s):
+        """How far a comparison is from failing, in its own units (positive: passed by that
+        much; for `a < b` it is b - a, for `a > b` a - b); None for a compound expression or
+        ==/!=, -inf when a figure is missing (the worst)."""
+        n = self.tree
+        if n[0] != "cmp" or n[1] in ("==", "!="):
+            return None
+        try:
+            a, b = self._ev(n[2], s), self._ev(n[3], s)
+        except _Missing:
+            return -math.inf
+        return float(b - a) if n[1] in ("<", "<=") else float(a - b)
+
     def _ev(self, n, s):
         k = n[0]
         if k == "num":

@@ -27,8 +27,9 @@ def _fmt(v):
     return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4g}"
 
 
-def write(c, df, timing, out, build, complete, repro):
-    """-> verdict lines (one per requirement)."""
+def write(c, df, timing, out, build, complete, repro, heavy=()):
+    """heavy: (index, margin, directory, ok) of the runs re-run with full outputs.
+    -> verdict lines (one per requirement)."""
     import numpy as np
     n = len(df)
     md = [f"# Monte Carlo campaign {c.name}", ""]
@@ -83,6 +84,14 @@ def write(c, df, timing, out, build, complete, repro):
                   + (f" ({row['error']})" if isinstance(row.get("error"), str) else "")
                   + (f", {rank} = {_fmt(row.get(rank))}" if rank else ""))
         md.append(f"  `{repro(int(row['index']), int(row['seed']))}`")
+    if heavy:
+        r0 = c.requirements[0]
+        md += ["", f"The {len(heavy)} runs of smallest margin of requirement {r0.name} "
+               f"(`{r0.expr.text}`), re-run with every output (sil.csv, sim log, plots):", ""]
+        for i, m, d, ok in heavy:
+            ms = "none (figure missing or run failed)" if m == -math.inf else _fmt(m)
+            md.append(f"- run {i}: margin {ms} -> `{Path(d).relative_to(out)}/`"
+                      + ("" if ok else " (the re-run failed: see its directory)"))
     if n and timing is not None and "run_wall_s" in timing:
         w = timing["run_wall_s"].astype(float).dropna()
         if len(w):

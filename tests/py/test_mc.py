@@ -332,3 +332,70 @@ def test_a_run_past_its_timeout_is_a_result_row(tmp_path):
     assert df["error"].str.contains("campaign.timeout").all()
     left = subprocess.run(["pgrep", "-f", str(tmp_path / "o")], capture_output=True, text=True)
     assert left.stdout == ""  # no orphaned SIL
+
+
+# ---------------------------------------------------------------------------------------
+# The worst runs' full outputs; the campaign benchmark
+def test_requirement_margin_is_the_distance_to_failing():
+    import mc_campaign
+    names = {"detumble_time_s", "final_rate_deg_s", "orbit_period_s"}
+    s = {"detumble_time_s": 8000.0, "orbit_period_s": 5700.0, "final_rate_deg_s": 0.5}
+    E = lambda t: mc_campaign.Expr(t, names)  # noqa: E731
+    assert E("detumble_time_s < 1.5 orbit").margin(s) == pytest.approx(1.5 * 5700 - 8000)
+    assert E("final_rate_deg_s >= 0.2 deg/s").margin(s) == pytest.approx(0.3)
+    assert E("detumble_time_s < 1 orbit and final_rate_deg_s < 1 deg/s").margin(s) is None
+    assert E("detumble_time_s < 2 orbit").margin({"detumble_time_s": None}) == -math.inf
+
+
+@needs_sil
+def test_worst_runs_are_rerun_with_full_outputs(reference):
+    out, df = reference
+    # the 3 (default --worst) of smallest margin of the first requirement, rate:
+    # final_rate_deg_s < 3 deg/s -> 3 - final_rate_deg_s, ties by index
+    want = sorted(zip(3.0 - df["final_rate_deg_s"], df["index"]))[:3]
+    dirs = sorted(p.name for p in (out / "worst").iterdir())
+    assert dirs == sorted(f"run_{int(i):06d}" for _, i in want)
+    for _, i in want:
+        d = out / "worst" / f"run_{int(i):06d}"
+        assert (d / "sil.csv").exists() and (d / "sil_sim.lcmlog").exists()
+        s = json.loads((d / "summary.json").read_text())
+        row = df[df["index"] == i].iloc[0]
+        for k in ("final_rate_deg_s", "final_attitude_error_deg", "cycles"):
+            assert s[k] == row[k], k  # the same run, bit for bit, with every output
+    rep = (out / "report.md").read_text()
+    assert "re-run with every output" in rep
+    assert all(f"`worst/run_{int(i):06d}/`" in rep for _, i in want)
+
+
+def test_bench_saturation_estimate_is_cores_over_batch_times_run_time():
+    import bench_mc
+    lines = bench_mc.saturation_lines(100.0, 2.0, 4.0, cores=3200)
+    # 3200 cores / (1 x 2 s) = 1600 tasks/s; batch 20: 80 tasks/s (under 100)
+    assert any(re.search(r"\s1\s+1600\s+1600%\s+SATURATED", ln) for ln in lines)
+    assert any(re.search(r"\s20\s+80\s+80%$", ln) for ln in lines)
+    # the smallest batch that avoids it: 3200 / (100 x 2) = 16 -> 17; at 4 s: 8 -> 9
+    assert any("batch >= 17 avoids" in ln for ln in lines)
+    assert any("batch >= 9 avoids" in ln for ln in lines)
+
+
+@needs_sil
+def test_bench_prints_its_table_from_one_invocation(tmp_path):
+    import shutil
+    build = tmp_path / "build"  # the benchmark's outputs under a build of its own
+    build.mkdir()
+    for p in BUILD.iterdir():
+        if p.name != "bench-mc":
+            (build / p.name).symlink_to(p)
+    r = subprocess.run([PY, str(ROOT / "tools" / "bench_mc.py"), "--build", str(build),
+                        "--runs", "2", "--duration-s", "60", "--tasks", "20",
+                        "--full-run-s", "5"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    for row in ("serial loop (subprocess.run)", "mc.py, 1 Dask worker",
+                "mc.py, 2 Dask workers", "tasks/s", "avoids saturation"):
+        assert row in r.stdout, row
+    res = json.loads((build / "bench-mc" / "bench_mc.json").read_text())
+    assert res["serial"]["runs"] == res["w1"]["runs"] == res["w2"]["runs"] == 2
+    # the serial loop ran the very scenarios of the campaign
+    assert sorted(p.name for p in (build / "bench-mc" / "serial_a").iterdir()) == \
+        ["run_000000", "run_000001"]
+    shutil.rmtree(build / "bench-mc")
