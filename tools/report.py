@@ -11,7 +11,10 @@ Every number in the report comes from the run that writes it:
   4. paper 001: the 100 deg slew with H0 = (20, 0, 0) N m s, planned and flown by the
      firmware's SLEW mode (firmware/core/slew), against the time-optimal bound;
   5. the SIL run of the shipped scenario paper000_fig2;
-  6. seven days of the default spacecraft (tools/longrun.py default_7d): bounded error.
+  6. seven days of the default spacecraft (tools/longrun.py default_7d): bounded error;
+  7. a reduced default_mc Monte Carlo campaign (tools/mc.py --runs MC_RUNS, the campaign's
+     physics unchanged: 4 orbits each): its requirements table and plots (the full 1000-run
+     campaign is `make mc CAMPAIGN=default_mc`).
 Every run is the SIL's single-process runner (tools/sil_run.py --single-process); the
 controller-only cases add --truth-attitude, a ground mode command, --slew-plan and --fw-stats.
 Scenario variants are written to <out>/scenarios/ (the shipped sim/scenarios are read only).
@@ -35,10 +38,45 @@ import report_plots  # noqa: E402
 import report_run  # noqa: E402
 from report_run import ReportError, log  # noqa: E402
 
-SECTIONS = ("similarity", "paper000", "paper001", "sil", "longrun")
+SECTIONS = ("similarity", "paper000", "paper001", "sil", "longrun", "mc")
+# Runs of the report's reduced default_mc: 60 full runs (~2.5 s each, 2 workers) add
+# ~1.5 min; 60 is the smallest count with which 0.95 (the pointing requirement) can be
+# demonstrated at all (59 passes of 59).
+MC_RUNS = 60
 
 
-def run_report(build: Path, out: Path, only: set) -> dict:
+def run_mc(build: Path, out: Path, runs: int) -> dict:
+    """Section 7: tools/mc.py default_mc --runs runs into out/mc (fresh: every number from
+    this run), its report.md's requirements table and the PNGs copied next to REPORT.md."""
+    import shutil
+    d = out / "mc"
+    shutil.rmtree(d, ignore_errors=True)
+    t0 = time.monotonic()
+    cmd = [sys.executable, str(ROOT / "tools" / "mc.py"), "--build", str(build), "--runs",
+           str(runs), "--worst", "0", "--out", str(d), "default_mc"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode not in (0, 3):  # 3: a requirement not demonstrated (a result)
+        tail = (r.stderr.strip().splitlines() or [""])[-1]
+        raise ReportError(f"default_mc campaign failed ({r.returncode}): {tail}")
+    rep = (d / "report.md").read_text().splitlines()
+    i = rep.index("## Requirements")
+    table = []
+    for ln in rep[i + 1:]:
+        if ln.startswith("## "):
+            break
+        if ln.startswith("|"):
+            table.append(ln)
+    pngs = []
+    for p in sorted(d.glob("mc_*.png")):
+        shutil.copy(p, out / p.name)
+        pngs.append(p.name)
+    import pandas as pd
+    df = pd.read_parquet(d / "runs.parquet")
+    return {"runs": runs, "table": table, "pngs": pngs, "wall_s": time.monotonic() - t0,
+            "status": df["status"].value_counts().to_dict(), "out": d}
+
+
+def run_report(build: Path, out: Path, only: set, mc_runs: int = MC_RUNS) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     for stale in list(out.glob("*.png")) + [out / "REPORT.md", out / "results.json"]:
         stale.unlink(missing_ok=True)
@@ -47,7 +85,8 @@ def run_report(build: Path, out: Path, only: set) -> dict:
     res = {"generated_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "git": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                                  text=True, cwd=ROOT).stdout.strip()}
-    secs = {k: [] for k in ("factors", "similarity", "paper000", "paper001", "sil", "longrun")}
+    secs = {k: [] for k in ("factors", "similarity", "paper000", "paper001", "sil", "longrun",
+                            "mc")}
     f = report_run.similarity_factors()
     res["similarity"] = f.table2()
     secs["factors"] = report_md.factors(f)
@@ -83,6 +122,12 @@ def run_report(build: Path, out: Path, only: set) -> dict:
         res["longrun"] = {k: v for k, v in lr.items() if k != "per_orbit"}
         res["longrun"]["worst_per_orbit_deg"] = [round(o["max_deg"], 3) for o in lr["per_orbit"]]
         secs["longrun"] = report_md.longrun(lr)
+    if "mc" in only:
+        log(f"section mc ({mc_runs} runs of default_mc)")
+        m = run_mc(build, out, mc_runs)
+        res["mc"] = {"runs": m["runs"], "status": m["status"], "wall_s": round(m["wall_s"], 1),
+                     "requirements": m["table"][2:]}
+        secs["mc"] = report_md.mc(m, out)
     res["runs"] = R.n_runs
     res["wall_s"] = round(time.monotonic() - t0, 1)
     md = report_md.header(res)
@@ -101,6 +146,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="out/report", help="output directory (default: out/report)")
     ap.add_argument("--only", choices=SECTIONS, action="append",
                     help="run only these sections (repeatable; default all)")
+    ap.add_argument("--mc-runs", type=int, default=MC_RUNS,
+                    help=f"runs of the reduced default_mc campaign (default {MC_RUNS})")
     args = ap.parse_args(argv)
     build = Path(args.build)
     if not build.is_absolute():
@@ -109,7 +156,7 @@ def main(argv=None) -> int:
     if not out.is_absolute():
         out = ROOT / out
     try:
-        res = run_report(build, out, set(args.only or SECTIONS))
+        res = run_report(build, out, set(args.only or SECTIONS), args.mc_runs)
     except (ReportError, OSError, ValueError, KeyError) as e:
         log(f"error: {e}")
         return 1

@@ -337,3 +337,25 @@ def sil(s: dict) -> list:
                "(tools/sil_run.py --single-process: --truth-attitude, a ground mode command "
                "--command-mode at the second cycle, --through-end, --slew-plan, --fw-stats).", ""]
     return md
+
+
+def mc(m: dict, out) -> list:
+    """Section 7: the reduced default_mc campaign (tools/report.py run_mc)."""
+    from pathlib import Path
+    st = ", ".join(f"{v} {k}" for k, v in sorted(m["status"].items()))
+    md = ["## 7. Monte Carlo: default_mc, reduced (tools/mc.py)", "",
+          f"**{m['runs']} runs** of `sim/campaigns/default_mc.mc` (the default mission over its "
+          "dispersions of inertia, products of inertia, residual dipole, coil strength, "
+          "sensor errors, any attitude and any rate up to 3 deg/s), each with the campaign's "
+          f"full physics (4 orbits), in {m['wall_s']:.0f} s on a local Dask cluster: {st}. "
+          f"The run count is cut ({m['runs']} of the campaign's 1000) to keep the section's "
+          "share of `make report` under ~3 min on 2 cores; with so few runs a requirement of 0.997 cannot be demonstrated "
+          "(that needs >= 998 passing runs) and one of 0.95 needs >= 59, so a verdict "
+          "here can read NOT DEMONSTRATED whatever the pass fraction. **The full 1000-run campaign is "
+          "`make mc CAMPAIGN=default_mc`** (out/mc/default_mc/report.md).", "",
+          "Pass fraction and its one-sided 95 % Clopper-Pearson lower bound per requirement "
+          f"(the campaign's own report: `{Path(m['out']).relative_to(out)}/report.md`, "
+          "with percentiles, scatter plots and the worst runs' reproduce commands):", ""]
+    md += m["table"] + [""]
+    md += [f"![{p}]({p})" for p in m["pngs"][:2]] + [""]
+    return md

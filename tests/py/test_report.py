@@ -241,3 +241,27 @@ def test_report_cli_bad_option_is_one_usage_error(tmp_path):
                         str(blocker / "out"), "--only", "paper001"], capture_output=True, text=True)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "error" in r.stderr
+
+
+def test_report_mc_section_is_the_campaigns_own_table(tmp_path):
+    """The reduced default_mc section: REPORT.md carries mc/report.md's requirements table
+    (the campaign's own numbers), its plots and the command of the full campaign."""
+    sil = BUILD / "host" / "sil" / "adcs_sil1"
+    if not sil.exists():
+        pytest.skip(f"not built: {sil}")
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build", str(BUILD),
+                        "--out", str(tmp_path), "--only", "mc", "--mc-runs", "3"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    rep = (tmp_path / "REPORT.md").read_text()
+    camp = (tmp_path / "mc" / "report.md").read_text()
+    rows = [ln for ln in camp.splitlines() if ln.startswith("| detumble |")
+            or ln.startswith("| pointing |")]
+    assert len(rows) == 2 and all(row in rep for row in rows)
+    assert "Clopper-Pearson" in rep and "`make mc CAMPAIGN=default_mc`" in rep
+    assert "**3 runs**" in rep
+    assert (tmp_path / "mc_detumble_time_s.png").exists()
+    assert "![mc_detumble_time_s.png](mc_detumble_time_s.png)" in rep
+    res = json.loads((tmp_path / "results.json").read_text())
+    assert res["mc"]["runs"] == 3 and sum(res["mc"]["status"].values()) == 3
+    assert len(res["mc"]["requirements"]) == 2
