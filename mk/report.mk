@@ -3,7 +3,7 @@
 #   make BUILD=... _report   run tools/report.py (~2-3 min, 1 core) on the SIL's single-process
 #                            runner (controller-only cases: --truth-attitude, --command-mode,
 #                            --through-end, --slew-plan, --fw-stats) and adcs_fw --print-param;
-#                            + ~1.5 min (2 cores) for section 7, 60 runs of default_mc on Dask
+#                            + <= ~3 min (164 s measured, 2 shared cores) for section 7, 60 runs of default_mc on Dask
 REPORT_OUT  ?= out/report
 
 # (sil.mk and io.mk are read before this fragment: their outputs are known here)

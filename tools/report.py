@@ -39,8 +39,8 @@ import report_run  # noqa: E402
 from report_run import ReportError, log  # noqa: E402
 
 SECTIONS = ("similarity", "paper000", "paper001", "sil", "longrun", "mc")
-# Runs of the report's reduced default_mc: 60 full runs (~2.5 s each, 2 workers) add
-# ~1.5 min; 60 is the smallest count with which 0.95 (the pointing requirement) can be
+# Runs of the report's reduced default_mc: 60 full runs add 164 s on the shared 2-core
+# machine (median 3.7 s per run at load 5; less on quiet cores); 60 is the smallest count with which 0.95 (the pointing requirement) can be
 # demonstrated at all (59 passes of 59).
 MC_RUNS = 60
 
