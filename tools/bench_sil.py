@@ -43,6 +43,33 @@ def per_cycle_us(st, key):
     return 1e6 * st[key] / max(1, st["cycles"])
 
 
+def physics_us(st):
+    """Plant integration + the plant's sensor models + the firmware's cycle, per cycle."""
+    return sum(per_cycle_us(st, k) for k in ("wall_plant_s", "wall_sensors_s", "wall_fw_s"))
+
+
+def direct_line(direct, memq):
+    """Issue 17 item 7: what a run costs beyond its physics.  The transport's share is the
+    exchange time (publish .. answer decoded, which holds the firmware's cycle) less the
+    firmware's cycle, from the same sampled cycles of the same run, so machine load scales
+    both alike; the wall time per cycle is printed beside it."""
+    lines = []
+    for name, st in (("direct (no bus)", direct), ("memq, same options", memq)):
+        phys = physics_us(st)
+        tr = per_cycle_us(st, "wall_exchange_s") - per_cycle_us(st, "wall_fw_s")
+        wall = 1e6 * st["wall_time_s"] / max(1, st["cycles"])
+        lines.append(f"  {name:20s} physics {phys:5.2f} us/cycle (plant "
+                     f"{per_cycle_us(st, 'wall_plant_s'):.2f}, sensor models "
+                     f"{per_cycle_us(st, 'wall_sensors_s'):.2f}, firmware "
+                     f"{per_cycle_us(st, 'wall_fw_s'):.2f}), transport {tr:5.2f} us/cycle = "
+                     f"{100 * tr / phys:4.1f} % of it; wall {wall:.2f} us/cycle "
+                     f"({st['real_time_factor']:.0f}x)")
+    tr_d = per_cycle_us(direct, "wall_exchange_s") - per_cycle_us(direct, "wall_fw_s")
+    verdict = "met" if tr_d <= 0.10 * physics_us(direct) else "NOT met"
+    return ("\nper-run cost beyond plant + firmware (target for the campaigns' direct transport:"
+            f" <= 10 %: {verdict}):\n" + "\n".join(lines))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -83,6 +110,12 @@ def main():
         r1n = run(args.build, scn, tmp / "real1n", ["--single-process", "--no-helpers"],
                   args.duration_s)
         rows.append((f"{scn}, 1 process, --no-helpers", r1n, None))
+        # The campaigns' transport (tools/mc.py): no bus, no helpers, no sim log.  Twice, as
+        # the memq run; the memq --no-helpers run above is its like-for-like comparison.
+        campaign = ["--single-process", "--direct", "--no-helpers", "--no-sim-log"]
+        r1d = min((run(args.build, scn, tmp / f"direct{i}", campaign, args.duration_s)
+                   for i in (1, 2)), key=lambda st: st["wall_time_s"])
+        rows.append((f"{scn}, 1 process, direct", r1d, None))
         if not args.no_can:
             c2 = run(args.build, scn, tmp / "can2", ["--can"], args.duration_s)
             c1 = run(args.build, scn, tmp / "can1", ["--can", "--single-process"], args.duration_s)
@@ -109,6 +142,7 @@ def main():
     print(f"memq:// exchange (1 process, stand-in firmware):       {memq_us:.2f} us per cycle"
           " (lower of two runs)")
     if r1 is not None:
+        print(direct_line(r1d, r1n))
         fw_us = per_cycle_us(r1, "wall_fw_s")
         print(f"firmware cycle (real app, timed in the 1-process run): {fw_us:.2f} us per cycle")
         print(f"plant (10 steps at 100 Hz):                           "

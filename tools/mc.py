@@ -1,7 +1,8 @@
 """Run a Monte Carlo campaign (sim/campaigns/*.mc) of single-process SIL runs on Dask.
 
-Each run is `tools/sil_run.py <generated.scn> --single-process` on a scenario generated from
-the campaign: `include = <base scenario>`, the run's noise seed and its drawn dispersions
+Each run is `tools/sil_run.py <generated.scn> --single-process --direct` (no message bus;
+the same bytes as the memq run that a run's printed reproduce command makes) on a scenario
+generated from the campaign: `include = <base scenario>`, the run's noise seed and its drawn dispersions
 (tools/mc_campaign.py documents the file format and how seeds derive from the master seed and
 the run index).  Runs go to dask.distributed in batches: by default an embedded LocalCluster
 (worker processes on 127.0.0.1, one per core, dashboard off); --scheduler tcp://HOST:PORT
@@ -188,8 +189,9 @@ def merge(out, c, rows):
 def sil_command(py, build, scn, seed, out, campaign_run=True):
     cmd = [py, str(ROOT / "tools" / "sil_run.py"), str(scn), "--single-process",
            "--build", str(build), "--seed", str(seed), "--out", str(out)]
-    if campaign_run:  # the same figures; no helpers (many runs share the cores), no log
-        cmd += ["--no-helpers", "--no-plots", "--no-sim-log", "--quiet"]
+    if campaign_run:  # the same figures; no helpers (many runs share the cores), no log,
+        # no message bus (--direct: the same bytes as the memq run the repro command makes)
+        cmd += ["--direct", "--no-helpers", "--no-plots", "--no-sim-log", "--quiet"]
     return cmd
 
 

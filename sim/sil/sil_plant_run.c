@@ -144,6 +144,7 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
             (unsigned long long)st->republish, (unsigned long long)st->duplicate);
     json_num(f, "wall_exchange_s", "%.6f", st->wall_exchange_s);
     json_num(f, "wall_plant_s", "%.6f", st->wall_plant_s);
+    json_num(f, "wall_sensors_s", "%.6f", st->wall_sensors_s);
     if (o->fw_wall_s) json_num(f, "wall_fw_s", "%.6f", *o->fw_wall_s);
     fprintf(f, "  \"run_id\": %lld,\n  \"rejected_foreign\": {", (long long)run_id);
     for (int i = 0; i < 4; i++)
@@ -387,12 +388,14 @@ static int run_cycle(RunCtx *c, long k, int *done_cycle, char *err, size_t errle
     adcs_sensor_sample_t s;
     adcs_cycle_output_t out;
     *done_cycle = 0;
+    const int timed = k % SIL_TIMING_EVERY == 1;
+    const double ws = timed ? sil_wall_s() : 0.0;
     make_sample(c->opt, k, c->period_us, &c->coil, &s);
+    const double w0 = timed ? sil_wall_s() : 0.0;
+    if (timed) c->st->wall_sensors_s += SIL_TIMING_EVERY * (w0 - ws);
     c->t_now_us = s.t_us;
     c->log_exchange = k % c->sim_log_every == 0;
 
-    const int timed = k % SIL_TIMING_EVERY == 1;
-    const double w0 = timed ? sil_wall_s() : 0.0;
     /* Log order = lockstep order: sample, the cycle's frames/events, answer. */
     int status = sil_lockstep_publish(c->ls, &s, err, errlen);
     if (status != SIL_EXIT_OK) return status;

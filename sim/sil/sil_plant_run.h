@@ -37,6 +37,7 @@ typedef struct {
     uint64_t cycles, plant_steps, republish, duplicate;
     double   wall_exchange_s;  /**< wall time inside lockstep exchanges (publish .. answer) */
     double   wall_plant_s;     /**< wall time integrating the plant */
+    double   wall_sensors_s;   /**< wall time in the plant's sensor models (the sample) */
     /* over every cycle (the CSV only holds every csv_every-th) */
     double   max_abs_pwm;        /**< [-] largest |PWM duty| commanded */
     double   max_abs_voltage_V;  /**< [V] largest |wheel voltage| commanded */
