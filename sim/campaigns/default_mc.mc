@@ -29,3 +29,17 @@ require.detumble             = detumble_time_s < 1.5 orbit
 require.detumble.probability = 0.997 -
 require.pointing             = max_attitude_error_last_orbit_deg < 10 deg
 require.pointing.probability = 0.95 -
+
+# What this campaign finds (60 runs each, seed above; make report section 7 flies 60):
+# pointing is NOT demonstrated: 23/60 pass (p50 10.7 deg, p95 58 deg).  Each group of
+# dispersions alone, the rest at the default's values:
+#   residual dipole + coil strength   60/60 (p50 4.7 deg)
+#   sensor errors                     60/60 (p50 4.2 deg)
+#   initial attitude + rate           40/60 (p50 5.9, p90 37 deg): from an arbitrary attitude
+#       after detumble law (7) needs more than the 2.5-3 orbits left (S vanishes at 180 deg)
+#   inertia + products                19/60 (p50 18 deg): a product of inertia of 0.5 kg m^2
+#       alone leaves a 9-10 deg standing error: gravity gradient 3 w0^2 J_xy = 1.8e-6 N m
+#       balanced by k_S S with the designed k_S = 1.5e-5 N m (fw.magctrl.k_s)
+#   everything, 8 orbits instead of 4 42/60 (p50 7.9, p90 11.7 deg)
+# i.e. the requirement needs a stiffer law (7) or gravity-gradient compensation, not a
+# longer run; the campaign states it as the mission would and reports the miss.
