@@ -23,11 +23,22 @@ def _plt():
     return plt
 
 
-def plot_all(csv, out, name, modes):
-    """modes: the mode names in AdcsMode order (tools/adcs_io.py)."""
+def plot_all(csv, out, name, modes, stand=False):
+    """modes: the mode names in AdcsMode order (tools/adcs_io.py).  stand: a ground-stand
+    run, which has neither an orbit (no argument of latitude) nor wheels: those two plots are
+    not drawn (tools/stand_run.py draws stand.png)."""
     plt = _plt()
     out = Path(out)
     t = csv["t_s"]
+    names = ["modes.png", "actuators.png"]
+    if not stand:
+        _orbit_plots(plt, csv, out, name, t)
+        names[:0] = ["attitude_vs_u.png", "wheels.png"]
+    _mode_plots(plt, csv, out, name, t, modes)
+    return [out / n for n in names]
+
+
+def _orbit_plots(plt, csv, out, name, t):
     u_deg = np.degrees(np.unwrap(csv["u_rad"]))
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
@@ -62,6 +73,8 @@ def plot_all(csv, out, name, modes):
     fig.savefig(out / "wheels.png", dpi=110)
     plt.close(fig)
 
+
+def _mode_plots(plt, csv, out, name, t, modes):
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     a1.step(t, csv["fw_mode"], where="post")
     a1.set_yticks(range(len(modes)))
@@ -93,7 +106,6 @@ def plot_all(csv, out, name, modes):
     fig.tight_layout()
     fig.savefig(out / "actuators.png", dpi=110)
     plt.close(fig)
-    return [out / n for n in ("attitude_vs_u.png", "wheels.png", "modes.png", "actuators.png")]
 
 
 def main():

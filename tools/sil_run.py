@@ -608,9 +608,10 @@ def run_figures(stats):
     return sil_csv.Figures(thr, dwell, attitude_target(stats)[0])
 
 
-def summarize(figs, stats, name, transport, wall_total_s, modes):
+def summarize(figs, stats, name, transport, wall_total_s, modes, stand_figs=None):
     """figs: run_figures(stats).result() (None without rows); modes: AdcsMode value -> name
-    (tools/adcs_io.py, from firmware/hal/adcs_io.h)."""
+    (tools/adcs_io.py, from firmware/hal/adcs_io.h); stand_figs: a ground-stand run's figures
+    (tools/stand_run.py), which replace the orbital ones: a stand has no orbit."""
     s = {
         "scenario": name,
         "seed": stats.get("seed"),
@@ -639,6 +640,10 @@ def summarize(figs, stats, name, transport, wall_total_s, modes):
     for k in ("max_abs_torque_srp_Nm", "max_abs_torque_aero_Nm", "min_lit_fraction"):
         if k in stats:
             s[k] = stats[k]
+    if "stand" in stats:
+        s["stand"] = stats["stand"]
+        s.update(stand_figs or {"stand_phi_final_deg": None, "stand_settling_time_s": None})
+        return s
     if figs is None:
         s.update(detumble_time_s=None, final_attitude_error_deg=None,
                  max_attitude_error_last_orbit_deg=None, final_rate_deg_s=None)
@@ -1019,8 +1024,18 @@ def run_into(args, name, scn, bins, io, out, work, transport):
         if csv_note:  # a complete run with a damaged CSV is not ok
             status, code, error = "failed", EXIT_IO, csv_note
 
+    stand_ser = None
+    if stats and "stand" in stats and (work / "sil.csv").exists():
+        import stand_run
+        import sil_csv
+        try:
+            stand_ser = stand_run.series(work / "sil.csv", stats["stand"])
+        except (sil_csv.DamagedCsv, KeyError) as e:
+            csv_note = csv_note or f"sil.csv: {e}"
     if stats:
-        summary = summarize(figures.result(), stats, name, transport, wall, io.modes)
+        summary = summarize(figures.result(), stats, name, transport, wall, io.modes,
+                            stand_run.figures(stand_ser, stats["stand"])
+                            if stand_ser is not None else None)
         summary["live_log_coverage"] = live_log_coverage(work / "sil_live.lcmlog", stats,
                                                          args.build)
         if args.pil:
@@ -1038,7 +1053,9 @@ def run_into(args, name, scn, bins, io, out, work, transport):
     if status == "ok" and not args.no_plots and csv is not None:
         try:
             import plot_sil
-            plot_sil.plot_all(csv, work, name, io.mode_names)
+            plot_sil.plot_all(csv, work, name, io.mode_names, stand=stand_ser is not None)
+            if stand_ser is not None:
+                stand_run.plot(stand_ser, stats["stand"], work, name)
         except Exception as e:  # the run's data is fine; say what failed
             plot_error = f"plotting failed ({type(e).__name__}: {e})"
             summary["plot_error"] = plot_error
@@ -1061,11 +1078,23 @@ def run_into(args, name, scn, bins, io, out, work, transport):
                        EXIT_IO)
     s = written
     fmt = (lambda v, spec: "n/a" if v is None else format(v, spec))
-    log(f"done: {fmt(s['sim_time_s'], '.0f')} s simulated at "
-        f"{fmt(s['real_time_factor'], '.0f')}x real time; "
-        f"detumble {s['detumble_time_s']} s, final attitude error "
-        f"{fmt(s['final_attitude_error_deg'], '.3g')} deg, final rate "
-        f"{fmt(s['final_rate_deg_s'], '.3g')} deg/s")
+    if "stand" in s:
+        settle = s.get("stand_settling_time_s")
+        log(f"done: {fmt(s['sim_time_s'], '.0f')} s simulated at "
+            f"{fmt(s['real_time_factor'], '.0f')}x real time; stand: phi "
+            f"{fmt(s.get('stand_phi0_deg'), '.3g')} -> {fmt(s.get('stand_phi_final_deg'), '.3g')}"
+            f" deg, " + (f"within {fmt(s.get('stand_band_deg'), 'g')} deg from "
+                         f"t = {settle:.0f} s" if settle is not None else
+                         f"not settled within {fmt(s.get('stand_band_deg'), 'g')} deg (largest "
+                         f"|phi| in the last quarter "
+                         f"{fmt(s.get('stand_max_abs_phi_last_quarter_deg'), '.3g')} deg)") +
+            f", peak dipole {fmt(s.get('stand_peak_dipole_Am2'), '.3g')} A m^2")
+    else:
+        log(f"done: {fmt(s['sim_time_s'], '.0f')} s simulated at "
+            f"{fmt(s['real_time_factor'], '.0f')}x real time; "
+            f"detumble {s['detumble_time_s']} s, final attitude error "
+            f"{fmt(s['final_attitude_error_deg'], '.3g')} deg, final rate "
+            f"{fmt(s['final_rate_deg_s'], '.3g')} deg/s")
     print(f"SIL outputs: {out}  (summary.json, sil.csv"
           f"{', sil_sim.lcmlog' if not args.no_sim_log else ''}"
           f"{', sil_live.lcmlog' if args.live_log else ''}"

@@ -40,7 +40,7 @@ void adcs_app_derive(const AdcsParams *p, AdcsDerived *d)
     d->winP = (CoilWindowParams){p->mtq_period_s, p->mtq_settle_s, p->mtq_on_frac_max};
     d->bdotP = (BdotParams){adcs_params_bdot_gain(p), p->bdot_tau_s, p->coil_m_max, p->bdot_deadband,
                             (uint8_t)p->bdot_law, (uint8_t)p->bdot_sat_mode};
-    d->mcP = (MagCtrlParams){p->magctrl_k_s, p->magctrl_k_w, p->coil_m_max};
+    d->mcP = (MagCtrlParams){p->magctrl_k_s, p->magctrl_k_w, p->coil_m_max, (unsigned)p->coil_axes};
     d->ilP.J_B = (Mat3f){{{p->sc_j_xx, p->sc_j_xy, p->sc_j_xz}, {p->sc_j_xy, p->sc_j_yy, p->sc_j_yz},
                           {p->sc_j_xz, p->sc_j_yz, p->sc_j_zz}}};
     d->ilP.k_s = p->point_k_s;
@@ -421,7 +421,8 @@ static void mag_norm_check(AdcsApp *a, uint64_t t)
         a->mnorm_bad = false;
         return;
     }
-    float model = v3_norm(a->estOut.b_N_T);
+    /* On a stand the field is the site's, known from the lab, not the orbit model's. */
+    float model = adcs_param_flag(p->frame_lab) ? p->frame_lab_field_T : v3_norm(a->estOut.b_N_T);
     if (!a->mag_fresh || !adcs_isfinitef(model) || model < p->est_mag_min_T) {
         return;
     }
@@ -504,9 +505,16 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
     if (*diverged) {
         (void)estimator_reset(&a->est, &a->d.estP); /* re-initialize from TRIAD */
     }
+    const bool lab = adcs_param_flag(a->active.frame_lab);
     float w0 = adcs_params_orbit_rate(&a->active);
     *w0_O = v3_is_finite(a->estOut.omega_ON_O) && a->estOut.valid ? a->estOut.omega_ON_O : v3_make(0.0f, 0.0f, -w0);
-    *att_valid = a->estOut.valid;
+    if (lab) {
+        /* A stand: the reference frame stands still in the lab, and the estimator's orbit
+         * and field model describe no lab, so only the external attitude (the encoder) is. */
+        *w0_O = v3_zero();
+        *diverged = false;
+    }
+    *att_valid = a->estOut.valid && !lab;
     *q_BO = a->estOut.q_BO;
     *dcm_BO = a->estOut.dcm_BO;
     *w_BO = a->estOut.omega_BO_B;
@@ -525,7 +533,7 @@ static void attitude_step(AdcsApp *a, const AdcsSensorInput *in, Mat3f *dcm_BO, 
          * (law (7)'s k_w/k_S ~ 1e4 s turns an uncorrected 0.01 deg/s bias into tens of degrees
          * of standing error); an estimator that disagrees (e.g. its field model is not the
          * one flown) has no trustworthy bias either. */
-        bool agree = adcs_param_flag(a->active.att_ext_bias) && a->estOut.valid &&
+        bool agree = adcs_param_flag(a->active.att_ext_bias) && !lab && a->estOut.valid &&
                      q_angle(q_mul(q_conj(a->estOut.q_BO), qe)) < ADCS_EXT_BIAS_AGREE_RAD;
         Vec3f bias = agree ? a->estOut.bias_B : v3_zero();
         *w_BO = v3_sub(v3_sub(a->gyro.omega_B, bias), m3_mulv(*dcm_BO, *w0_O));
@@ -743,6 +751,18 @@ static void enter_mode(AdcsApp *a, uint8_t mode, const LawInput *li)
     }
 }
 
+/* A coil not fitted (coil.axes) commands nothing, whatever the law asks of it. */
+static Vec3f fitted_coils(const AdcsParams *p, Vec3f m)
+{
+    const unsigned axes = (unsigned)p->coil_axes;
+    for (unsigned i = 0u; i < 3u; i++) {
+        if ((axes & (1u << i)) == 0u) {
+            m.v[i] = 0.0f;
+        }
+    }
+    return m;
+}
+
 /* The mode's law; a refusal is counted and commands nothing. */
 static AdcsStatus run_law(AdcsApp *a, uint8_t mode, const LawInput *li, LawOutput *lo)
 {
@@ -764,6 +784,7 @@ static AdcsStatus run_law(AdcsApp *a, uint8_t mode, const LawInput *li, LawOutpu
         lo->m = v3_zero();
         lo->hdot = v3_zero();
     }
+    lo->m = fitted_coils(&a->active, lo->m);
     a->m_hold_B = lo->m;
     a->m_law_B = lo->m;
     return st;

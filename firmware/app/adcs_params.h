@@ -161,7 +161,10 @@
     X(wheel_fault_frac,  "wheel.fault_frac",    "-",           REAL, 0.0f, 10.0f, 0.5f, "... fraction of the model's speed change tolerated (motor-model error, telemetry latency)") \
     X(tcu_loss_s,        "tcu.loss_s",          "s",           REAL, 0.05f, 3600.0f, 1.0f, "TCU telemetry (ADCS_IN_TCU) absent this long, after it was once present, = TCU lost: SAFE until it is back") \
     X(mag_norm_tol_T,    "mag.norm_tol_T",      "T",           REAL, 0.0f, 1e-4f, 0.0f, "magnetometer norm against the on-board field model: | |B_meas| - |B_model| | above this for mag.norm_s = magnetometer bias (0 = off)") \
-    X(mag_norm_s,        "mag.norm_s",          "s",           REAL, 0.0f, 36000.0f, 30.0f, "... persistence of the norm residual to raise, and of its absence to clear")
+    X(mag_norm_s,        "mag.norm_s",          "s",           REAL, 0.0f, 36000.0f, 30.0f, "... persistence of the norm residual to raise, and of its absence to clear") \
+    X(frame_lab,         "frame.lab",           "-",           BOOL, 0.0f, 1.0f, 0.0f, "1: on a ground test stand (paper 000): the reference frame is the fixed lab frame (omega0 = 0; the target attitude is the stand's reference heading), the attitude comes only from the external source (the stand's angle encoder, ADCS_IN_ATT_EXT: the estimator's orbit and field model do not apply) and the field-norm check compares with frame.lab_field_T") \
+    X(frame_lab_field_T, "frame.lab_field_T",   "T",           REAL, 0.0f, 1e-4f, 0.0f, "frame.lab: |B| of the lab field for the norm check (the site's; 0 = no lab field known: the check is off)") \
+    X(coil_axes,         "coil.axes",           "-",           INT,  1.0f, 7.0f, 7.0f, "magnetorquers fitted: bit 0 body x, bit 1 y, bit 2 z (paper 000's stand model: 1, one coil along x); every law's dipole is commanded 0 on an axis not fitted")
 
 typedef struct {
 #define ADCS_PARAM_FIELD(f, n, u, k, lo, hi, d, doc) float f;

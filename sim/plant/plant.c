@@ -408,11 +408,12 @@ static void stand_dcm_bl0(const double n[3], double d[3][3])
     }
 }
 
-/* dcm_BL(phi): the body turned by +phi about n, so lab vectors turn by -phi in body axes. */
-static void stand_dcm_bl(const Plant *p, double phi, double d[3][3])
+/* dcm_BR(phi): body from the stand's reference attitude (the body at phi = 0), the body
+ * turned by +phi about n, so reference vectors turn by -phi in body axes. */
+static void stand_dcm_br(const Plant *p, double phi, double r[3][3])
 {
     const double *n = p->cfg.stand.n_B;
-    double c = cos(phi), s = -sin(phi), r[3][3];
+    double c = cos(phi), s = -sin(phi);
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
             double nx = 0.0; /* [n x] */
@@ -425,6 +426,13 @@ static void stand_dcm_bl(const Plant *p, double phi, double d[3][3])
             r[i][j] = (i == j ? c : 0.0) + s * nx + (1.0 - c) * n[i] * n[j];
         }
     }
+}
+
+/* dcm_BL(phi) = dcm_BR(phi) dcm_BL(0). */
+static void stand_dcm_bl(const Plant *p, double phi, double d[3][3])
+{
+    double r[3][3];
+    stand_dcm_br(p, phi, r);
     m3_mul(CM(r), CM(p->stand_dcm_BL0), d);
 }
 
@@ -450,6 +458,12 @@ static int stand_init(Plant *p, char *err, int err_len)
         return -1;
     }
     stand_dcm_bl0(sp->n_B, p->stand_dcm_BL0);
+    if (sp->heading_rad != 0.0) { /* the reference turned by -heading about n (stand.h) */
+        double r[3][3], d0[3][3];
+        memcpy(d0, p->stand_dcm_BL0, sizeof d0);
+        stand_dcm_br(p, -sp->heading_rad, r);
+        m3_mul(CM(r), CM(d0), p->stand_dcm_BL0);
+    }
     stand_state_init(&p->stand_st, sp, c->stand_phi0_rad, c->stand_phidot0_rad_s);
     p->in.supply_V = c->supply_V;
     mag_reset(&p->mag, c->seed);
@@ -526,6 +540,15 @@ static void stand_sample_sensors(Plant *p, PlantSensors *o)
     p->gyro_since_s = 0.0;
     double s_B[3] = {1.0, 0.0, 0.0};
     sun_sample(&p->cfg.sun, &p->sun, t, s_B, true, o->sun_B, &o->sun_valid); /* indoors */
+    /* The suspension's angle encoder: phi to its resolution, as the attitude from the
+     * reference (the firmware's external attitude on a stand). */
+    const double lsb = p->cfg.stand_encoder_lsb_rad;
+    o->att_valid = lsb > 0.0;
+    if (o->att_valid) {
+        double r[3][3];
+        stand_dcm_br(p, lsb * floor(p->stand_st.phi_rad / lsb + 0.5), r);
+        dcm_to_quat(CM(r), o->att_q_BO);
+    }
     double zero[3] = {0.0, 0.0, 0.0};
     tach_sample(&p->cfg.tach, &p->tach, t, zero, o->wheel_speed, &o->wheel_valid);
     coil_sense_sample(&p->cfg.coil_sense, &p->coil_sense, i_A, o->coil_current);
@@ -538,10 +561,14 @@ static void stand_truth(const Plant *p, PlantTruth *o)
 {
     const StandParams *sp = &p->cfg.stand;
     double d[3][3];
+    double r[3][3];
     stand_dcm_bl(p, p->stand_st.phi_rad, d);
     dcm_to_quat(CM(d), o->q_BN);
-    memcpy(o->q_BO, o->q_BN, sizeof o->q_BO);
-    dcm_to_euler_yzx(CM(d), o->euler_yzx);
+    /* The "orbital" frame of a stand is its reference attitude (the body at phi = 0): the
+     * attitude error is the turn from it, as the firmware's target. */
+    stand_dcm_br(p, p->stand_st.phi_rad, r);
+    dcm_to_quat(CM(r), o->q_BO);
+    dcm_to_euler_yzx(CM(r), o->euler_yzx);
     stand_omega_B(p, p->stand_st.phidot_rad_s, p->stand_st.phi_rad, o->omega_BO_B, false);
     memcpy(o->omega_BN_B, o->omega_BO_B, sizeof o->omega_BN_B);
     stand_field_B(sp, p->stand_st.phi_rad, o->b_B);

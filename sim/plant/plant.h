@@ -33,6 +33,8 @@ typedef struct {
     double  coil_temp_C[3];   /**< [degC] coil temperature (reported by the TCU) */
     double  supply_V;         /**< [V] coil H-bridge supply */
     bool    mag_valid, gyro_valid, sun_valid, wheel_valid;
+    bool    att_valid;        /**< an attitude sensor reported (the stand's angle encoder) */
+    double  att_q_BO[4];      /**< its attitude, body from reference, scalar first */
 } PlantSensors;
 
 /** Ground truth, for logs, plots and tests (never given to the firmware). */

@@ -94,6 +94,9 @@ struct PlantConfig {
     double          stand_decl_rad;  /**< [rad] magnetic declination (paper: 7 deg) */
     double          stand_phi0_rad;  /**< [rad] initial turn angle */
     double          stand_phidot0_rad_s; /**< [rad/s] initial turn rate */
+    double          stand_encoder_lsb_rad; /**< [rad] resolution of the suspension's angle
+                                                encoder, reported as the attitude from the
+                                                reference (0: no encoder) */
 
     /* Orbit from a TLE (scenario orbit.tle / orbit.tle_file): the two lines as given and
      * SGP4's state at the TLE epoch in N (sgp4.h: the TEME -> N treatment and its error).

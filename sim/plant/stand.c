@@ -18,11 +18,13 @@ void stand_params_default(StandParams *p)
     p->b_L_T[0] = STAND_FIELD_T * cos(incl) * cos(decl);
     p->b_L_T[1] = STAND_FIELD_T * cos(incl) * sin(decl);
     p->b_L_T[2] = STAND_FIELD_T * sin(incl);
-    /* Similarity (paper 000): K_omega0 = (K_L K_B / K_J)^(1/2) with K_J = 35, K_B = 0.9,
-     * K_L = 4.22; full-scale omega0 at 550 km. */
+    /* Similarity (paper 000): K_omega0 = (K_L K_B / K_J)^(1/2) = 0.33 with K_J = 35,
+     * K_B = 0.9, K_L = 4.22, and model = full scale / factor: the full-scale omega0 at 550 km
+     * over 0.33, the model's time running 3x faster (Table 3: 2 h -> 0.67 h). */
     double r = 6371.0e3 + 550.0e3;
-    p->omega0_rad_s = sqrt(3.986004418e14 / (r * r * r)) * sqrt(4.22 * 0.9 / 35.0);
+    p->omega0_rad_s = sqrt(3.986004418e14 / (r * r * r)) / sqrt(4.22 * 0.9 / 35.0);
     p->c_damp_Nms = 0.0;
+    p->heading_rad = 0.0;
     p->model = STAND_EXACT;
     p->coil_dynamics = false;
     coil_params_default(&p->coil);
@@ -52,7 +54,7 @@ PhysStatus stand_params_check(const StandParams *p)
 {
     const double v[] = {p->j_x, p->j_y, p->j_z, p->j_xy, p->j_xz, p->n_B[0], p->n_B[1], p->n_B[2],
                         p->l_max_Am2, p->b_L_T[0], p->b_L_T[1], p->b_L_T[2], p->omega0_rad_s,
-                        p->c_damp_Nms};
+                        p->c_damp_Nms, p->heading_rad};
     for (unsigned k = 0; k < sizeof v / sizeof v[0]; k++) {
         if (!isfinite(v[k])) {
             return PHYS_E_NONFINITE;
@@ -65,7 +67,8 @@ PhysStatus stand_params_check(const StandParams *p)
         return st;
     }
     if (fabs(dv3_norm(p->n_B) - 1.0) > 1e-9 || p->l_max_Am2 < 0.0 || !(p->omega0_rad_s > 0.0) ||
-        p->c_damp_Nms < 0.0 || (p->model != STAND_EXACT && p->model != STAND_PAPER)) {
+        p->c_damp_Nms < 0.0 || fabs(p->heading_rad) > 6.3 ||
+        (p->model != STAND_EXACT && p->model != STAND_PAPER)) {
         return PHYS_E_STAND;
     }
     if (p->coil_dynamics && (st = coil_params_check(&p->coil)) != PHYS_OK) {
@@ -132,9 +135,10 @@ void stand_field_B(const StandParams *p, double phi, double b_B[3])
     double d[3][3], b0[3];
     dcm_bl0(p->n_B, d);
     dm3_mulv(DM3_C(d), p->b_L_T, b0);
-    /* The body turned by +phi about n: lab vectors turn by -phi in body axes (Rodrigues). */
+    /* The body turned by +phi about n from its reference, itself turned by -heading from
+     * the north-pointing one: lab vectors turn by -(phi - heading) in body axes (Rodrigues). */
     const double *n = p->n_B;
-    double c = cos(phi), s = -sin(phi), nb = dv3_dot(n, b0), nxb[3];
+    double c = cos(phi - p->heading_rad), s = -sin(phi - p->heading_rad), nb = dv3_dot(n, b0), nxb[3];
     dv3_cross(n, b0, nxb);
     for (int i = 0; i < 3; i++) {
         b_B[i] = b0[i] * c + nxb[i] * s + n[i] * nb * (1.0 - c);

@@ -19,8 +19,11 @@
  *      tau = C1 + integral dphi / [C2 exp(-2 a2 phi / a1) + M_bar / a2]^(1/2).
  *
  *  Geometry: lab frame L = local North-East-Down.  At phi = 0 the body axis n points Up and the
- *  projection of body x on the horizontal points North; phi turns the body right-handedly about
- *  n (Up), i.e. from North towards West.
+ *  projection of body x on the horizontal points North (turned by heading_rad towards East);
+ *  phi turns the body right-handedly about n (Up), i.e. from North towards West.  The torque
+ *  about n of the one coil is m_x (B . (x x n))-ish: proportional to the horizontal field
+ *  across body x, so the reference heading decides the coil's authority there (none when
+ *  body x lies along the horizontal field, as a compass needle).
  */
 #ifndef SIM_STAND_H
 #define SIM_STAND_H
@@ -49,6 +52,9 @@ typedef struct {
     double b_L_T[3];        /**< [T] local field in lab NED axes, constant */
     double omega0_rad_s;    /**< [rad/s] time scale of the paper's dimensionless form */
     double c_damp_Nms;      /**< [N m s/rad] suspension viscous damping (>= 0) */
+    double heading_rad;     /**< [rad] heading of the reference attitude (phi = 0): body x's
+                                 horizontal projection this far from North towards East
+                                 (0: North, as in the geometry below) */
     StandModel model;
     bool   coil_dynamics;   /**< true: coil driven by duty through its L/R model (coil below);
                                  false: ideal dipole coil_dipole_Am2 (the paper's view) */
@@ -73,7 +79,7 @@ typedef struct {
 /** Model spacecraft of paper 000 (J = 0.59 kg m^2 on all axes, no products, n = y, L = 1.66),
  *  field |B| = 51 uT with the paper's 7 deg declination and a nominal 72 deg inclination (use
  *  stand_site_field() for the IGRF inclination), omega0 = the full-scale orbital rate at 550 km
- *  times K_omega0 = (K_L K_B / K_J)^(1/2), exact model, no damping, ideal coil; the coil model
+ *  over K_omega0 = (K_L K_B / K_J)^(1/2) = 0.33 (the model's time runs 3x faster), exact model, no damping, ideal coil; the coil model
  *  (used with coil_dynamics) is the flight rod's coils.h default scaled to the model's dipole:
  *  k = 4 A m^2/A, m_max = 1.66 A m^2 (1.9 A m^2 unsaturated at 12 V). */
 void       stand_params_default(StandParams *p);

@@ -251,6 +251,8 @@ static const KeyDef KEYS[] = {
     {"stand.declination", T_NUM, U_ANGLE, 1, -SCN_PI, SCN_PI, PC(stand_decl_rad), 0, SP_NONE, NULL},
     {"stand.phi0", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(stand_phi0_rad), 0, SP_NONE, NULL},
     {"stand.phidot0", T_NUM, U_RATE, 1, -10, 10, PC(stand_phidot0_rad_s), 0, SP_NONE, NULL},
+    {"stand.heading", T_NUM, U_ANGLE, 1, -2 * SCN_PI, 2 * SCN_PI, PC(stand.heading_rad), 0, SP_NONE, NULL},
+    {"stand.encoder_lsb", T_NUM, U_ANGLE, 1, 0, 0.1, PC(stand_encoder_lsb_rad), 0, SP_NONE, NULL},
 };
 #define N_KEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 

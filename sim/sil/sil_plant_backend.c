@@ -1,6 +1,7 @@
 /* The real SIL plant backend: sim/plant (Plant API) configured by a scenario file. */
 #include "sil/sil_plant_backend.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -64,7 +65,9 @@ void silp_sample(adcs_sensor_sample_t *s)
     /* Coil current comes straight from the plant until the CAN path carries TCU telemetry. */
     in.valid = (ps.mag_valid ? ADCS_IN_MAG : 0u) | (ps.gyro_valid ? ADCS_IN_GYRO : 0u) |
                (ps.sun_valid ? ADCS_IN_SUN : 0u) | (ps.wheel_valid ? ADCS_IN_WHEELS : 0u) |
-               ADCS_IN_TCU;
+               ADCS_IN_TCU | (ps.att_valid ? ADCS_IN_ATT_EXT : 0u);
+    if (ps.att_valid)
+        for (int j = 0; j < 4; j++) in.att_q_BO.q[j] = (float)ps.att_q_BO[j];
     memset(s, 0, sizeof *s);
     adcs_io_input_to_lcm(&in, s);
     f3(s->coil_temp_C, ps.coil_temp_C); /* the transport's own fields */
@@ -210,6 +213,28 @@ void silp_env_stats(int *on, double *max_srp_Nm, double *max_aero_Nm, double *mi
     *max_srp_Nm = e.max_srp_Nm;
     *max_aero_Nm = e.max_aero_Nm;
     *min_lit = e.min_lit;
+}
+
+int silp_stand_json(char *buf, size_t n)
+{
+    const PlantConfig *c = &g_plant.cfg;
+    if (!c->stand_enabled) return 0;
+    const StandParams *sp = &c->stand;
+    double a1, a2, b_h = hypot(sp->b_L_T[0], sp->b_L_T[1]);
+    stand_paper_coeffs(sp, &a1, &a2);
+    snprintf(buf, n,
+             "\"model\": \"%s\", \"axis\": [%.9g, %.9g, %.9g], \"heading_deg\": %.9g, "
+             "\"inertia_axis_kgm2\": %.9g, \"j_y_kgm2\": %.9g, \"a1\": %.9g, \"a2\": %.9g, "
+             "\"omega0_rad_s\": %.9g, \"field_lab_T\": [%.9g, %.9g, %.9g], "
+             "\"field_horizontal_T\": %.9g, \"coil_max_Am2\": %.9g, \"damping_Nms\": %.9g, "
+             "\"phi0_rad\": %.9g, \"phidot0_rad_s\": %.9g, \"encoder_lsb_rad\": %.9g, "
+             "\"coil_gain_Am2_per_A\": %.9g",
+             sp->model == STAND_PAPER ? "paper" : "exact", sp->n_B[0], sp->n_B[1], sp->n_B[2],
+             sp->heading_rad * 180.0 / 3.14159265358979323846, stand_axis_inertia(sp), sp->j_y,
+             a1, a2, sp->omega0_rad_s, sp->b_L_T[0], sp->b_L_T[1], sp->b_L_T[2], b_h,
+             sp->l_max_Am2, sp->c_damp_Nms, c->stand_phi0_rad, c->stand_phidot0_rad_s,
+             c->stand_encoder_lsb_rad, sp->coil.k_Am2_per_A);
+    return 1;
 }
 
 const char *silp_name(void) { return g_can ? "plant+tcu" : "plant"; }

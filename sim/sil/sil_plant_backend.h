@@ -63,6 +63,9 @@ void silp_field_ahead_stats(unsigned long *ahead, unsigned long *own);
 /** Environment torques over the run: *on gets bit 0 for SRP, bit 1 for drag (0: neither on,
  *  the rest untouched); the largest |torque| of each [N m] and the smallest lit fraction. */
 void silp_env_stats(int *on, double *max_srp_Nm, double *max_aero_Nm, double *min_lit);
+/** A ground-stand run (stand.enabled): what its figures need, as the members of a JSON
+ *  object written into buf (the run's stats) -> 1; 0 (buf untouched) when not a stand. */
+int  silp_stand_json(char *buf, size_t n);
 const char *silp_name(void);  /**< "plant" or "standin" */
 void silp_close(void);
 

@@ -166,6 +166,8 @@ static int write_stats(const char *dir, const SilRunOptions *o, const SilRunPara
         json_num(f, "min_lit_fraction", "%.6g", min_lit);
     }
     if (env_on & 2) json_num(f, "max_abs_torque_aero_Nm", "%.6g", max_aero);
+    char stand[1024];
+    if (silp_stand_json(stand, sizeof stand)) fprintf(f, "  \"stand\": {%s},\n", stand);
     fprintf(f, "  \"n_mode_transitions\": %d,\n  \"mode_transitions\": [", st->n_mode_transitions);
     for (int i = 0; i < st->n_mode_transitions && i < SIL_MAX_TRANSITIONS; i++)
         fprintf(f, "%s\n    {\"t_s\": %.3f, \"from\": %d, \"to\": %d}", i ? "," : "",

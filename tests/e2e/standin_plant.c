@@ -146,6 +146,13 @@ void silp_can_cycle(double t_s, int telemetry)
     (void)telemetry;
 }
 
+int silp_stand_json(char *buf, size_t n)
+{
+    (void)buf;
+    (void)n;
+    return 0; /* the stand-in is no stand */
+}
+
 void silp_env_stats(int *on, double *max_srp_Nm, double *max_aero_Nm, double *min_lit)
 {
     (void)max_srp_Nm;

@@ -21,8 +21,9 @@ M_Y = 2e-5             # [N m] constant torque about body y
 PHI0, PHIDOT0 = 0.1, 0.0051  # [rad], [rad/s] (the paper's model-stand rate)
 N_PTS = 30
 SPAN = 3.0             # [rad]
-# omega0: full-scale orbital rate at 550 km times K_omega0 = (K_L K_B / K_J)^(1/2).
-W0 = np.sqrt(3.986004418e14 / (6921.0e3 ** 3)) * np.sqrt(4.22 * 0.9 / 35.0)
+# omega0: the model's, the full-scale orbital rate at 550 km over K_omega0 = (K_L K_B /
+# K_J)^(1/2) = 0.33 (model = full scale / factor: the stand runs 3x faster, 2 h -> 0.67 h).
+W0 = np.sqrt(3.986004418e14 / (6921.0e3 ** 3)) / np.sqrt(4.22 * 0.9 / 35.0)
 
 SITE_LAT, SITE_LON, SITE_ALT_M, SITE_YEAR = 55.75222, 37.61556, 0.0, 2025.0
 

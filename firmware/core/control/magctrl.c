@@ -12,7 +12,7 @@ Vec3f magctrl_s_vector(Mat3f dcm_BO)
 AdcsStatus magctrl_params_check(const MagCtrlParams *p)
 {
     if (!adcs_isfinitef(p->k_s) || p->k_s < 0.0f || !adcs_isfinitef(p->k_w) || p->k_w < 0.0f ||
-        !adcs_isfinitef(p->m_max) || !(p->m_max > 0.0f)) {
+        !adcs_isfinitef(p->m_max) || !(p->m_max > 0.0f) || p->axes == 0u || p->axes > 7u) {
         return ADCS_E_PARAM;
     }
     return ADCS_OK;
@@ -44,6 +44,11 @@ AdcsStatus magctrl_update(MagCtrlState *s, const MagCtrlParams *p, Mat3f dcm_BO,
     s->S = S;
     Vec3f u = v3_add(v3_scale(S, p->k_s), v3_scale(omega_BO_B, p->k_w));
     Vec3f m = v3_scale(v3_cross(u, b_B), 1.0f / b2);
+    for (unsigned i = 0u; i < 3u; i++) {
+        if ((p->axes & (1u << i)) == 0u) {
+            m.v[i] = 0.0f;
+        }
+    }
     if (dipole_saturate(&m, p->m_max, BDOT_SAT_SCALE)) {
         *saturated = true;
         s->nSat++;

@@ -34,6 +34,9 @@ typedef struct {
     float k_s;   /**< [N*m] attitude gain (paper: 0.004) */
     float k_w;   /**< [N*m*s] rate gain (paper: 0.01) */
     float m_max; /**< [A*m^2] per-axis dipole limit (paper: 7) */
+    unsigned axes; /**< coils fitted, bit i = body axis i (7: all; paper 000's stand: 1, x only):
+                        an axis not fitted gets 0 before the limit, so the others keep their
+                        values rather than being scaled by a dipole no coil makes */
 } MagCtrlParams;
 
 typedef struct {

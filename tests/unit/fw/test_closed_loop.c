@@ -278,7 +278,7 @@ static double run_law7(float k_s, float k_w, bool flip_s, int n_orbits, double *
     dcm2q(BN, p.q);
     mv(BO, w0O, w0B);
     for (int i = 0; i < 3; i++) p.w[i] = 0.0017 + w0B[i];
-    MagCtrlParams mp = {k_s, k_w, 7.0f};
+    MagCtrlParams mp = {k_s, k_w, 7.0f, 7u};
     MagCtrlState s;
     magctrl_reset(&s);
     double T = 2 * PI / p.w0, worst = 0.0;

@@ -53,7 +53,7 @@ END_TEST
 
 START_TEST(test_torque_opposes_error_normal_to_b)
 {
-    MagCtrlParams p = {0.004f, 0.01f, 1.0e6f};
+    MagCtrlParams p = {0.004f, 0.01f, 1.0e6f, 7u};
     MagCtrlState s = {0};
     magctrl_reset(&s);
     const double e[3] = {0.0, 0.6, 0.8}, th = 0.05;
@@ -86,7 +86,7 @@ END_TEST
 
 START_TEST(test_saturation_keeps_direction_and_small_b)
 {
-    MagCtrlParams p = {0.004f, 0.01f, 7.0f};
+    MagCtrlParams p = {0.004f, 0.01f, 7.0f, 7u};
     MagCtrlState s = {0};
     magctrl_reset(&s);
     const double e[3] = {1.0, 0.0, 0.0};
@@ -313,7 +313,7 @@ END_TEST
 /* scipy oracle: S from scipy's rotation vector, law (7) in double. */
 START_TEST(test_law7_golden_scipy)
 {
-    MagCtrlParams p = {(float)GOLDEN_MC_KS, (float)GOLDEN_MC_KW, 1.0e9f};
+    MagCtrlParams p = {(float)GOLDEN_MC_KS, (float)GOLDEN_MC_KW, 1.0e9f, 7u};
     MagCtrlState s = {0};
     for (int k = 0; k < GOLDEN_MC_N; k++) {
         Mat3f d;

@@ -676,6 +676,8 @@ START_TEST(test_stand_mode)
     c.stand.n_B[2] = 0.05;
     c.stand_phi0_rad = 0.1;
     c.stand_phidot0_rad_s = 0.0051;
+    c.stand.heading_rad = 1.2; /* reference heading off North: field and attitude agree */
+    c.stand_encoder_lsb_rad = 1e-4;
     init_ok(&plant, &c);
     PlantSensors s;
     PlantTruth t0, t;
@@ -699,6 +701,24 @@ START_TEST(test_stand_mode)
         }
         body_to_inertial(t.q_BN, c.stand.n_B, up_N);
         ck_near(up_N[2], -1.0, 1e-12); /* the suspension axis points up (-D) */
+        /* the reference's body x heads heading_rad East of North: body x at phi = 0 in the
+         * lab is the lab image of body x turned back by phi about n */
+        {
+            double x_B[3] = {1, 0, 0}, x_N[3], x_R[3], phi = plant.stand_st.phi_rad;
+            body_to_inertial(t.q_BN, x_B, x_N);
+            /* rotate x_N by -phi about Up (-D): Rodrigues with axis u = (0, 0, -1) */
+            double cph = cos(-phi), sph = sin(-phi);
+            x_R[0] = x_N[0] * cph - (-1.0) * x_N[1] * sph;
+            x_R[1] = x_N[1] * cph + (-1.0) * x_N[0] * sph;
+            ck_near(atan2(x_R[1], x_R[0]), 1.2, 1e-9);
+        }
+        /* the encoder: the turn from the reference, to its resolution */
+        ck_assert(s.att_valid);
+        ck_near(2.0 * atan2(s.att_q_BO[2] / c.stand.n_B[1], s.att_q_BO[0]),
+                1e-4 * floor(plant.stand_st.phi_rad / 1e-4 + 0.5), 1e-9);
+        ck_near(fabs(2.0 * atan2(s.att_q_BO[2] / c.stand.n_B[1], s.att_q_BO[0]) -
+                     plant.stand_st.phi_rad), 0.0, 0.5e-4 + 1e-12);
+        ck_near(2.0 * acos(fmin(1.0, fabs(t.q_BO[0]))), fabs(plant.stand_st.phi_rad), 1e-9);
         /* gyro: the turn plus the Earth's rotation, 7.29e-5 rad/s */
         double d[3];
         for (int k = 0; k < 3; k++) {
