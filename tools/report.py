@@ -14,7 +14,10 @@ Every number in the report comes from the run that writes it:
   6. seven days of the default spacecraft (tools/longrun.py default_7d): bounded error;
   7. a reduced default_mc Monte Carlo campaign (tools/mc.py --runs MC_RUNS, the campaign's
      physics unchanged: 4 orbits each): its requirements table and plots (the full 1000-run
-     campaign is `make mc CAMPAIGN=default_mc`).
+     campaign is `make mc CAMPAIGN=default_mc`);
+  8. paper 000's ground stand flown end to end (tools/report_stand.py): the paper's model
+     gains against designed ones, the exact equation against eq. (11), the quadrature (12),
+     and what the stand reproduces of the full scale through the similarity, and what not.
 Every run is the SIL's single-process runner (tools/sil_run.py --single-process); the
 controller-only cases add --truth-attitude, a ground mode command, --slew-plan and --fw-stats.
 Scenario variants are written to <out>/scenarios/ (the shipped sim/scenarios are read only).
@@ -38,7 +41,7 @@ import report_plots  # noqa: E402
 import report_run  # noqa: E402
 from report_run import ReportError, log  # noqa: E402
 
-SECTIONS = ("similarity", "paper000", "paper001", "sil", "longrun", "mc")
+SECTIONS = ("similarity", "paper000", "paper001", "sil", "longrun", "mc", "stand")
 # Runs of the report's reduced default_mc: 60 full runs add 164 s on the shared 2-core
 # machine (median 3.7 s per run at load 5; less on quiet cores); 60 is the smallest count with which 0.95 (the pointing requirement) can be
 # demonstrated at all (59 passes of 59).
@@ -86,7 +89,7 @@ def run_report(build: Path, out: Path, only: set, mc_runs: int = MC_RUNS) -> dic
            "git": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                                  text=True, cwd=ROOT).stdout.strip()}
     secs = {k: [] for k in ("factors", "similarity", "paper000", "paper001", "sil", "longrun",
-                            "mc")}
+                            "mc", "stand")}
     f = report_run.similarity_factors()
     res["similarity"] = f.table2()
     secs["factors"] = report_md.factors(f)
@@ -128,6 +131,17 @@ def run_report(build: Path, out: Path, only: set, mc_runs: int = MC_RUNS) -> dic
         res["mc"] = {"runs": m["runs"], "status": m["status"], "wall_s": round(m["wall_s"], 1),
                      "requirements": m["table"][2:]}
         secs["mc"] = report_md.mc(m, out)
+    if "stand" in only:
+        log("section stand")
+        import report_stand
+        dflt = ROOT / "sim" / "scenarios" / "default.scn"
+        st = report_stand.run_stand(R, f, (R.fw_param(dflt, "magctrl.k_s"),
+                                           R.fw_param(dflt, "magctrl.k_w")))
+        res["stand"] = {k: v for k, v in st["res"].items()}
+        res["stand"]["models"] = {k: v for k, v in st["res"]["models"].items()
+                                  if not k.startswith("_")}
+        report_stand.plot(st, out)
+        secs["stand"] = report_stand.md(st)
     res["runs"] = R.n_runs
     res["wall_s"] = round(time.monotonic() - t0, 1)
     md = report_md.header(res)

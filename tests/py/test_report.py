@@ -265,3 +265,46 @@ def test_report_mc_section_is_the_campaigns_own_table(tmp_path):
     res = json.loads((tmp_path / "results.json").read_text())
     assert res["mc"]["runs"] == 3 and sum(res["mc"]["status"].values()) == 3
     assert len(res["mc"]["requirements"]) == 2
+
+
+def test_report_stand_section_against_closed_forms(tmp_path):
+    """Section 8 (issue 18): its figures against truths the report did not compute: the
+    torque-free closed forms (exact: energy kept; eq. (11): exp(-2 a2 dphi / a1) with a1, a2
+    from the tilted axis and inertia here), the linear damping of each gain set from its gains
+    and the site field, and the similarity's time scale (tau over 0.67 h = tau over 2 h)."""
+    sil = BUILD / "host" / "sil" / "adcs_sil1"
+    if not sil.exists():
+        pytest.skip(f"not built: {sil}")
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build", str(BUILD),
+                        "--out", str(tmp_path), "--only", "stand"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    st = json.loads((tmp_path / "results.json").read_text())["stand"]
+    m = st["models"]
+    n = np.array([0.06, 1.0, 0.09]) / np.linalg.norm([0.06, 1.0, 0.09])
+    jx, jy, jz, jxy = 0.62, 0.59, 0.55, 0.02
+    a1 = n[1] - jxy / jy * n[0]
+    a2 = (jx - jz) / jy * n[0] * n[2] - jxy / jy * n[1] * n[2]
+    assert (m["a1"], m["a2"]) == pytest.approx((a1, a2), rel=1e-6)
+    assert m["free_energy_ratio"]["exact"] == pytest.approx(1.0, abs=1e-9)
+    assert m["free_energy_ratio"]["paper"] == pytest.approx(
+        math.exp(-2 * a2 * math.radians(m["free_turn_deg"]) / a1), rel=1e-6)
+    assert abs(m["free_energy_ratio"]["paper"] - 1) > 1e-3
+    assert m["quadrature_max_dt_s"] < 1e-3
+    g = st["gains"]
+    for k, v in g.items():
+        wn = math.sqrt(2 * v["f"] * v["k_s"] / 0.59)
+        assert v["omega_n_rad_s"] == pytest.approx(wn, rel=1e-9)
+        assert v["zeta"] == pytest.approx(v["f"] * v["k_w"] / (2 * 0.59 * wn), rel=1e-9)
+    # f = (B_h / |B|)^2 with body x across B_h: cos^2 of the site's dip (IGRF, ~71 deg)
+    assert g["paper"]["f"] == pytest.approx(math.cos(math.radians(71.5)) ** 2, abs=0.02)
+    assert g["paper"]["zeta"] < 0.01 and 0.5 < g["designed"]["zeta"] < 0.6
+    runs = st["runs"]
+    assert runs["paper"]["stand_settling_time_s"] is None
+    assert runs["designed"]["stand_settling_time_s"] is not None
+    si = st["similarity"]
+    assert si["tau_stand_end"] == pytest.approx(si["tau_full_end"], rel=0.02)
+    assert si["t_full_s"] == pytest.approx(7200.0, abs=1.0)
+    md = (tmp_path / "REPORT.md").read_text()
+    assert "## 8. The ground stand experiment" in md
+    assert (tmp_path / "stand_gains.png").exists() and (tmp_path / "stand_models.png").exists()
