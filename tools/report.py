@@ -48,19 +48,21 @@ SECTIONS = ("similarity", "paper000", "paper001", "sil", "longrun", "mc", "stand
 MC_RUNS = 60
 
 
-def run_mc(build: Path, out: Path, runs: int) -> dict:
-    """Section 7: tools/mc.py default_mc --runs runs into out/mc (fresh: every number from
-    this run), its report.md's requirements table and the PNGs copied next to REPORT.md."""
+def run_mc(build: Path, out: Path, runs: int, campaign: str = "default_mc", sub: str = "mc",
+           prefix: str = "") -> dict:
+    """Section 7: tools/mc.py CAMPAIGN --runs runs into out/SUB (fresh: every number from
+    this run), its report.md's requirements table and the PNGs copied next to REPORT.md
+    (named PREFIX + their own name)."""
     import shutil
-    d = out / "mc"
+    d = out / sub
     shutil.rmtree(d, ignore_errors=True)
     t0 = time.monotonic()
     cmd = [sys.executable, str(ROOT / "tools" / "mc.py"), "--build", str(build), "--runs",
-           str(runs), "--worst", "0", "--out", str(d), "default_mc"]
+           str(runs), "--worst", "0", "--out", str(d), campaign]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode not in (0, 3):  # 3: a requirement not demonstrated (a result)
         tail = (r.stderr.strip().splitlines() or [""])[-1]
-        raise ReportError(f"default_mc campaign failed ({r.returncode}): {tail}")
+        raise ReportError(f"{campaign} campaign failed ({r.returncode}): {tail}")
     rep = (d / "report.md").read_text().splitlines()
     i = rep.index("## Requirements")
     table = []
@@ -71,8 +73,8 @@ def run_mc(build: Path, out: Path, runs: int) -> dict:
             table.append(ln)
     pngs = []
     for p in sorted(d.glob("mc_*.png")):
-        shutil.copy(p, out / p.name)
-        pngs.append(p.name)
+        shutil.copy(p, out / (prefix + p.name))
+        pngs.append(prefix + p.name)
     import pandas as pd
     df = pd.read_parquet(d / "runs.parquet")
     return {"runs": runs, "table": table, "pngs": pngs, "wall_s": time.monotonic() - t0,
@@ -131,6 +133,12 @@ def run_report(build: Path, out: Path, only: set, mc_runs: int = MC_RUNS) -> dic
         res["mc"] = {"runs": m["runs"], "status": m["status"], "wall_s": round(m["wall_s"], 1),
                      "requirements": m["table"][2:]}
         secs["mc"] = report_md.mc(m, out)
+        log(f"section mc ({mc_runs} runs of paper001_mc)")
+        m1 = run_mc(build, out, mc_runs, "paper001_mc", "mc_paper001", "paper001_")
+        res["mc_paper001"] = {"runs": m1["runs"], "status": m1["status"],
+                              "wall_s": round(m1["wall_s"], 1),
+                              "requirements": m1["table"][2:]}
+        secs["mc"] += report_md.mc_paper001(m1, out)
     if "stand" in only:
         log("section stand")
         import report_stand

@@ -359,3 +359,17 @@ def mc(m: dict, out) -> list:
     md += m["table"] + [""]
     md += [f"![{p}]({p})" for p in m["pngs"][:2]] + [""]
     return md
+
+
+def mc_paper001(m: dict, out) -> list:
+    """Section 7, second part: the reduced paper001_mc campaign (the slew, dispersed)."""
+    from pathlib import Path
+    st = ", ".join(f"{v} {k}" for k, v in sorted(m["status"].items()))
+    md = ["### paper001_mc, reduced", "",
+          f"**{m['runs']} runs** of `sim/campaigns/paper001_mc.mc` (paper 001's 100 deg slew with "
+          "H0 = 20 N m s, over its dispersions of inertia (+-10 %), initial wheel momentum and "
+          f"slew axis), in {m['wall_s']:.0f} s: {st}. The full 500-run campaign is "
+          f"`make mc CAMPAIGN=paper001_mc` (`{Path(m['out']).relative_to(out)}/report.md` here).", ""]
+    md += m["table"] + [""]
+    md += [f"![{p}]({p})" for p in m["pngs"][:2]] + [""]
+    return md

@@ -265,6 +265,11 @@ def test_report_mc_section_is_the_campaigns_own_table(tmp_path):
     res = json.loads((tmp_path / "results.json").read_text())
     assert res["mc"]["runs"] == 3 and sum(res["mc"]["status"].values()) == 3
     assert len(res["mc"]["requirements"]) == 2
+    # and the slew's campaign, the same way
+    camp1 = (tmp_path / "mc_paper001" / "report.md").read_text()
+    row = [ln for ln in camp1.splitlines() if ln.startswith("| pointing |")]
+    assert len(row) == 1 and row[0] in rep and "`make mc CAMPAIGN=paper001_mc`" in rep
+    assert res["mc_paper001"]["runs"] == 3 and sum(res["mc_paper001"]["status"].values()) == 3
 
 
 def test_report_stand_section_against_closed_forms(tmp_path):
