@@ -1,6 +1,6 @@
 /* Check suite for firmware/app/adcs_app: the cycle's data flow, determinism, safe outputs
  * on bad time and lost sensors, ground commands, the actuator-fault latch, and
- * adcs_app_step_hal through a fake HAL. */
+ * adcs_app_step_hal through a fake HAL; the stand options frame.lab and coil.axes. */
 #include <check.h>
 #include <math.h>
 #include <string.h>
@@ -528,6 +528,157 @@ START_TEST(test_accepted_params_leave_safe)
 }
 END_TEST
 
+/* ---- frame.lab (a ground stand) and coil.axes ---- */
+
+/* Defaults plus name = value pairs, each set by name as the ground would; then init. */
+static void init_named(AdcsApp *a, const char *const *names, const float *vals, int n)
+{
+    AdcsParams p;
+    adcs_params_default(&p);
+    AdcsParamError e;
+    ck_assert_int_eq(adcs_params_set(&p, "gyro.max_repeats", 0.0f, &e), ADCS_OK); /* see init() */
+    for (int i = 0; i < n; i++) {
+        ck_assert_msg(adcs_params_set(&p, names[i], vals[i], &e) == ADCS_OK, "set %s", names[i]);
+    }
+    ck_assert_int_eq(adcs_app_init(a, &p), ADCS_OK);
+}
+
+/* q_BO = (cos(a/2), 0, sin(a/2), 0): a rotation by a about body y. */
+static Quatf q_about_y(float ang) { return (Quatf){{cosf(0.5f * ang), 0.0f, sinf(0.5f * ang), 0.0f}}; }
+
+START_TEST(test_lab_frame_estimator_attitude_never_valid)
+{
+    /* Mag + gyro + sun all valid: in orbit the TRIAD/MEKF would give an attitude within a
+     * few cycles; on a stand its orbit and field model describe no lab, so none is. */
+    const char *const n[] = {"frame.lab"};
+    const float v[] = {1.0f};
+    init_named(&app, n, v, 1);
+    AdcsCycleOutput out;
+    for (uint32_t k = 0; k < 400; k++) {
+        AdcsSensorInput in = sample(k);
+        in.valid |= ADCS_IN_SUN;
+        in.sun_B = v3_make((float)cos(0.01 * k), (float)sin(0.01 * k), 0.3f);
+        adcs_app_cycle(&app, &in, &out);
+        ck_assert_msg(out.att_valid == 0, "attitude valid at cycle %u", k);
+        ck_assert(out.faults & ADCS_FAULT_EST);
+    }
+    /* Negative control: the same run in orbit gives the estimator's attitude. */
+    init(&app2);
+    bool seen = false;
+    for (uint32_t k = 0; k < 400; k++) {
+        AdcsSensorInput in = sample(k);
+        in.valid |= ADCS_IN_SUN;
+        in.sun_B = v3_make((float)cos(0.01 * k), (float)sin(0.01 * k), 0.3f);
+        adcs_app_cycle(&app2, &in, &out);
+        seen = seen || out.att_valid != 0;
+    }
+    ck_assert(seen);
+}
+END_TEST
+
+START_TEST(test_lab_frame_rate_is_gyro_minus_bias)
+{
+    /* omega_BO = gyro - bias - dcm_BO omega0_O with omega0 = 0 in the lab: the calibrated
+     * gyro itself.  In orbit dcm_BO (0, 0, -w0) of the rotated attitude would add
+     * w0 (sin a, 0, -cos a) ~ 1e-3 rad/s, far above the tolerance. */
+    const char *const n[] = {"frame.lab", "gyro.bias_x", "gyro.bias_y", "gyro.bias_z"};
+    const float bias[3] = {1.0e-3f, -2.0e-3f, 5.0e-4f};
+    const float v[] = {1.0f, bias[0], bias[1], bias[2]};
+    init_named(&app, n, v, 4);
+    const float ang = 0.7f;
+    AdcsCycleOutput out;
+    for (uint32_t k = 0; k < 50; k++) {
+        AdcsSensorInput in = sample(k);
+        in.gyro_B = v3_make(0.01f, -0.02f, 0.035f);
+        in.valid |= ADCS_IN_ATT_EXT;
+        in.att_q_BO = q_about_y(ang);
+        adcs_app_cycle(&app, &in, &out);
+        ck_assert_uint_eq(out.att_valid, 1);
+        for (int i = 0; i < 3; i++) {
+            ck_near(out.omega_BO_est.v[i], in.gyro_B.v[i] - bias[i], 1e-7);
+        }
+        ck_near(out.q_BO_est.q[0], cos(0.5 * ang), 1e-6);
+        ck_near(out.q_BO_est.q[2], sin(0.5 * ang), 1e-6);
+    }
+    ck_assert(adcs_params_orbit_rate(&app.active) > 1e3 * 1e-7); /* the omega0 term dwarfs the tolerance */
+}
+END_TEST
+
+START_TEST(test_coil_axes_x_only_in_stabilize)
+{
+    /* One coil along x (coil.axes = 1): whatever law (7) asks of y and z, the commanded
+     * dipole and PWM duty there are exactly 0 on every cycle, while x does work. */
+    const char *const n[] = {"frame.lab", "coil.axes", "mode.auto"};
+    const float v[] = {1.0f, 1.0f, 0.0f};
+    for (int pass = 0; pass < 2; pass++) {
+        float vv[3] = {v[0], pass == 0 ? 1.0f : 7.0f, v[2]}; /* pass 1: all coils, the control */
+        init_named(&app, n, vv, 3);
+        AdcsCycleOutput out;
+        AdcsSensorInput in = sample(0);
+        in.valid |= ADCS_IN_ATT_EXT;
+        in.att_q_BO = q_about_y(0.4f);
+        adcs_app_cycle(&app, &in, &out);
+        adcs_app_command_mode(&app, ADCS_MODE_STABILIZE);
+        float max_x = 0.0f, max_yz = 0.0f;
+        for (uint32_t k = 1; k < 200; k++) {
+            in = sample(k);
+            in.valid |= ADCS_IN_ATT_EXT;
+            in.att_q_BO = q_about_y(0.4f);
+            adcs_app_cycle(&app, &in, &out);
+            ck_assert_uint_eq(out.mode, ADCS_MODE_STABILIZE);
+            if (pass == 0) {
+                ck_assert_msg(out.dipole_B.v[1] == 0.0f && out.dipole_B.v[2] == 0.0f, "dipole y/z at %u", k);
+                ck_assert_msg(out.pwm_duty[1] == 0.0f && out.pwm_duty[2] == 0.0f, "pwm y/z at %u", k);
+            }
+            max_x = fmaxf(max_x, fabsf(out.dipole_B.v[0]));
+            max_yz = fmaxf(max_yz, fmaxf(fabsf(out.dipole_B.v[1]), fabsf(out.dipole_B.v[2])));
+        }
+        ck_assert(max_x > 0.01f); /* x is driven */
+        if (pass == 1) {
+            ck_assert(max_yz > 0.01f); /* the law does ask for y/z: pass 0 is not vacuous */
+        }
+    }
+}
+END_TEST
+
+/* A field of norm bn turning like sample()'s (the gyro's rate, so the spike check agrees). */
+static AdcsSensorInput lab_field_sample(uint32_t k, double bn)
+{
+    AdcsSensorInput in = sample(k);
+    double t = k * 0.1, w = 0.035;
+    in.mag_B = v3_make((float)(bn * cos(w * t)), (float)(-bn * sin(w * t)), 0.0f);
+    return in;
+}
+
+START_TEST(test_lab_frame_mag_norm_against_lab_field)
+{
+    /* Check against frame.lab_field_T = 51 uT, tol 5 uT, persistence 1 s (10 cycles): a
+     * 51 uT reading never raises; a 30 uT one (21 uT off) raises after 1 s and not before.
+     * SAFE with mode.auto = 0: coils off, every sample clean. */
+    const char *const n[] = {"frame.lab", "frame.lab_field_T", "mag.norm_tol_T", "mag.norm_s", "mode.auto"};
+    const float v[] = {1.0f, 51e-6f, 5e-6f, 1.0f, 0.0f};
+    AdcsCycleOutput out;
+    init_named(&app, n, v, 5);
+    for (uint32_t k = 0; k < 100; k++) {
+        AdcsSensorInput in = lab_field_sample(k, 51e-6);
+        adcs_app_cycle(&app, &in, &out);
+        ck_assert_msg((out.faults & ADCS_FAULT_MAG_NORM) == 0u, "norm fault at 51 uT, cycle %u", k);
+    }
+    init_named(&app, n, v, 5);
+    uint32_t k_raise = 0;
+    for (uint32_t k = 0; k < 100 && k_raise == 0u; k++) {
+        AdcsSensorInput in = lab_field_sample(k, 30e-6);
+        adcs_app_cycle(&app, &in, &out);
+        if (out.faults & ADCS_FAULT_MAG_NORM) {
+            k_raise = k;
+        }
+    }
+    /* first bad sample at cycle 0 starts the clock; 1 s later is cycle 10 (+-1 for the
+     * float seconds) */
+    ck_assert_msg(k_raise >= 9u && k_raise <= 11u, "raised at cycle %u", k_raise);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("app");
@@ -545,6 +696,10 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_step_hal);
     tcase_add_test(tc, test_refused_params_hold_safe);
     tcase_add_test(tc, test_accepted_params_leave_safe);
+    tcase_add_test(tc, test_lab_frame_estimator_attitude_never_valid);
+    tcase_add_test(tc, test_lab_frame_rate_is_gyro_minus_bias);
+    tcase_add_test(tc, test_coil_axes_x_only_in_stabilize);
+    tcase_add_test(tc, test_lab_frame_mag_norm_against_lab_field);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -1,5 +1,5 @@
 /* Check suite for firmware/core/control/magctrl: the stabilizing sign of S, the torque
- * identity L x B = -k_S S_perp - k_w w_perp, saturation and the |B| guard of law (7);
+ * identity L x B = -k_S S_perp - k_w w_perp, saturation, coil.axes and the |B| guard of law (7);
  * law (6) against a double-precision rigid body integrated in the test. */
 #include <check.h>
 #include <math.h>
@@ -338,6 +338,79 @@ START_TEST(test_law7_golden_scipy)
 }
 END_TEST
 
+/* coil.axes = 1 (the stand's one x coil).  Every number below is a power of two or a short
+ * binary fraction, so float arithmetic is exact and the expected dipole is hand-derived:
+ *   dcm_BO = 90 deg about z  ->  S = (0, 0, 2);  B = (0, b, b), b = 2^-16 T (15 uT)
+ *   k_S = 2^-12, k_w = 2^-7, w = (2^-5, 3*2^-6, 0)
+ *   u = k_S S + k_w w = (2^-12, 3*2^-13, 2^-11),  |B|^2 = 2 b^2 = 2^-31
+ *   u x B = b (u_y - u_z, -u_x, u_x) = b (-2^-13, -2^-12, 2^-12)
+ *   L = (u x B) / |B|^2 = (-4, -8, +8) A m^2.
+ * With m_max = 7 the 3-axis dipole saturates (scaled as a vector to (-3.5, -7, 7)); with
+ * only x fitted the law must give (-4, 0, 0), not the scaled -3.5. */
+static Mat3f dcm_z90(void)
+{
+    Mat3f d = {{{0.0f, 1.0f, 0.0f}, {-1.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    return d;
+}
+
+START_TEST(test_axes_x_only_keeps_unsaturated_x)
+{
+    const double b = ldexp(1.0, -16), ks = ldexp(1.0, -12), kw = ldexp(1.0, -7);
+    const double S[3] = {0.0, 0.0, 2.0}, w[3] = {ldexp(1.0, -5), 3.0 * ldexp(1.0, -6), 0.0};
+    const double Bd[3] = {0.0, b, b};
+    /* L_x = [k_S (S x B)_x + k_w (w x B)_x] / |B|^2, by hand */
+    double b2 = Bd[0] * Bd[0] + Bd[1] * Bd[1] + Bd[2] * Bd[2];
+    double mx = (ks * (S[1] * Bd[2] - S[2] * Bd[1]) + kw * (w[1] * Bd[2] - w[2] * Bd[1])) / b2;
+    ck_near(mx, -4.0, 0.0); /* the hand arithmetic above */
+    MagCtrlParams p = {(float)ks, (float)kw, 7.0f, 7u};
+    MagCtrlState s = {0};
+    Vec3f B = v3_make(0.0f, (float)b, (float)b), wf = v3_make((float)w[0], (float)w[1], (float)w[2]);
+    Vec3f L;
+    bool sat;
+    /* Precondition: all three coils fitted, the law saturates (|L_y| = |L_z| = 8 > 7). */
+    ck_assert_int_eq(magctrl_update(&s, &p, dcm_z90(), wf, B, &L, &sat), ADCS_OK);
+    ck_assert(sat);
+    ck_near(L.v[0], -3.5, 1e-6);
+    ck_near(L.v[1], -7.0, 1e-6);
+    ck_near(L.v[2], 7.0, 1e-6);
+    /* x only: y and z zeroed before the limit, x within m_max and so untouched. */
+    p.axes = 1u;
+    ck_assert_int_eq(magctrl_update(&s, &p, dcm_z90(), wf, B, &L, &sat), ADCS_OK);
+    ck_near(L.v[0], mx, 1e-6 * fabs(mx)); /* -4, not the vector-scaled -3.5 */
+    ck_assert(!sat);
+    ck_assert(L.v[1] == 0.0f);
+    ck_assert(L.v[2] == 0.0f);
+    /* x alone above the limit: clipped to -m_max, y and z still 0. */
+    p.m_max = 3.0f;
+    ck_assert_int_eq(magctrl_update(&s, &p, dcm_z90(), wf, B, &L, &sat), ADCS_OK);
+    ck_assert(sat);
+    ck_near(L.v[0], -3.0, 1e-6);
+    ck_assert(L.v[1] == 0.0f);
+    ck_assert(L.v[2] == 0.0f);
+    /* S -> -S (the inverse rotation) and w -> -w flip u and so L = (4, 8, -8): x clipped to
+     * +m_max, the sign kept. */
+    Mat3f dn = m3_transpose(dcm_z90());
+    ck_assert_int_eq(magctrl_update(&s, &p, dn, v3_scale(wf, -1.0f), B, &L, &sat), ADCS_OK);
+    ck_assert(sat);
+    ck_near(L.v[0], 3.0, 1e-6);
+    ck_assert(L.v[1] == 0.0f);
+    ck_assert(L.v[2] == 0.0f);
+}
+END_TEST
+
+START_TEST(test_axes_params_check)
+{
+    MagCtrlParams p = {0.004f, 0.01f, 7.0f, 7u};
+    ck_assert_int_eq(magctrl_params_check(&p), ADCS_OK);
+    p.axes = 1u;
+    ck_assert_int_eq(magctrl_params_check(&p), ADCS_OK);
+    p.axes = 0u; /* no coil at all: nothing to command */
+    ck_assert_int_eq(magctrl_params_check(&p), ADCS_E_PARAM);
+    p.axes = 8u; /* a fourth axis that does not exist */
+    ck_assert_int_eq(magctrl_params_check(&p), ADCS_E_PARAM);
+}
+END_TEST
+
 Suite *adcs_test_suite(void)
 {
     Suite *s = suite_create("magctrl");
@@ -348,6 +421,8 @@ Suite *adcs_test_suite(void)
     tcase_add_test(tc, test_saturation_keeps_direction_and_small_b);
     tcase_add_test(tc, test_law6_gives_commanded_error_dynamics);
     tcase_add_test(tc, test_law6_bad_input);
+    tcase_add_test(tc, test_axes_x_only_keeps_unsaturated_x);
+    tcase_add_test(tc, test_axes_params_check);
     suite_add_tcase(s, tc);
     return s;
 }
