@@ -62,8 +62,8 @@ def direct_line(direct, memq):
                      f"{per_cycle_us(st, 'wall_plant_s'):.2f}, sensor models "
                      f"{per_cycle_us(st, 'wall_sensors_s'):.2f}, firmware "
                      f"{per_cycle_us(st, 'wall_fw_s'):.2f}), transport {tr:5.2f} us/cycle = "
-                     f"{100 * tr / phys:4.1f} % of it; wall {wall:.2f} us/cycle "
-                     f"({st['real_time_factor']:.0f}x)")
+                     f"{100 * tr / phys:4.1f} % of it; wall {wall:.2f} us/cycle = "
+                     f"{wall / phys:.2f} x physics ({st['real_time_factor']:.0f}x real time)")
     tr_d = per_cycle_us(direct, "wall_exchange_s") - per_cycle_us(direct, "wall_fw_s")
     verdict = "met" if tr_d <= 0.10 * physics_us(direct) else "NOT met"
     return ("\nper-run cost beyond plant + firmware (target for the campaigns' direct transport:"
