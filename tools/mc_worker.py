@@ -48,8 +48,15 @@ def run_one(spec, requirements):
     cmd[cmd.index("--out") + 1] = str(work)
     t0 = time.monotonic()
     row = {"index": spec["index"], "seed": spec["seed"], **spec["inputs"]}
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                         preexec_fn=_die_with_parent)
+    # setpriv (util-linux) sets the parent-death signal in the child itself, so Popen can
+    # use vfork: a preexec_fn forces a full fork of the large worker process (~10-20 ms a run)
+    setpriv = shutil.which("setpriv")
+    if setpriv:
+        p = subprocess.Popen([setpriv, "--pdeathsig", "TERM", "--", *cmd],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    else:
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                             preexec_fn=_die_with_parent)
     try:
         _, err = p.communicate(timeout=spec["timeout_s"])
         rc, err_tail = p.returncode, (err.strip().splitlines() or [""])[-1]
