@@ -30,8 +30,10 @@ require.detumble.probability = 0.997 -
 require.pointing             = max_attitude_error_last_orbit_deg < 10 deg
 require.pointing.probability = 0.95 -
 
-# What this campaign finds (60 runs each, seed above; make report section 7 flies 60):
-# pointing is NOT demonstrated: 23/60 pass (p50 10.7 deg, p95 58 deg).  Each group of
+# What this campaign finds.  All 1000 runs (17.6 min on 2 workers here): detumble 1000/1000
+# (95 % lower bound 0.9970: met; the slowest 6025 s of the 8595 allowed), pointing 397/1000
+# (NOT demonstrated; p50 11.6 deg, p95 92 deg).  The first 60 (make report section 7): 23/60
+# pass (p50 10.7 deg, p95 58 deg).  Each group of
 # dispersions alone, the rest at the default's values:
 #   residual dipole + coil strength   60/60 (p50 4.7 deg)
 #   sensor errors                     60/60 (p50 4.2 deg)
