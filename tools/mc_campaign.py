@@ -9,6 +9,9 @@ every error naming file, line and key).  Grammar:
     campaign.seed     = N -             master seed
     campaign.batch    = N -             runs per Dask task (optional; default: automatic)
     campaign.timeout  = T s|min|h       wall-clock limit of one run (optional; default 600 s)
+    campaign.figures  = NAME ... -      summary.json figures the report tabulates and plots
+                                        (optional; default: detumble time, final and last-
+                                        orbit attitude error, final rate)
     <scenario key> | fw.<param> = DIST unit      a dispersion, drawn per run
     <scenario key> | fw.<param> = TEXT [unit]    a constant override (verbatim)
     fault.<s>.<n>.probability = P -     the fault.<s>.<n>.* lines of this file apply to a
@@ -428,8 +431,16 @@ def summary_figures():
             return 0.0
     s = sil_run.summarize(AnyFig(), {}, "x", "memq", 0.0, {})
     # text that summarize copies from run_stats.json without a value to show for it here
-    return {k for k, v in s.items()
-            if not isinstance(v, (str, list)) and k not in ("error", "backend")}
+    names = {k for k, v in s.items()
+             if not isinstance(v, (str, list)) and k not in ("error", "backend")}
+    # a ground-stand run's figures (tools/stand_run.py), from its own function on two rows
+    import numpy as np
+    import stand_run
+    two = np.zeros(2)
+    st = stand_run.figures({"t": np.array([0.0, 1.0]), "phi": two, "phidot": two,
+                            "energy": np.ones(2), "m_cmd": two},
+                           {"omega0_rad_s": 1.0, "phi0_rad": 0.0, "model": "exact"})
+    return names | {k for k, v in st.items() if not isinstance(v, str)}
 
 
 # ---------------------------------------------------------------------------------------
@@ -462,6 +473,7 @@ class Campaign:
     seed: int = None
     batch: int = None
     timeout_s: float = 600.0
+    figures: tuple = None  # campaign.figures (None: mc_report.KEY_FIGURES)
     settings: list = field(default_factory=list)
     faults: dict = field(default_factory=dict)   # group -> (probability, line)
     requirements: list = field(default_factory=list)
@@ -525,7 +537,7 @@ class Campaign:
 
 
 CAMPAIGN_KEYS = {"campaign.scenario", "campaign.runs", "campaign.seed", "campaign.batch",
-                 "campaign.timeout"}
+                 "campaign.timeout", "campaign.figures"}
 _TIME = {"s": 1.0, "min": 60.0, "h": 3600.0}
 _KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")
 _FAULT = re.compile(r"^(fault\.[a-z]+\.\d+)\.([a-z_]+)$")
@@ -578,7 +590,7 @@ def parse(path, runs=None, summary_names=None, warn=print):
         where = c.where(no, key)
         try:
             if key.startswith("campaign."):
-                _campaign_key(c, key, value, no)
+                _campaign_key(c, key, value, no, names)
             elif key.startswith("require."):
                 rest = key[len("require."):]
                 if rest.endswith(".probability"):
@@ -663,10 +675,20 @@ def _number(value, unit, what):
         raise ValueError(f"'{parts[0]}' is not a number")
 
 
-def _campaign_key(c, key, value, no):
+def _campaign_key(c, key, value, no, names):
     if key not in CAMPAIGN_KEYS:
         raise ValueError(f"unknown campaign key (known: {', '.join(sorted(CAMPAIGN_KEYS))})")
     c.lines[key] = no
+    if key == "campaign.figures":
+        parts = value.split()
+        if len(parts) < 2 or parts[-1] != "-":
+            raise ValueError("expected summary.json figure names and the unit '-'")
+        bad = [p for p in parts[:-1] if p not in names]
+        if bad:
+            raise ValueError(f"no summary.json figure {bad[0]!r} (known: "
+                             f"{', '.join(sorted(names))})")
+        c.figures = tuple(parts[:-1])
+        return
     if key == "campaign.scenario":
         p = (c.path.parent / value).resolve()
         if not p.is_file():

@@ -57,7 +57,7 @@ def write(c, df, timing, out, build, complete, repro, heavy=()):
                   f"{(k / n if n else 0):.4f} | {lb:.4f} | {v} |")
         verdicts.append(f"requirement {r.name}: {k}/{n} passed, 95 % lower bound {lb:.4f} "
                         f"vs {r.probability:g}: {v}")
-    figs = [f for f in KEY_FIGURES if f in df.columns]
+    figs = [f for f in (c.figures or KEY_FIGURES) if f in df.columns]
     md += ["", "## Key figures", "", "| figure | runs | " +
            " | ".join(f"p{p}" for p in PERCENTILES) + " | max |",
            "|---|---|" + "---|" * (len(PERCENTILES) + 1)]

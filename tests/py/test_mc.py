@@ -129,6 +129,9 @@ def test_draws_follow_their_distributions(tmp_path):
     ("require.x = __import__('os').system('true') < 3", "require.x: cannot read"),
     ("require.x = detumble_time_s < 3 s and final_rate_deg_s", "require.x: 'and' needs"),
     ("run.seed = uniform(0, 9) -", "run.seed: the noise seed is derived per run"),
+    ("campaign.figures = final_rate_deg_s no_such_figure -",
+     "campaign.figures: no summary.json figure 'no_such_figure'"),
+    ("campaign.figures = final_rate_deg_s", "campaign.figures: expected summary.json figure"),
 ])
 def test_malformed_campaign_is_one_clear_line(tmp_path, line, msg):
     f = tmp_path / "bad.mc"
@@ -399,3 +402,21 @@ def test_bench_prints_its_table_from_one_invocation(tmp_path):
     assert sorted(p.name for p in (build / "bench-mc" / "serial_a").iterdir()) == \
         ["run_000000", "run_000001"]
     shutil.rmtree(build / "bench-mc")
+
+
+def test_campaign_figures_choose_the_reports_figures_and_know_the_stands(tmp_path):
+    """campaign.figures picks what the report tabulates; a stand's figures are names too."""
+    import mc_campaign
+    f = tmp_path / "figs.mc"
+    f.write_text(HEAD + "campaign.figures = stand_settling_time_s final_rate_deg_s -\n")
+    c = mc_campaign.parse(f)
+    assert c.figures == ("stand_settling_time_s", "final_rate_deg_s")
+    import pandas as pd
+    import mc_report
+    df = pd.DataFrame({"index": [0, 1, 2], "seed": [1, 2, 3], "status": ["ok"] * 3,
+                       "error": [None] * 3, "stand_settling_time_s": [300.0, 310.0, 320.0],
+                       "final_rate_deg_s": [0.1, 0.2, 0.3], "detumble_time_s": [1.0, 2.0, 3.0]})
+    mc_report.write(c, df, None, tmp_path, tmp_path, True, lambda i, s: "cmd")
+    rep = (tmp_path / "report.md").read_text()
+    assert "| stand_settling_time_s | 3 |" in rep and "| final_rate_deg_s | 3 |" in rep
+    assert "| detumble_time_s |" not in rep
