@@ -383,59 +383,6 @@ static void env_torques(const Plant *p, double t, const OrbitSample *os,
 }
 
 /* ---------------------------------------------------------------- test stand */
-/* Body from lab (NED) at phi = 0: n points up, body x's horizontal projection points north
- * (stand.h); columns are the images of N, E, D. */
-static void stand_dcm_bl0(const double n[3], double d[3][3])
-{
-    double x[3] = {1.0, 0.0, 0.0};
-    if (fabs(n[0]) > 1.0 - 1e-9) { /* n along x: body y as the reference (as stand.c) */
-        x[0] = 0.0;
-        x[1] = 1.0;
-    }
-    double c = x[0] * n[0] + x[1] * n[1] + x[2] * n[2], e1[3], e2[3];
-    for (int i = 0; i < 3; i++) {
-        e1[i] = x[i] - c * n[i];
-    }
-    double en = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-    for (int i = 0; i < 3; i++) {
-        e1[i] /= en;
-    }
-    dv3_cross(e1, n, e2); /* east = down x north = (-n) x e1 */
-    for (int i = 0; i < 3; i++) {
-        d[i][0] = e1[i];
-        d[i][1] = e2[i];
-        d[i][2] = -n[i];
-    }
-}
-
-/* dcm_BR(phi): body from the stand's reference attitude (the body at phi = 0), the body
- * turned by +phi about n, so reference vectors turn by -phi in body axes. */
-static void stand_dcm_br(const Plant *p, double phi, double r[3][3])
-{
-    const double *n = p->cfg.stand.n_B;
-    double c = cos(phi), s = -sin(phi);
-    for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) {
-            double nx = 0.0; /* [n x] */
-            if (i == 0 && j == 1) nx = -n[2];
-            if (i == 0 && j == 2) nx = n[1];
-            if (i == 1 && j == 0) nx = n[2];
-            if (i == 1 && j == 2) nx = -n[0];
-            if (i == 2 && j == 0) nx = -n[1];
-            if (i == 2 && j == 1) nx = n[0];
-            r[i][j] = (i == j ? c : 0.0) + s * nx + (1.0 - c) * n[i] * n[j];
-        }
-    }
-}
-
-/* dcm_BL(phi) = dcm_BR(phi) dcm_BL(0). */
-static void stand_dcm_bl(const Plant *p, double phi, double d[3][3])
-{
-    double r[3][3];
-    stand_dcm_br(p, phi, r);
-    m3_mul(CM(r), CM(p->stand_dcm_BL0), d);
-}
-
 static int stand_init(Plant *p, char *err, int err_len)
 {
     const PlantConfig *c = &p->cfg;
@@ -456,13 +403,6 @@ static int stand_init(Plant *p, char *err, int err_len)
     if (ps != PHYS_OK) {
         snprintf(err, (size_t)err_len, "stand: %s", phys_status_str(ps));
         return -1;
-    }
-    stand_dcm_bl0(sp->n_B, p->stand_dcm_BL0);
-    if (sp->heading_rad != 0.0) { /* the reference turned by -heading about n (stand.h) */
-        double r[3][3], d0[3][3];
-        memcpy(d0, p->stand_dcm_BL0, sizeof d0);
-        stand_dcm_br(p, -sp->heading_rad, r);
-        m3_mul(CM(r), CM(d0), p->stand_dcm_BL0);
     }
     stand_state_init(&p->stand_st, sp, c->stand_phi0_rad, c->stand_phidot0_rad_s);
     p->in.supply_V = c->supply_V;
@@ -492,7 +432,7 @@ static void stand_omega_B(const Plant *p, double phidot, double phi, double w_B[
     if (with_earth) {
         double d[3][3], we_L[3] = {EARTH_OMEGA_RAD_S * cos(p->cfg.stand_lat_rad), 0.0,
                                    -EARTH_OMEGA_RAD_S * sin(p->cfg.stand_lat_rad)}, we_B[3];
-        stand_dcm_bl(p, phi, d);
+        stand_dcm_bl(&p->cfg.stand, phi, d);
         dm3_mulv(CM(d), we_L, we_B);
         for (int i = 0; i < 3; i++) {
             w_B[i] += we_B[i];
@@ -546,7 +486,7 @@ static void stand_sample_sensors(Plant *p, PlantSensors *o)
     o->att_valid = lsb > 0.0;
     if (o->att_valid) {
         double r[3][3];
-        stand_dcm_br(p, lsb * floor(p->stand_st.phi_rad / lsb + 0.5), r);
+        stand_dcm_br(&p->cfg.stand, lsb * floor(p->stand_st.phi_rad / lsb + 0.5), r);
         dcm_to_quat(CM(r), o->att_q_BO);
     }
     double zero[3] = {0.0, 0.0, 0.0};
@@ -562,11 +502,11 @@ static void stand_truth(const Plant *p, PlantTruth *o)
     const StandParams *sp = &p->cfg.stand;
     double d[3][3];
     double r[3][3];
-    stand_dcm_bl(p, p->stand_st.phi_rad, d);
+    stand_dcm_bl(&p->cfg.stand, p->stand_st.phi_rad, d);
     dcm_to_quat(CM(d), o->q_BN);
     /* The "orbital" frame of a stand is its reference attitude (the body at phi = 0): the
      * attitude error is the turn from it, as the firmware's target. */
-    stand_dcm_br(p, p->stand_st.phi_rad, r);
+    stand_dcm_br(&p->cfg.stand, p->stand_st.phi_rad, r);
     dcm_to_quat(CM(r), o->q_BO);
     dcm_to_euler_yzx(CM(r), o->euler_yzx);
     stand_omega_B(p, p->stand_st.phidot_rad_s, p->stand_st.phi_rad, o->omega_BO_B, false);

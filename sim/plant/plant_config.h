@@ -130,7 +130,6 @@ struct Plant {
     PhysicsInputs  in;             /**< inputs of the last step (duty, voltages, field...) */
     PhysicsOutputs out;            /**< observables after the last step */
     StandState     stand_st;
-    double         stand_dcm_BL0[3][3]; /**< body from lab at phi = 0 */
     MagState       mag;
     GyroState      gyro;
     SunState       sun;

@@ -130,19 +130,50 @@ static void dcm_bl0(const double n[3], double d[3][3])
     }
 }
 
+/* v as seen from a body turned by +a about n: turned by -a (Rodrigues). */
+static void turn(const double n[3], double a, const double v[3], double out[3])
+{
+    double c = cos(a), s = -sin(a), nv = dv3_dot(n, v), nxv[3];
+    dv3_cross(n, v, nxv);
+    for (int i = 0; i < 3; i++) {
+        out[i] = v[i] * c + nxv[i] * s + n[i] * nv * (1.0 - c);
+    }
+}
+
+void stand_dcm_br(const StandParams *p, double phi, double r[3][3])
+{
+    for (int j = 0; j < 3; j++) {
+        double e[3] = {0.0, 0.0, 0.0}, col[3];
+        e[j] = 1.0;
+        turn(p->n_B, phi, e, col);
+        for (int i = 0; i < 3; i++) {
+            r[i][j] = col[i];
+        }
+    }
+}
+
+/* The body turned by +phi about n from its reference, itself turned by -heading from the
+ * north-pointing one (dcm_bl0): lab vectors turn by -(phi - heading) in body axes. */
+void stand_dcm_bl(const StandParams *p, double phi, double d[3][3])
+{
+    double d0[3][3];
+    dcm_bl0(p->n_B, d0);
+    for (int j = 0; j < 3; j++) {
+        const double col0[3] = {d0[0][j], d0[1][j], d0[2][j]};
+        double col[3];
+        turn(p->n_B, phi - p->heading_rad, col0, col);
+        for (int i = 0; i < 3; i++) {
+            d[i][j] = col[i];
+        }
+    }
+}
+
 void stand_field_B(const StandParams *p, double phi, double b_B[3])
 {
     double d[3][3], b0[3];
     dcm_bl0(p->n_B, d);
     dm3_mulv(DM3_C(d), p->b_L_T, b0);
-    /* The body turned by +phi about n from its reference, itself turned by -heading from
-     * the north-pointing one: lab vectors turn by -(phi - heading) in body axes (Rodrigues). */
-    const double *n = p->n_B;
-    double c = cos(phi - p->heading_rad), s = -sin(phi - p->heading_rad), nb = dv3_dot(n, b0), nxb[3];
-    dv3_cross(n, b0, nxb);
-    for (int i = 0; i < 3; i++) {
-        b_B[i] = b0[i] * c + nxb[i] * s + n[i] * nb * (1.0 - c);
-    }
+    turn(p->n_B, phi - p->heading_rad, b0, b_B); /* one vector: cheaper than stand_dcm_bl */
 }
 
 void stand_torque_dipole_B(const StandParams *p, const StandInputs *in, double m_x, double phi,

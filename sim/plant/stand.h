@@ -95,6 +95,11 @@ double stand_energy(const StandParams *p, const StandState *s);
 void   stand_paper_coeffs(const StandParams *p, double *a1, double *a2);
 /** n^T J n [kg m^2]: the inertia about the suspension axis. */
 double stand_axis_inertia(const StandParams *p);
+/** dcm_BR(phi): body from the reference attitude (the body at phi = 0), the body turned by
+ *  +phi about n (the attitude error of a stand; its encoder's reading). */
+void   stand_dcm_br(const StandParams *p, double phi, double r[3][3]);
+/** dcm_BL(phi): body from the lab (NED), the reference heading included. */
+void   stand_dcm_bl(const StandParams *p, double phi, double d[3][3]);
 /** Field in body axes [T] at angle phi. */
 void   stand_field_B(const StandParams *p, double phi_rad, double b_B[3]);
 /** Total torque on the body [N m] (coil dipole m_x along body x, times b_B, + external) at phi. */
