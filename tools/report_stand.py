@@ -43,8 +43,8 @@ def _scn_lines(name):
 
 
 def _si(text):
-    v, unit = text.split()[0], text.split()[-1]
-    return float(v) * {"N*m": 1.0, "N*m*s": 1.0, "s": 1.0}.get(unit, 1.0)
+    """A gain's value text (its unit N*m or N*m*s is SI already) -> float."""
+    return float(text.split()[0])
 
 
 def linear(stand, k_s, k_w):
@@ -149,7 +149,6 @@ def _models(runs):
 
 def _similarity(R, f, gains, runs):
     """(c) what the stand reproduces of the full scale, and what it cannot, from runs."""
-    import report_run
     ks, kw = gains
     scn = R.scenario("stand_full_scale", "paper000_fig2",
                      {"run.duration": "7200 s", "fw.magctrl.k_s": f"{ks:.9g} N*m",
@@ -166,8 +165,7 @@ def _similarity(R, f, gains, runs):
     def travel(bb):
         u = bb / np.linalg.norm(bb, axis=1)[:, None]
         return float(np.degrees(np.arccos(np.clip((u[1:] * u[:-1]).sum(axis=1), -1, 1)).sum()))
-    sd = report_run.load_csv(R.out / "runs" / "stand_designed" / "sil.csv")
-    b_st = np.stack([sd[f"b_{c}_T"] for c in "xyz"], axis=1)
+    b_st = bd["b"]
     t_full = float(d["t_s"][-1])
     w0_full = f.to_full("omega0", stand["omega0_rad_s"])
     rms = lambda x: float(np.sqrt(np.mean(x ** 2)))  # noqa: E731

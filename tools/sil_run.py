@@ -476,9 +476,10 @@ def load_csv_whole(path):
     return {h: np.concatenate([p[h] for p in parts]) for h in header}, note
 
 
-def read_run_csv(path, figures, plot):
+def read_run_csv(path, figures, plot, extra=None):
     """One pass over sil.csv in bounded memory: the rows fed to figures (sil_csv.Figures)
-    and, if plot, reduced for the plots -> (plot data or None, note or None)."""
+    and to extra (a ground stand's stand_run.Series, or None) and, if plot, reduced for the
+    plots -> (plot data or None, note or None)."""
     import sil_csv
     header, n_rows, note = sil_csv.scan(path)
     if header is None or n_rows == 0:
@@ -487,10 +488,14 @@ def read_run_csv(path, figures, plot):
     try:
         for c in sil_csv.chunks(path, header, n_rows):
             figures.feed(c)
+            if extra is not None:
+                extra.feed(c)
             if env is not None:
                 env.feed(c)
     except (sil_csv.DamagedCsv, KeyError) as e:
         figures.__init__(figures.thr, figures.dwell, figures.q_target)  # no figures
+        if extra is not None:
+            extra.__init__(extra.stand)
         return None, (str(e) if isinstance(e, sil_csv.DamagedCsv)
                       else f"sil.csv has no column {e}")
     return (env.result() if env is not None else None), note
@@ -992,8 +997,13 @@ def run_into(args, name, scn, bins, io, out, work, transport):
                                 for k in ("axis_x", "axis_y", "axis_z", "angle_deg")]
     figures = run_figures(stats or {})
     want_plots = not args.no_plots
-    csv, csv_note = (read_run_csv(work / "sil.csv", figures, want_plots)
+    stand_acc = None
+    if stats and "stand" in stats:
+        import stand_run
+        stand_acc = stand_run.Series(stats["stand"])
+    csv, csv_note = (read_run_csv(work / "sil.csv", figures, want_plots, stand_acc)
                      if (work / "sil.csv").exists() else (None, None))
+    stand_ser = stand_acc.result() if stand_acc is not None else None
 
     interrupted = bool(Stop.sig) and (fail is None or fail.status == Stop.status()) and \
         plant_rc in (None, 5, 128 + Stop.sig, -Stop.sig)
@@ -1024,14 +1034,6 @@ def run_into(args, name, scn, bins, io, out, work, transport):
         if csv_note:  # a complete run with a damaged CSV is not ok
             status, code, error = "failed", EXIT_IO, csv_note
 
-    stand_ser = None
-    if stats and "stand" in stats and (work / "sil.csv").exists():
-        import stand_run
-        import sil_csv
-        try:
-            stand_ser = stand_run.series(work / "sil.csv", stats["stand"])
-        except (sil_csv.DamagedCsv, KeyError) as e:
-            csv_note = csv_note or f"sil.csv: {e}"
     if stats:
         summary = summarize(figures.result(), stats, name, transport, wall, io.modes,
                             stand_run.figures(stand_ser, stats["stand"])

@@ -28,37 +28,57 @@ _COLS = ("t_s", "q_BO_w", "q_BO_x", "q_BO_y", "q_BO_z", "omega_BO_x_rad_s", "ome
          "b_x_T", "b_y_T", "b_z_T")
 
 
+class Series:
+    """The stand's time series, fed sil.csv's chunks (sil_csv.chunks; sil_run.read_run_csv
+    feeds it in the same pass as the run's other figures), its few columns kept -> result():
+    t [s], phi [rad] (unwrapped), phidot [rad/s], energy [J], b (the truth field, body axes
+    [T]), m_cmd (the firmware's dipole, the law's period mean) and m_on (coil gain x the
+    TCU's on-time current) [A m^2], torque_law (n . (m_cmd x b) [N m]), torque_net
+    (n^T J n dphi'/dt between rows [N m])."""
+
+    def __init__(self, stand):
+        self.stand = stand
+        self.parts = {k: [] for k in _COLS}
+
+    def feed(self, c):
+        for k in _COLS:
+            self.parts[k].append(c[k])
+
+    def result(self):
+        if not self.parts["t_s"]:
+            return None
+        stand = self.stand
+        d = {k: np.concatenate(v) for k, v in self.parts.items()}
+        n = np.asarray(stand["axis"], dtype=float)
+        qv = np.stack([d["q_BO_x"], d["q_BO_y"], d["q_BO_z"]], axis=1)
+        phi = np.unwrap(2.0 * np.arctan2(qv @ n, d["q_BO_w"]))
+        w = np.stack([d[f"omega_BO_{c}_rad_s"] for c in "xyz"], axis=1)
+        b = np.stack([d[f"b_{c}_T"] for c in "xyz"], axis=1)
+        m_cmd = d["fw_dipole_x_Am2"]
+        # n . (m x b) with m = (m_x, 0, 0): m_x n . (e_x x b), e_x x b = (0, -b_z, b_y)
+        ex_b = np.stack([np.zeros_like(m_cmd), -b[:, 2], b[:, 1]], axis=1)
+        t = d["t_s"]
+        phidot = w @ n
+        j_n = float(stand["inertia_axis_kgm2"])
+        net = np.full_like(t, np.nan)
+        if len(t) > 1:
+            net[1:] = j_n * np.diff(phidot) / np.diff(t)
+        return {"t": t, "phi": phi, "phidot": phidot, "energy": d["energy_J"], "b": b,
+                "m_cmd": m_cmd,
+                "m_on": float(stand.get("coil_gain_Am2_per_A") or 0.0) * d["coil_current_on_x_A"],
+                "torque_law": m_cmd * (ex_b @ n), "torque_net": net}
+
+
 def series(csv_path, stand):
-    """The stand's time series from sil.csv (its few columns only, chunk by chunk) -> dict:
-    t [s], phi [rad] (unwrapped), phidot [rad/s], energy [J], m_cmd (the firmware's dipole,
-    the law's period mean) and m_on (coil gain x the TCU's on-time current) [A m^2], torque_law
-    (n . (m_cmd x b) [N m]), torque_net (n^T J n dphi'/dt between rows [N m])."""
+    """Series of a run's sil.csv read on its own (None: no rows)."""
     import sil_csv
     header, n_rows, _ = sil_csv.scan(csv_path)
     if header is None or n_rows == 0:
         return None
-    parts = {k: [] for k in _COLS}
+    ser = Series(stand)
     for c in sil_csv.chunks(csv_path, header, n_rows):
-        for k in _COLS:
-            parts[k].append(c[k])
-    d = {k: np.concatenate(v) for k, v in parts.items()}
-    n = np.asarray(stand["axis"], dtype=float)
-    qv = np.stack([d["q_BO_x"], d["q_BO_y"], d["q_BO_z"]], axis=1)
-    phi = np.unwrap(2.0 * np.arctan2(qv @ n, d["q_BO_w"]))
-    w = np.stack([d[f"omega_BO_{c}_rad_s"] for c in "xyz"], axis=1)
-    b = np.stack([d[f"b_{c}_T"] for c in "xyz"], axis=1)
-    m_cmd = d["fw_dipole_x_Am2"]
-    # n . (m x b) with m = (m_x, 0, 0): m_x (n_y b_z ... ) = m_x (n . (e_x x b))
-    ex_b = np.stack([np.zeros_like(m_cmd), -b[:, 2], b[:, 1]], axis=1)
-    t = d["t_s"]
-    phidot = w @ n
-    j_n = float(stand["inertia_axis_kgm2"])
-    net = np.full_like(t, np.nan)
-    if len(t) > 1:
-        net[1:] = j_n * np.diff(phidot) / np.diff(t)
-    return {"t": t, "phi": phi, "phidot": phidot, "energy": d["energy_J"], "m_cmd": m_cmd,
-            "m_on": float(stand.get("coil_gain_Am2_per_A") or 0.0) * d["coil_current_on_x_A"],
-            "torque_law": m_cmd * (ex_b @ n), "torque_net": net}
+        ser.feed(c)
+    return ser.result()
 
 
 def _wrap_deg(rad):
