@@ -130,15 +130,13 @@ def run_report(build: Path, out: Path, only: set, mc_runs: int = MC_RUNS) -> dic
     if "mc" in only:
         log(f"section mc ({mc_runs} runs of default_mc)")
         m = run_mc(build, out, mc_runs)
-        res["mc"] = {"runs": m["runs"], "status": m["status"], "wall_s": round(m["wall_s"], 1),
-                     "requirements": m["table"][2:]}
         secs["mc"] = report_md.mc(m, out)
         log(f"section mc ({mc_runs} runs of paper001_mc)")
         m1 = run_mc(build, out, mc_runs, "paper001_mc", "mc_paper001", "paper001_")
-        res["mc_paper001"] = {"runs": m1["runs"], "status": m1["status"],
-                              "wall_s": round(m1["wall_s"], 1),
-                              "requirements": m1["table"][2:]}
         secs["mc"] += report_md.mc_paper001(m1, out)
+        for key, c in (("mc", m), ("mc_paper001", m1)):
+            res[key] = {"runs": c["runs"], "status": c["status"], "wall_s": round(c["wall_s"], 1),
+                        "requirements": c["table"][2:]}
     if "stand" in only:
         log("section stand")
         import report_stand

@@ -342,7 +342,7 @@ def sil(s: dict) -> list:
 def mc(m: dict, out) -> list:
     """Section 7: the reduced default_mc campaign (tools/report.py run_mc)."""
     from pathlib import Path
-    st = ", ".join(f"{v} {k}" for k, v in sorted(m["status"].items()))
+    st = _mc_status(m)
     md = ["## 7. Monte Carlo: default_mc, reduced (tools/mc.py)", "",
           f"**{m['runs']} runs** of `sim/campaigns/default_mc.mc` (the default mission over its "
           "dispersions of inertia, products of inertia, residual dipole, coil strength, "
@@ -356,20 +356,25 @@ def mc(m: dict, out) -> list:
           "Pass fraction and its one-sided 95 % Clopper-Pearson lower bound per requirement "
           f"(the campaign's own report: `{Path(m['out']).relative_to(out)}/report.md`, "
           "with percentiles, scatter plots and the worst runs' reproduce commands):", ""]
-    md += m["table"] + [""]
-    md += [f"![{p}]({p})" for p in m["pngs"][:2]] + [""]
-    return md
+    return md + _mc_results(m)
+
+
+def _mc_status(m: dict) -> str:
+    return ", ".join(f"{v} {k}" for k, v in sorted(m["status"].items()))
+
+
+def _mc_results(m: dict) -> list:
+    """A campaign's requirements table and its first two plots (tools/report.py run_mc)."""
+    return m["table"] + [""] + [f"![{p}]({p})" for p in m["pngs"][:2]] + [""]
 
 
 def mc_paper001(m: dict, out) -> list:
     """Section 7, second part: the reduced paper001_mc campaign (the slew, dispersed)."""
     from pathlib import Path
-    st = ", ".join(f"{v} {k}" for k, v in sorted(m["status"].items()))
+    st = _mc_status(m)
     md = ["### paper001_mc, reduced", "",
           f"**{m['runs']} runs** of `sim/campaigns/paper001_mc.mc` (paper 001's 100 deg slew with "
           "H0 = 20 N m s, over its dispersions of inertia (+-10 %), initial wheel momentum and "
           f"slew axis), in {m['wall_s']:.0f} s: {st}. The full 500-run campaign is "
           f"`make mc CAMPAIGN=paper001_mc` (`{Path(m['out']).relative_to(out)}/report.md` here).", ""]
-    md += m["table"] + [""]
-    md += [f"![{p}]({p})" for p in m["pngs"][:2]] + [""]
-    return md
+    return md + _mc_results(m)

@@ -147,14 +147,18 @@ def test_derive_scenario_replaces_and_appends():
 
 # ---- end to end: one cheap section ------------------------------------------------------
 
-def test_report_paper001_section_results_json(tmp_path):
+def run_report(out, *args, timeout):
+    """tools/report.py --build BUILD --out out ARGS, which must succeed (skip: not built)."""
     sil = BUILD / "host" / "sil" / "adcs_sil1"
     if not sil.exists():
         pytest.skip(f"not built: {sil}")
     r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build", str(BUILD),
-                        "--out", str(tmp_path), "--only", "paper001"],
-                       capture_output=True, text=True, timeout=120)
+                        "--out", str(out), *args], capture_output=True, text=True, timeout=timeout)
     assert r.returncode == 0, r.stderr
+
+
+def test_report_paper001_section_results_json(tmp_path):
+    run_report(tmp_path, "--only", "paper001", timeout=120)
     res = json.loads((tmp_path / "results.json").read_text())
     for k in ("K_J", "K_B", "K_L", "K_omega0", "K_t", "K_phi", "K_omega", "K_M", "K_kS", "K_komega"):
         assert k in res["similarity"]
@@ -246,13 +250,7 @@ def test_report_cli_bad_option_is_one_usage_error(tmp_path):
 def test_report_mc_section_is_the_campaigns_own_table(tmp_path):
     """The reduced default_mc section: REPORT.md carries mc/report.md's requirements table
     (the campaign's own numbers), its plots and the command of the full campaign."""
-    sil = BUILD / "host" / "sil" / "adcs_sil1"
-    if not sil.exists():
-        pytest.skip(f"not built: {sil}")
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build", str(BUILD),
-                        "--out", str(tmp_path), "--only", "mc", "--mc-runs", "3"],
-                       capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stderr
+    run_report(tmp_path, "--only", "mc", "--mc-runs", "3", timeout=600)
     rep = (tmp_path / "REPORT.md").read_text()
     camp = (tmp_path / "mc" / "report.md").read_text()
     rows = [ln for ln in camp.splitlines() if ln.startswith("| detumble |")
@@ -277,13 +275,7 @@ def test_report_stand_section_against_closed_forms(tmp_path):
     torque-free closed forms (exact: energy kept; eq. (11): exp(-2 a2 dphi / a1) with a1, a2
     from the tilted axis and inertia here), the linear damping of each gain set from its gains
     and the site field, and the similarity's time scale (tau over 0.67 h = tau over 2 h)."""
-    sil = BUILD / "host" / "sil" / "adcs_sil1"
-    if not sil.exists():
-        pytest.skip(f"not built: {sil}")
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build", str(BUILD),
-                        "--out", str(tmp_path), "--only", "stand"],
-                       capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stderr
+    run_report(tmp_path, "--only", "stand", timeout=300)
     st = json.loads((tmp_path / "results.json").read_text())["stand"]
     m = st["models"]
     n = np.array([0.06, 1.0, 0.09]) / np.linalg.norm([0.06, 1.0, 0.09])
