@@ -751,18 +751,6 @@ static void enter_mode(AdcsApp *a, uint8_t mode, const LawInput *li)
     }
 }
 
-/* A coil not fitted (coil.axes) commands nothing, whatever the law asks of it. */
-static Vec3f fitted_coils(const AdcsParams *p, Vec3f m)
-{
-    const unsigned axes = (unsigned)p->coil_axes;
-    for (unsigned i = 0u; i < 3u; i++) {
-        if ((axes & (1u << i)) == 0u) {
-            m.v[i] = 0.0f;
-        }
-    }
-    return m;
-}
-
 /* The mode's law; a refusal is counted and commands nothing. */
 static AdcsStatus run_law(AdcsApp *a, uint8_t mode, const LawInput *li, LawOutput *lo)
 {
@@ -784,7 +772,7 @@ static AdcsStatus run_law(AdcsApp *a, uint8_t mode, const LawInput *li, LawOutpu
         lo->m = v3_zero();
         lo->hdot = v3_zero();
     }
-    lo->m = fitted_coils(&a->active, lo->m);
+    lo->m = dipole_fitted(lo->m, (unsigned)a->active.coil_axes); /* for every law */
     a->m_hold_B = lo->m;
     a->m_law_B = lo->m;
     return st;

@@ -26,6 +26,16 @@ void bdot_reset(BdotState *s)
     s->nSkip = nSkip;
 }
 
+Vec3f dipole_fitted(Vec3f m_B, unsigned axes)
+{
+    for (unsigned i = 0u; i < 3u; i++) {
+        if ((axes & (1u << i)) == 0u) {
+            m_B.v[i] = 0.0f;
+        }
+    }
+    return m_B;
+}
+
 bool dipole_saturate(Vec3f *m_B, float m_max, uint8_t sat_mode)
 {
     float big = 0.0f;

@@ -68,4 +68,7 @@ AdcsStatus bdot_update(BdotState *s, const BdotParams *p, Vec3f b_B, uint64_t t_
  *  Returns true if it limited anything. */
 bool dipole_saturate(Vec3f *m_B, float m_max, uint8_t sat_mode);
 
+/** m_B with 0 on every axis whose coil is not fitted (axes: bit i = body axis i). */
+Vec3f dipole_fitted(Vec3f m_B, unsigned axes);
+
 #endif

@@ -43,12 +43,7 @@ AdcsStatus magctrl_update(MagCtrlState *s, const MagCtrlParams *p, Mat3f dcm_BO,
     Vec3f S = magctrl_s_vector(dcm_BO);
     s->S = S;
     Vec3f u = v3_add(v3_scale(S, p->k_s), v3_scale(omega_BO_B, p->k_w));
-    Vec3f m = v3_scale(v3_cross(u, b_B), 1.0f / b2);
-    for (unsigned i = 0u; i < 3u; i++) {
-        if ((p->axes & (1u << i)) == 0u) {
-            m.v[i] = 0.0f;
-        }
-    }
+    Vec3f m = dipole_fitted(v3_scale(v3_cross(u, b_B), 1.0f / b2), p->axes);
     if (dipole_saturate(&m, p->m_max, BDOT_SAT_SCALE)) {
         *saturated = true;
         s->nSat++;
