@@ -8,12 +8,12 @@
 #                     target's arithmetic equals the host's, cycle after cycle, with no loop
 #                     divergence in between.
 # Closed loop (issue 14): the SIL's single-process runner with the firmware on its flight
-# image (fw_backend_pil.c: QEMU netduinoplus2 over the PIL link; host_can_pil.c carries the
+# image (sim/pil_host/fw_backend_pil.c: QEMU netduinoplus2 over the PIL link; host_can_pil.c carries the
 # TCU's CAN frames to the board's USART2).  Same plant loop, lockstep, records and outputs.
 PIL1 := $(BUILD)/host/sil/adcs_pil1
-PIL1_FW_OBJS := $(addprefix $(BUILD)/host/obj/firmware/,bsp/host/host_link.o bsp/host/fw_ground.o \
-    bsp/host/host_can_pil.o bsp/host/fw_backend_pil.o bsp/host/pil_serial.o bsp/host/fw_scenario_params.o \
-    pil/pil_link.o pil/pil_record.o)
+PIL1_FW_OBJS := $(addprefix $(BUILD)/host/obj/,firmware/bsp/host/host_link.o sim/ground/fw_ground.o \
+    sim/pil_host/host_can_pil.o sim/pil_host/fw_backend_pil.o sim/pil_host/pil_serial.o \
+    firmware/bsp/host/fw_scenario_params.o firmware/pil/pil_link.o firmware/pil/pil_record.o)
 $(PIL1): $(BUILD)/host/obj/sim/sil/sil_single_main.o $(SIL_SIM_OBJS_host) $(PIL1_FW_OBJS) \
         $(BUILD)/host/obj/sim/sil/sil_plant_backend.o $(BUILD)/host/obj/sim/sil/sil_field_ahead.o \
         $(SIL_TCU_host) $(SIL_CANFW_host) $(BUILD)/host/lib/libadcs_fw.a $(BUILD)/host/lib/libscenario.a \

@@ -10,7 +10,9 @@
 # LCM types: sim/lcmtypes/<package>_<name>.lcm -> lcm-gen -> $(BUILD)/gen/lcm/c (C, one
 # object per type in libsil_lcmtypes.a) and $(BUILD)/gen/lcm/py (Python package "adcs").
 # Sources under sim/sil, firmware/bsp/host and tests/e2e get the LCM include paths here
-# (firmware/bsp/host also keeps the firmware warning set, minus -ffreestanding).
+# (firmware/bsp/host also keeps the firmware warning set, minus -ffreestanding, and so do the
+# harness's programs around the firmware: sim/ground (the ground segment), sim/pil_host (the
+# host end of the PIL link) and hil/tcu_driver (the TCU link as a host process for HIL).
 
 SCENARIO ?= default
 # Extra tools/sil_run.py options, e.g. SIL_ARGS='--can' or '--single-process' or '--host-net'
@@ -37,7 +39,7 @@ $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 	@rm -rf $(SIL_GEN) && mv $(SIL_GEN).tmp $(SIL_GEN) && touch $@
 
 SIL_SIM_COMMON := sil_lockstep sil_record sil_fmt sil_helper sil_cycle sil_plant_run sil_args
-SIL_FW_COMMON  := host_link host_can fw_ground
+SIL_FW_COMMON  := host_link host_can
 
 define SIL_RULES
 # $(1) = variant
@@ -47,6 +49,15 @@ $(BUILD)/$(1)/obj/sim/sil/%.o: sim/sil/%.c $(SIL_GEN_STAMP)
 $(BUILD)/$(1)/obj/firmware/bsp/host/%.o: firmware/bsp/host/%.c $(SIL_GEN_STAMP)
 	@mkdir -p $$(@D)
 	$$(CC) $$(SIL_BSP_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
+$(BUILD)/$(1)/obj/sim/ground/%.o: sim/ground/%.c $(SIL_GEN_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(SIL_BSP_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
+$(BUILD)/$(1)/obj/sim/pil_host/%.o: sim/pil_host/%.c $(SIL_GEN_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(SIL_BSP_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
+$(BUILD)/$(1)/obj/hil/%.o: hil/%.c $(SIL_GEN_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(SIL_BSP_CFLAGS) -Ihil $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
 $(BUILD)/$(1)/obj/tests/e2e/%.o: tests/e2e/%.c $(SIL_GEN_STAMP)
 	@mkdir -p $$(@D)
 	$$(CC) $$(SIL_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
@@ -59,7 +70,8 @@ $(BUILD)/$(1)/lib/libsil_lcmtypes.a: $(SIL_GEN_STAMP)
 	ar rcs $$@ $(BUILD)/$(1)/obj/gen/lcm/*.o
 
 SIL_SIM_OBJS_$(1) := $(patsubst %,$(BUILD)/$(1)/obj/sim/sil/%.o,$(SIL_SIM_COMMON))
-SIL_FW_OBJS_$(1)  := $(patsubst %,$(BUILD)/$(1)/obj/firmware/bsp/host/%.o,$(SIL_FW_COMMON))
+SIL_FW_OBJS_$(1)  := $(patsubst %,$(BUILD)/$(1)/obj/firmware/bsp/host/%.o,$(SIL_FW_COMMON)) \
+                     $(BUILD)/$(1)/obj/sim/ground/fw_ground.o
 SIL_LIBS_$(1)     := $(BUILD)/$(1)/lib/libsil_lcmtypes.a
 # CAN path (mk/can.mk): host backends + TCU port for the firmware, TCU model for the plant.
 SIL_CANFW_$(1)    := $(BUILD)/$(1)/lib/libcan_host.a

@@ -216,7 +216,7 @@ PIL_ELF_NAME = "adcs_flight_stm32f4_pil.elf"  # mk/flight.mk: the flight image w
 
 
 def pil_env(args, bins, out):
-    """The PIL backend's settings (firmware/bsp/host/fw_backend_pil.c)."""
+    """The PIL backend's settings (sim/pil_host/fw_backend_pil.c)."""
     env = dict(os.environ, ADCS_PIL_ELF=str(bins["elf"]), ADCS_PIL_LOG=str(out / "qemu.log"),
                ADCS_PIL_STATS=str(out / "pil_stats.csv"), ADCS_PIL_TIMEOUT_S=str(args.timeout_s))
     if args.pil_reset_at_s is not None:

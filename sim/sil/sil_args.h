@@ -14,7 +14,7 @@ typedef struct {
     int         tlm_every;
     int         check;      /**< --check: validate the scenario, run nothing */
     int         helpers;    /**< single process: knot and writer helper processes (1) */
-    /* single process, ground segment (firmware/bsp/host/fw_ground.h): checked there */
+    /* single process, ground segment (sim/ground/fw_ground.h): checked there */
     const char *ground_cmd[SIL_MAX_GROUND_CMDS]; /**< --command-mode T:MODE */
     int         n_ground_cmd;
     const char *ground_params[SIL_MAX_GROUND_CMDS]; /**< --command-params T:NAME=V,... */

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "bsp/host/fw_backend.h"
-#include "bsp/host/fw_ground.h"
+#include "ground/fw_ground.h"
 #include "bsp/host/host_can.h"
 #include "bsp/host/host_link.h"
 #include "bsp/host/host_signal.h"

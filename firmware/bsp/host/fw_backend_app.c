@@ -11,7 +11,7 @@
 
 #include "app/adcs_app.h"
 #include "hal/adcs_hal.h"
-#include "bsp/host/fw_ground.h"
+#include "ground/fw_ground.h"
 #include "bsp/host/fw_scenario_params.h"
 
 static AdcsApp g_app;

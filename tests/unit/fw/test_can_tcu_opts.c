@@ -1,11 +1,11 @@
-/* Check suite for firmware/bsp/host/can_tcu_opts: can_tcu_driver's command line.  The
+/* Check suite for hil/tcu_driver/can_tcu_opts: can_tcu_driver's command line.  The
  * expected values are the documented defaults of its --help, the command codes of the DBC
  * (tcu.dbc: VAL_ 257 Ctl_Command 1 SELF_TEST, 2 RESET, 3 CLEAR_FAULTS), and the messages
  * the program printed before its option parsing became a module of its own. */
 #include <check.h>
 #include <string.h>
 
-#include "bsp/host/can_tcu_opts.h"
+#include "tcu_driver/can_tcu_opts.h"
 
 #define ARGC(v) ((int)(sizeof(v) / sizeof((v)[0])))
 

@@ -3,7 +3,7 @@
 #ifndef FW_BACKEND_PIL_H
 #define FW_BACKEND_PIL_H
 
-#include "bsp/host/pil_serial.h"
+#include "pil_host/pil_serial.h"
 
 /** The link to the board, NULL before fwb_open. */
 PilSerial *fwb_pil_serial(void);

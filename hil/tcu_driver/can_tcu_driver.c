@@ -13,7 +13,7 @@
 #include <time.h>
 
 #include "bsp/host/can_backend.h"
-#include "bsp/host/can_tcu_opts.h"
+#include "tcu_driver/can_tcu_opts.h"
 #include "bsp/host/host_signal.h"
 #include "proto/tcu_link.h"
 

@@ -20,7 +20,7 @@
  * A board that resets by itself (a BOOT instead of an ANSWER) gets its stored set again and
  * the lost sample once more; every reset is reported on stderr and counted in telemetry. */
 #include "bsp/host/fw_backend.h"
-#include "bsp/host/fw_backend_pil.h"
+#include "pil_host/fw_backend_pil.h"
 
 #include <signal.h>
 #include <stdio.h>

@@ -1,6 +1,6 @@
 /* Host end of the closed-loop PIL link; see pil_serial.h. */
 #define _DEFAULT_SOURCE
-#include "bsp/host/pil_serial.h"
+#include "pil_host/pil_serial.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -1,5 +1,5 @@
 /* Ground segment of a host run; see fw_ground.h. */
-#include "bsp/host/fw_ground.h"
+#include "ground/fw_ground.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,5 +1,5 @@
 /* can_tcu_driver's command line: one table row per option that takes a value. */
-#include "bsp/host/can_tcu_opts.h"
+#include "tcu_driver/can_tcu_opts.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -7,7 +7,7 @@
 
 #include "adcs_can_frame_t.h"
 #include "bsp/host/can_backend.h"
-#include "bsp/host/fw_backend_pil.h"
+#include "pil_host/fw_backend_pil.h"
 
 static CanBackend *g_be;
 static uint64_t g_t_us; /* the cycle's time: the board's frames are stamped with it */
