@@ -41,5 +41,5 @@ endif
 _all: $(UNIT_BINS) $(ALL_TARGETS)
 
 _test: $(UNIT_BINS) $(EXTRA_TEST_DEPS)
-	@ADCS_BUILD=$(abspath $(BUILD)) $(VENV_PY) tools/run_tests.py --build $(BUILD) --variants $(VARIANTS) \
+	@ADCS_BUILD=$(abspath $(BUILD)) $(VENV_PY) tools/adcs_harness/dev/run_tests.py --build $(BUILD) --variants $(VARIANTS) \
 	    --unit $(UNIT_NAMES) --pytest tests/py $(foreach e,$(EXTRA_TESTS),--extra '$(subst ~, ,$(e))')

@@ -11,7 +11,7 @@ and any python-can bus, both ways, so the standard tools can watch or join a SIL
 vcan; or, with no extra package and no kernel CAN, a pty pair from hil/ptypair.py:
 bridge.py -i slcan -c <pty A>, python -m can.logger -i slcan -c <pty B> -f run.log).  Frames the bridge itself put on LCM (sender = BRIDGE) are not echoed back.
 
-A SIL run rejects frames of another run (tools/sil_run.py draws a random run identifier per
+A SIL run rejects frames of another run (tools/adcs_harness/run/sil_run.py draws a random run identifier per
 two-process run, and the run then fails): to join one, start it with --run-id N and give the
 bridge the same --run-id N (it then forwards only that run's frames).  Without --run-id the
 bridge forwards every run's frames to CAN (watching) and stamps 0 on frames to LCM.

@@ -103,8 +103,8 @@ $(CAN_FUZZ_BIN): $(CAN_FUZZ_SRC) $(wildcard firmware/proto/*.h sim/tcu/*.h firmw
 	$(FUZZ_CC) -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
 	    -D_POSIX_C_SOURCE=200809L -Ifirmware -Isim -o $@ $(CAN_FUZZ_SRC) -lm
 
-$(BUILD)/can/fuzz_corpus/.stamp: tests/golden/can_vectors.json tools/golden/gen_can.py
-	$(VENV_PY) tools/golden/gen_can.py --corpus $(@D)
+$(BUILD)/can/fuzz_corpus/.stamp: tests/golden/can_vectors.json tools/adcs_harness/golden/gen_can.py
+	$(VENV_PY) tools/adcs_harness/golden/gen_can.py --corpus $(@D)
 	@touch $@
 
 # EXTRA_TESTS entries are single words: the command lives in a generated script.

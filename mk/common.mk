@@ -6,7 +6,7 @@ ARM_CC   := arm-none-eabi-gcc
 ARM_SIZE := arm-none-eabi-size
 
 # External programs the build and the tests run, each fragment adding its own: the test
-# tools/check_deps.py resolves every one to the Debian package that tools/deps.sh must
+# tools/adcs_harness/dev/check_deps.py resolves every one to the Debian package that tools/deps.sh must
 # install (compiler internals, runtimes, headers and built binaries' libraries it finds
 # by itself).
 EXTERNAL_PROGS := $(CC) ar make bash pkg-config ldd
@@ -41,10 +41,10 @@ VFLAGS_asan  := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno
 VLDFLAGS_host := -flto=auto
 VLDFLAGS_asan := -fsanitize=address,undefined
 
-# Golden vectors: tools/golden/gen_<name>.py writes build/gen/golden_<name>.h (numpy/scipy
+# Golden vectors: tools/adcs_harness/golden/gen_<name>.py writes build/gen/golden_<name>.h (numpy/scipy
 # truth); every test object waits for them.
-GOLDEN_GEN  := $(sort $(wildcard tools/golden/gen_*.py))
-GOLDEN_HDRS := $(patsubst tools/golden/gen_%.py,$(BUILD)/gen/golden_%.h,$(GOLDEN_GEN))
+GOLDEN_GEN  := $(sort $(wildcard tools/adcs_harness/golden/gen_*.py))
+GOLDEN_HDRS := $(patsubst tools/adcs_harness/golden/gen_%.py,$(BUILD)/gen/golden_%.h,$(GOLDEN_GEN))
 
 # One compile rule per (variant, source tree); flags follow the tree the source is in.
 define VARIANT_RULES

@@ -66,12 +66,12 @@ _flight-m0: $(BUILD)/arm-m0/adcs_core_m0.elf
 	@$(ARM_SIZE) $<
 
 _flight-board: $(FLIGHT_ELF) $(FLIGHT_PIL_ELF)
-	@$(VENV_PY) tools/flight_budget.py --name "flight STM32F405" $(FLIGHT_ELF)
-	@$(VENV_PY) tools/stack_usage.py $(patsubst %.c,$(FLIGHT_OBJ)/%.ci,$(ARM_APP_SRC) $(FLIGHT_BSP_SRC)) $(FLIGHT_ROOTS) \
+	@$(VENV_PY) tools/adcs_harness/dev/flight_budget.py --name "flight STM32F405" $(FLIGHT_ELF)
+	@$(VENV_PY) tools/adcs_harness/dev/stack_usage.py $(patsubst %.c,$(FLIGHT_OBJ)/%.ci,$(ARM_APP_SRC) $(FLIGHT_BSP_SRC)) $(FLIGHT_ROOTS) \
 	    --limit 8192 $(foreach f,$(FLIGHT_HAL_OPS),--indirect $(f))
 	@echo "map file: $(FLIGHT_ELF:.elf=.map)"
-	@$(VENV_PY) tools/flight_budget.py --name "flight STM32F405 PIL link" $(FLIGHT_PIL_ELF)
-	@$(VENV_PY) tools/stack_usage.py $(patsubst %.c,$(FLIGHT_OBJ)/%.ci,$(ARM_APP_SRC) $(FLIGHT_COMMON_SRC) $(FLIGHT_PIL_SRC)) \
+	@$(VENV_PY) tools/adcs_harness/dev/flight_budget.py --name "flight STM32F405 PIL link" $(FLIGHT_PIL_ELF)
+	@$(VENV_PY) tools/adcs_harness/dev/stack_usage.py $(patsubst %.c,$(FLIGHT_OBJ)/%.ci,$(ARM_APP_SRC) $(FLIGHT_COMMON_SRC) $(FLIGHT_PIL_SRC)) \
 	    $(FLIGHT_BOARD_PIL_OBJ:.o=.ci) $(FLIGHT_ROOTS) --limit 8192 $(foreach f,$(FLIGHT_PIL_HAL_OPS),--indirect $(f))
 	@echo "map file: $(FLIGHT_PIL_ELF:.elf=.map)"
 

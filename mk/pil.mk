@@ -1,9 +1,9 @@
 # Processor-in-the-loop.
 #   make pil          closed loop: the flight image (adcs_flight_stm32f4_pil.elf) on QEMU's
 #                     netduinoplus2 flies PIL_LOOP_SCENARIOS against the plant, each beside
-#                     the SIL run of the same scenario (tools/pil_loop.py; out/pil-<name>/)
+#                     the SIL run of the same scenario (tools/adcs_harness/pil/pil_loop.py; out/pil-<name>/)
 #   make pil-replay   open loop: a SIL-recorded sensor sequence through the QEMU mps2-an386
-#                     image and the host build, compared cycle by cycle (tools/pil.py).  Kept
+#                     image and the host build, compared cycle by cycle (tools/adcs_harness/pil/pil.py).  Kept
 #                     because it proves what the closed loop cannot: on identical inputs the
 #                     target's arithmetic equals the host's, cycle after cycle, with no loop
 #                     divergence in between.
@@ -33,18 +33,18 @@ PIL_LOOP_DEPS = $(PIL1) $(FLIGHT_PIL_ELF) $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(IO
 .PHONY: _pil _pil-replay
 _pil: $(PIL_LOOP_DEPS)
 	@set -e; for sd in $(PIL_LOOP_SCENARIOS); do s=$${sd%%:*}; d=$${sd#*:}; \
-	    $(VENV_PY) tools/pil_loop.py $$s --build $(BUILD) $${d:+--duration-s $$d}; done
+	    $(VENV_PY) tools/adcs_harness/pil/pil_loop.py $$s --build $(BUILD) $${d:+--duration-s $$d}; done
 _pil-replay: $(PIL_DEPS)
-	$(VENV_PY) tools/pil.py --build $(BUILD) --scenario $(PIL_SCENARIO) --duration-s $(PIL_SECONDS)
+	$(VENV_PY) tools/adcs_harness/pil/pil.py --build $(BUILD) --scenario $(PIL_SCENARIO) --duration-s $(PIL_SECONDS)
 
 # make test: a short replay (10 simulated minutes of the default scenario); the closed loop's
 # short runs are tests/py/test_pil_closed_loop.py.
 EXTRA_TEST_DEPS += $(PIL_DEPS) $(PIL_LOOP_DEPS)
-EXTRA_TESTS += pil_short=$(VENV_PY)~tools/pil.py~--build~$(BUILD)~--work~$(BUILD)/pil-short~--duration-s~600
+EXTRA_TESTS += pil_short=$(VENV_PY)~tools/adcs_harness/pil/pil.py~--build~$(BUILD)~--work~$(BUILD)/pil-short~--duration-s~600
 
 .PHONY: bench-pil bench-pil-loop
 bench-pil: $(PIL_DEPS)
-	@$(VENV_PY) tools/bench_pil.py --build $(BUILD)
+	@$(VENV_PY) tools/adcs_harness/bench/bench_pil.py --build $(BUILD)
 bench-pil-loop: $(PIL_LOOP_DEPS)
-	@$(VENV_PY) tools/bench_pil_loop.py --build $(BUILD)
+	@$(VENV_PY) tools/adcs_harness/bench/bench_pil_loop.py --build $(BUILD)
 _bench: bench-pil bench-pil-loop

@@ -3,7 +3,7 @@
 #
 #   make BUILD=... _sil-bins      real binaries  $(BUILD)/host/sil/{adcs_plant,adcs_fw,adcs_sil1}
 #   make BUILD=... _sil-standin   test-only stand-in binaries $(BUILD)/host/sil-standin/...
-#   make sil [SCENARIO=name] [SIL_ARGS=...]  run a scenario end to end (tools/sil_run.py),
+#   make sil [SCENARIO=name] [SIL_ARGS=...]  run a scenario end to end (tools/adcs_harness/run/sil_run.py),
 #                                 outputs in out/<scenario>/
 #   make bench                    bench-sil: real-time factors, LCM round trip, cycle cost
 #
@@ -15,14 +15,14 @@
 # host end of the PIL link) and hil/tcu_driver (the TCU link as a host process for HIL).
 
 SCENARIO ?= default
-# Extra tools/sil_run.py options, e.g. SIL_ARGS='--can' or '--single-process' or '--host-net'
+# Extra tools/adcs_harness/run/sil_run.py options, e.g. SIL_ARGS='--can' or '--single-process' or '--host-net'
 # Default: the firmware commands coils and wheels only through CAN frames to the TCU model
 # (sim/tcu), as on the flight board; SIL_ARGS= applies its commands to the plant directly.
 SIL_ARGS ?= --can
 # The sim log of `make sil` holds the lockstep exchange (sample, CAN frames, answer) of every
 # SIL_LOG_EVERY-th cycle -- the cycles of sil.csv's rows -- beside all telemetry, events and
 # truth: the default run's outputs 215 MB -> 50 MB.  SIL_LOG_EVERY=1 records every cycle
-# (what tools/sil_run.py does unless told otherwise, and what a firmware replay needs).
+# (what tools/adcs_harness/run/sil_run.py does unless told otherwise, and what a firmware replay needs).
 SIL_LOG_EVERY ?= 10
 
 SIL_LCM_SRC   := $(sort $(wildcard sim/lcmtypes/*.lcm))
@@ -142,10 +142,10 @@ ALL_TARGETS     += $(SIL_BINS)
 EXTRA_TEST_DEPS += $(SIL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR)
 
 _sil: $(SIL_REAL_BINS) $(SIL_GEN_STAMP) $(SIL_JAR) $(IO_JSON)
-	@$(VENV_PY) tools/sil_run.py --build $(BUILD) --sim-log-every $(SIL_LOG_EVERY) $(SIL_ARGS) $(SCENARIO)
+	@$(VENV_PY) tools/adcs_harness/run/sil_run.py --build $(BUILD) --sim-log-every $(SIL_LOG_EVERY) $(SIL_ARGS) $(SCENARIO)
 
 bench-sil: $(SIL_BINS) $(SIL_GEN_STAMP) $(IO_JSON)
-	@$(VENV_PY) tools/bench_sil.py --build $(BUILD)
+	@$(VENV_PY) tools/adcs_harness/bench/bench_sil.py --build $(BUILD)
 _bench: bench-sil
 
 # The CSV number formatter's and the cycle arithmetic's unit tests link the one sim/sil

@@ -1,14 +1,14 @@
 # Unit tests: one Check suite per tests/unit/{fw,sim}/test_*.c, each built plain and under
-# ASan+UBSan; pytest suites in tests/py.  tools/run_tests.py runs them all and prints the
+# ASan+UBSan; pytest suites in tests/py.  tools/adcs_harness/dev/run_tests.py runs them all and prints the
 # closing "N passed, N failed" line.
 UNIT_SRC   := $(sort $(wildcard tests/unit/fw/test_*.c tests/unit/sim/test_*.c))
 UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
 
-$(BUILD)/gen/golden_%.h: tools/golden/gen_%.py
+$(BUILD)/gen/golden_%.h: tools/adcs_harness/golden/gen_%.py
 	@mkdir -p $(@D)
 	$(VENV_PY) $< > $@.tmp && mv $@.tmp $@
 # gen_est_mekf.py takes its orbit and sun from gen_est_orbit.py
-$(BUILD)/gen/golden_est_mekf.h: tools/golden/gen_est_orbit.py
+$(BUILD)/gen/golden_est_mekf.h: tools/adcs_harness/golden/gen_est_orbit.py
 
 define UNIT_RULE
 $(BUILD)/$(1)/tests/$(2): $(BUILD)/$(1)/obj/tests/unit/$(2).o $(BUILD)/$(1)/obj/tests/unit/check_main.o \
@@ -29,7 +29,7 @@ EXTRA_TEST_DEPS ?=
 # a new user's machine).  Expanded in _test's recipe, after every fragment has added to it.
 EMPTY :=
 SPACE := $(EMPTY) $(EMPTY)
-EXTRA_TESTS += deps_check=$(VENV_PY)~tools/check_deps.py~--build~$(BUILD)~--cc~$(CC)~--fuzz-cc~$(FUZZ_CC)~--arm-cc~$(ARM_CC)~--arm-flags~"$(subst $(SPACE),~,$(ARM_M4F_FLAGS))"~--programs~"$(subst $(SPACE),~,$(strip $(EXTERNAL_PROGS)))"
+EXTRA_TESTS += deps_check=$(VENV_PY)~tools/adcs_harness/dev/check_deps.py~--build~$(BUILD)~--cc~$(CC)~--fuzz-cc~$(FUZZ_CC)~--arm-cc~$(ARM_CC)~--arm-flags~"$(subst $(SPACE),~,$(ARM_M4F_FLAGS))"~--programs~"$(subst $(SPACE),~,$(strip $(EXTERNAL_PROGS)))"
 
 .PHONY: _all _test _unit
 

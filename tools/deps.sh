@@ -8,7 +8,7 @@ APT_PKGS="build-essential check libsubunit-dev pkg-config libglib2.0-dev gcc-arm
 libnewlib-arm-none-eabi qemu-system-arm clang libclang-rt-14-dev llvm valgrind iproute2 \
 util-linux procps lcov default-jdk-headless python3-venv"
 # What a new machine is assumed to have before the first `make` (README): these and the
-# packages of Debian's minimal base (Priority: required). tools/check_deps.py reads both.
+# packages of Debian's minimal base (Priority: required). tools/adcs_harness/dev/check_deps.py reads both.
 BASE_PKGS="gcc make python3-venv git"
 
 if [ "${1:-}" = "--list" ]; then echo $APT_PKGS; exit 0; fi
@@ -50,4 +50,11 @@ if [ ! -f .venv/.stamp ] || [ requirements.txt -nt .venv/.stamp ] \
     "$PY" -m venv .venv
     .venv/bin/pip install -q --disable-pip-version-check -r requirements.txt >&2
     touch .venv/.stamp
+fi
+# The harness's own package (pyproject.toml: tools/adcs_harness), editable: the venv imports
+# the working tree, so an edit needs no reinstall.  Built offline with the venv's setuptools.
+if [ ! -f .venv/.stamp-pkg ] || [ pyproject.toml -nt .venv/.stamp-pkg ] || [ .venv/.stamp -nt .venv/.stamp-pkg ]; then
+    echo "deps: installing the harness package (pyproject.toml) into .venv, editable" >&2
+    .venv/bin/pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e . >&2
+    touch .venv/.stamp-pkg
 fi

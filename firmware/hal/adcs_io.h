@@ -11,12 +11,12 @@
  *    - the PIL byte records (firmware/pil/pil_record.c), packed field by field in table
  *      order, little-endian;
  *    - the Python view (record layouts, struct formats, bit and mode names): the host tool
- *      tools/adcs_io_dump.c prints the tables as JSON (build/gen/adcs_io.json), which
- *      tools/adcs_io.py reads for tools/pil.py, tools/sil_run.py and the plots.
+ *      tools/c/adcs_io_dump.c prints the tables as JSON (build/gen/adcs_io.json), which
+ *      tools/adcs_harness/run/adcs_io.py reads for tools/adcs_harness/pil/pil.py, tools/adcs_harness/run/sil_run.py and the plots.
  *    - the CAN transport (the TCU port firmware/app/adcs_tcu.c over tcu.dbc: the SIL's
  *      --can path through firmware/bsp/host/can_tcu_port.c, a board through its HAL's
  *      can_send/can_recv in adcs_app_step_hal):
- *      tools/adcs_io_can.c measures which fields change the frames or are filled from TCU
+ *      tools/c/adcs_io_can.c measures which fields change the frames or are filled from TCU
  *      telemetry, and tests/py/test_io_contract_can.py, which classifies every field (on
  *      which signals, or why not on CAN), fails on a field it does not know.
  *  Why X-macros and not a description file with a generator: the flight build needs no

@@ -3,7 +3,7 @@
  *  and on the target (no struct layout or endianness assumptions).  Both records are the
  *  tables of hal/adcs_io.h packed field by field in table order (integers little-endian,
  *  floats as their IEEE-754 binary32 bit pattern); the output record ends with the
- *  cycle's instruction count.  tools/adcs_io.py reads them from the same tables. */
+ *  cycle's instruction count.  tools/adcs_harness/run/adcs_io.py reads them from the same tables. */
 #ifndef PIL_RECORD_H
 #define PIL_RECORD_H
 

@@ -1,6 +1,6 @@
 # default_mc: the default mission (sim/scenarios/default.scn) over its dispersions (issue 17).
 # B-dot detumble from any rate up to 3 deg/s in any direction and any attitude, then
-# three-axis magnetic stabilization, 4 orbits.  Format: tools/mc_campaign.py (tools/mc.py runs it).
+# three-axis magnetic stabilization, 4 orbits.  Format: tools/adcs_harness/campaign/mc_campaign.py (tools/adcs_harness/campaign/mc.py runs it).
 campaign.scenario = ../scenarios/default.scn
 campaign.runs     = 1000 -        # 1000/1000 passes demonstrate 0.997 (95 % lower bound 0.99701)
 campaign.seed     = 20260117 -

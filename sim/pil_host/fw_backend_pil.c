@@ -6,7 +6,7 @@
  * validated), uploaded before the first cycle as the board's stored set (PARAM frames, then
  * a commit the board confirms with BOOT).  The emulator has no writable flash, so after a
  * board reset the host sends the stored set again, as the flash would hold it.
- * Environment (set by tools/sil_run.py --pil):
+ * Environment (set by tools/adcs_harness/run/sil_run.py --pil):
  *   ADCS_PIL_ELF        flight image with the PIL link (required)
  *   ADCS_PIL_QEMU       emulator (default qemu-system-arm)
  *   ADCS_PIL_LOG        the emulator's output (default: discarded)

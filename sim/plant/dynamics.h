@@ -37,7 +37,7 @@ const char *phys_status_str(PhysStatus s);
  * const double (*)[3] implicitly: wrap a non-const matrix argument in DM3_C(). */
 #define DM3_C(m) ((const double(*)[3])(m))
 /* The small helpers are static inline: they sit in the RK4 stage loop, where a call costs as
- * much as the arithmetic (measured with callgrind in tools/bench/bench_plant.c). */
+ * much as the arithmetic (measured with callgrind in tools/c/bench/bench_plant.c). */
 static inline void dv3_cross(const double a[3], const double b[3], double out[3])
 {
     double x = a[1] * b[2] - a[2] * b[1];

@@ -6,7 +6,7 @@
  * attitude coupling stays inside the step).  Holding them at the step MIDPOINT makes the
  * hold error second order in dt (the error of a start-of-step hold is first order); at
  * 550 km the field direction turns ~2 omega0 = 2.2e-3 rad/s, i.e. 1e-5 rad over a 10 ms
- * step.  Measured cost in accuracy: tests/unit/sim/test_plant.c and tools/bench/bench_plant.c.
+ * step.  Measured cost in accuracy: tests/unit/sim/test_plant.c and tools/c/bench/bench_plant.c.
  */
 #include "plant/plant_config.h"
 

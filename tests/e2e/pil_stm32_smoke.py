@@ -26,8 +26,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-import adcs_io  # noqa: E402
+from adcs_harness.run import adcs_io  # noqa: E402
 
 SOF = b"\xA5\x5A"
 SAMPLE, ANSWER, BOOT, STATS = 1, 2, 3, 4

@@ -8,7 +8,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("ADCS_BUILD", ROOT / "build"))
 PY = sys.executable
-RUNNER = ROOT / "tools" / "sil_run.py"
+RUNNER = ROOT / "tools" / "adcs_harness" / "run" / "sil_run.py"
 STANDIN_SCN = ROOT / "tests" / "e2e" / "standin.scn"
 NETNS = ("ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo; ")
 
@@ -24,7 +24,7 @@ def real_bin(name):
 
 
 def sil_run(*args, timeout=300):
-    """Runs tools/sil_run.py; returns CompletedProcess (stdout/stderr text)."""
+    """Runs tools/adcs_harness/run/sil_run.py; returns CompletedProcess (stdout/stderr text)."""
     cmd = [PY, str(RUNNER), "--build", str(BUILD), "--quiet", *map(str, args)]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
 

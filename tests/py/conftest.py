@@ -6,7 +6,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 # Tests find built binaries here; `make BUILD=...` passes its build dir through ADCS_BUILD.
 BUILD = Path(os.environ.get("ADCS_BUILD", ROOT / "build"))
-for p in (ROOT, ROOT / "tools", ROOT / "hil"):
+for p in (ROOT, ROOT / "hil"):
     if str(p) not in sys.path:
         sys.path.insert(0, str(p))
 
@@ -16,7 +16,7 @@ import pytest  # noqa: E402
 
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item, call):
-    """Under make test (ADCS_TESTS_BUILT=1, tools/run_tests.py) every binary the tests use has
+    """Under make test (ADCS_TESTS_BUILT=1, tools/adcs_harness/dev/run_tests.py) every binary the tests use has
     been built: a skip because one is "not built" would hide a test that never ran (seen: the
     SGP4 and Sun oracles skipped in every clean clone).  It fails instead, naming the fix."""
     outcome = yield

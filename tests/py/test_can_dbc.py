@@ -57,7 +57,7 @@ def test_signal_ranges_fit_their_bits(db):
 
 
 def test_golden_json_is_what_cantools_gives():
-    r = subprocess.run([sys.executable, str(ROOT / "tools/golden/gen_can.py"), "--check-json"],
+    r = subprocess.run([sys.executable, str(ROOT / "tools/adcs_harness/golden/gen_can.py"), "--check-json"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
 

@@ -1,4 +1,4 @@
-"""tools/check_deps.py: the check that a hand-installed package cannot fool.  make test runs
+"""tools/adcs_harness/dev/check_deps.py: the check that a hand-installed package cannot fool.  make test runs
 the check itself on the real tree (extra deps_check); these tests show that it fails, naming
 the file and the package, when tools/deps.sh's list lacks what the build uses."""
 import shutil
@@ -8,7 +8,7 @@ import sys
 import pytest
 from conftest import ROOT
 
-CHECK = ROOT / "tools" / "check_deps.py"
+CHECK = ROOT / "tools" / "adcs_harness" / "dev" / "check_deps.py"
 
 pytestmark = pytest.mark.skipif(shutil.which("dpkg-query") is None,
                                 reason="not a Debian machine (no dpkg-query)")

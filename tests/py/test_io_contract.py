@@ -1,6 +1,6 @@
 """The cycle's I/O contract (firmware/hal/adcs_io.h) reaches the Python side whole: the
 records the C code packs decode, field by field, to the values C put in, through the reader
-generated from the same tables (tools/adcs_io.py over build/gen/adcs_io.json).  The C side
+generated from the same tables (tools/adcs_harness/run/adcs_io.py over build/gen/adcs_io.json).  The C side
 of the round trips (LCM, PIL records) is tests/unit/sim/test_io_contract.c; the CAN-carried
 fields are tests/py/test_io_contract_can.py's."""
 import json
@@ -10,7 +10,7 @@ import subprocess
 import pytest
 from conftest import BUILD, ROOT
 
-import adcs_io
+from adcs_harness.run import adcs_io
 
 DUMP = BUILD / "host" / "tools" / "adcs_io_dump"
 IO = adcs_io.load(BUILD)

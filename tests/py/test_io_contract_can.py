@@ -1,7 +1,7 @@
 """The cycle's I/O contract (firmware/hal/adcs_io.h) through the CAN transport of the SIL's
 --can path: the TCU port (firmware/app/adcs_tcu.c over the link manager and the tcu.dbc codec,
 the same code a board runs in adcs_app_step_hal) through the host adapter
-firmware/bsp/host/can_tcu_port.c, run by tools/adcs_io_can.c over an in-memory CAN backend.
+firmware/bsp/host/can_tcu_port.c, run by tools/c/adcs_io_can.c over an in-memory CAN backend.
 cantools on firmware/proto/tcu.dbc is the independent codec on this side (E2E counter and CRC
 from hil/tcu_protocol.py): it decodes the frames the port sends and encodes the telemetry the
 port reads.
@@ -19,7 +19,7 @@ import cantools
 import pytest
 from conftest import BUILD, ROOT
 
-import adcs_io
+from adcs_harness.run import adcs_io
 from hil.tcu_protocol import Protocol, e2e_crc
 
 TOOL = BUILD / "host" / "tools" / "adcs_io_can"

@@ -231,7 +231,7 @@ wait $PA; echo "a=$?"; wait $PB; echo "b=$?"; wait $FA; echo "fa=$?"; wait $FB; 
 
 
 def test_sil_run_reports_a_forged_run_as_failed_with_the_counts(tmp_path):
-    """tools/sil_run.py (two processes, its own random run id) with a forger on its
+    """tools/adcs_harness/run/sil_run.py (two processes, its own random run id) with a forger on its
     network: summary.json says failed, why, and the counts; the firmware ended on the end
     sample (no firmware failure in the error)."""
     _need(tmp_path)
@@ -241,7 +241,7 @@ def test_sil_run_reports_a_forged_run_as_failed_with_the_counts(tmp_path):
 {sys.executable} {tmp_path}/forger.py {BUILD}/gen/lcm/py {tmp_path}/ready &
 F=$!
 for i in $(seq 200); do [ -s {tmp_path}/ready ] && break; sleep 0.05; done
-ADCS_SIL_IN_NETNS=1 timeout 200 {sys.executable} tools/sil_run.py --build {BUILD} \\
+ADCS_SIL_IN_NETNS=1 timeout 200 {sys.executable} tools/adcs_harness/run/sil_run.py --build {BUILD} \\
     {SCN} --duration-s {DUR} --out {out} --no-plots --quiet
 echo "run=$?"
 kill $F 2>/dev/null; wait $F 2>/dev/null

@@ -1,4 +1,4 @@
-"""tools/longrun.py: the orbit-by-orbit split of the attitude error against a hand-built series,
+"""tools/adcs_harness/run/longrun.py: the orbit-by-orbit split of the attitude error against a hand-built series,
 and the tool end to end on a short run (its outputs, its one-line errors)."""
 import json
 import math
@@ -8,11 +8,9 @@ import sys
 import numpy as np
 import pytest
 from conftest import BUILD, ROOT
+from adcs_harness.run import longrun  # noqa: E402
 
-sys.path.insert(0, str(ROOT / "tools"))
-import longrun  # noqa: E402
-
-TOOL = ROOT / "tools" / "longrun.py"
+TOOL = ROOT / "tools" / "adcs_harness" / "run" / "longrun.py"
 
 
 def test_per_orbit_split_against_a_built_series(tmp_path):
@@ -42,7 +40,7 @@ def test_tool_on_two_orbits(tmp_path):
     assert (tmp_path / "o" / "error_per_orbit.png").stat().st_size > 1000
     assert not (tmp_path / "o" / "sil_sim.lcmlog").exists()  # long runs: no sim log
     # the per-orbit worst against the CSV itself
-    import sil_run
+    from adcs_harness.run import sil_run
     c = sil_run.load_csv(tmp_path / "o" / "sil.csv")
     assert max(o["max_deg"] for o in res["per_orbit"]) <= c["att_err_deg"].max()
     assert res["per_orbit"][0]["max_deg"] == pytest.approx(

@@ -1,4 +1,4 @@
-"""Monte Carlo campaigns (tools/mc.py, issue 17): the campaign format's errors, the
+"""Monte Carlo campaigns (tools/adcs_harness/campaign/mc.py, issue 17): the campaign format's errors, the
 Clopper-Pearson bound, runs independent of the cluster, resume, a killed worker."""
 import json
 import math
@@ -20,7 +20,7 @@ from conftest import BUILD, ROOT
 
 PY = str(ROOT / ".venv" / "bin" / "python") if (ROOT / ".venv" / "bin" / "python").exists() \
     else sys.executable
-MC = [PY, str(ROOT / "tools" / "mc.py"), "--build", str(BUILD)]
+MC = [PY, str(ROOT / "tools" / "adcs_harness" / "campaign" / "mc.py"), "--build", str(BUILD)]
 CAMPAIGN = ROOT / "tests" / "mc" / "short20.mc"
 SIL1 = BUILD / "host" / "sil" / "adcs_sil1"
 needs_sil = pytest.mark.skipif(not SIL1.exists(), reason=f"{SIL1} not built")
@@ -50,7 +50,7 @@ def wait_for(pred, what, limit_s=300):
 # Statistics and draws against hand values
 def test_clopper_pearson_lower_bound_hand_cases():
     from scipy.stats import binom
-    import mc_report
+    from adcs_harness.campaign import mc_report
     # n/n passes: the bound solves p^n = 0.05
     assert mc_report.lower_bound(20, 20) == pytest.approx(0.05 ** (1 / 20), rel=1e-12)
     assert mc_report.lower_bound(1000, 1000) == pytest.approx(0.05 ** (1 / 1000), rel=1e-12)
@@ -62,7 +62,7 @@ def test_clopper_pearson_lower_bound_hand_cases():
 
 
 def test_requirement_expressions_evaluate_like_hand_arithmetic(tmp_path):
-    import mc_campaign
+    from adcs_harness.campaign import mc_campaign
     names = {"detumble_time_s", "final_rate_deg_s", "final_attitude_error_deg",
              "orbit_period_s"}
     s = {"detumble_time_s": 8000.0, "orbit_period_s": 5700.0, "final_rate_deg_s": 0.01,
@@ -82,7 +82,7 @@ def test_requirement_expressions_evaluate_like_hand_arithmetic(tmp_path):
 
 
 def test_draws_follow_their_distributions(tmp_path):
-    import mc_campaign
+    from adcs_harness.campaign import mc_campaign
     f = tmp_path / "d.mc"
     f.write_text(HEAD + "body.inertia = normal(20 20 20, 1, 19, 21.5) kg*m^2\n"
                  "init.q_BO = attitude() -\ninit.omega_BN = direction(uniform(1, 3)) deg/s\n"
@@ -340,7 +340,7 @@ def test_a_run_past_its_timeout_is_a_result_row(tmp_path):
 # ---------------------------------------------------------------------------------------
 # The worst runs' full outputs; the campaign benchmark
 def test_requirement_margin_is_the_distance_to_failing():
-    import mc_campaign
+    from adcs_harness.campaign import mc_campaign
     names = {"detumble_time_s", "final_rate_deg_s", "orbit_period_s"}
     s = {"detumble_time_s": 8000.0, "orbit_period_s": 5700.0, "final_rate_deg_s": 0.5}
     E = lambda t: mc_campaign.Expr(t, names)  # noqa: E731
@@ -371,7 +371,7 @@ def test_worst_runs_are_rerun_with_full_outputs(reference):
 
 
 def test_bench_saturation_estimate_is_cores_over_batch_times_run_time():
-    import bench_mc
+    from adcs_harness.bench import bench_mc
     lines = bench_mc.saturation_lines(100.0, 2.0, 4.0, cores=3200)
     # 3200 cores / (1 x 2 s) = 1600 tasks/s; batch 20: 80 tasks/s (under 100)
     assert any(re.search(r"\s1\s+1600\s+1600%\s+SATURATED", ln) for ln in lines)
@@ -389,7 +389,7 @@ def test_bench_prints_its_table_from_one_invocation(tmp_path):
     for p in BUILD.iterdir():
         if p.name != "bench-mc":
             (build / p.name).symlink_to(p)
-    r = subprocess.run([PY, str(ROOT / "tools" / "bench_mc.py"), "--build", str(build),
+    r = subprocess.run([PY, str(ROOT / "tools" / "adcs_harness" / "bench" / "bench_mc.py"), "--build", str(build),
                         "--runs", "2", "--duration-s", "60", "--tasks", "20",
                         "--full-run-s", "5"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
@@ -406,13 +406,13 @@ def test_bench_prints_its_table_from_one_invocation(tmp_path):
 
 def test_campaign_figures_choose_the_reports_figures_and_know_the_stands(tmp_path):
     """campaign.figures picks what the report tabulates; a stand's figures are names too."""
-    import mc_campaign
+    from adcs_harness.campaign import mc_campaign
     f = tmp_path / "figs.mc"
     f.write_text(HEAD + "campaign.figures = stand_settling_time_s final_rate_deg_s -\n")
     c = mc_campaign.parse(f)
     assert c.figures == ("stand_settling_time_s", "final_rate_deg_s")
     import pandas as pd
-    import mc_report
+    from adcs_harness.campaign import mc_report
     df = pd.DataFrame({"index": [0, 1, 2], "seed": [1, 2, 3], "status": ["ok"] * 3,
                        "error": [None] * 3, "stand_settling_time_s": [300.0, 310.0, 320.0],
                        "final_rate_deg_s": [0.1, 0.2, 0.3], "detumble_time_s": [1.0, 2.0, 3.0]})

@@ -1,5 +1,5 @@
-"""The firmware's orbit uplink fitted to the truth (tools/orbit_uplink.py) and the on-board orbit
-error after one uplink (tools/orbit_error.c, the flown float est_orbit / est_field / est_sun
+"""The firmware's orbit uplink fitted to the truth (tools/adcs_harness/uplink/orbit_uplink.py) and the on-board orbit
+error after one uplink (tools/c/orbit_error.c, the flown float est_orbit / est_field / est_sun
 against the plant), issue 16 item 3.
 
 Independent truths: the truth orbit is orbit_dump's (the plant's propagator, itself tested
@@ -18,13 +18,12 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-import orbit_uplink as ou  # noqa: E402
-import tle_uplink as tu  # noqa: E402
+from adcs_harness.uplink import orbit_uplink as ou  # noqa: E402
+from adcs_harness.uplink import tle_uplink as tu  # noqa: E402
 
 SCN = ROOT / "sim" / "scenarios"
 ORBIT_ERROR = ROOT / "build" / "host" / "tools" / "orbit_error"
-TOOL = [sys.executable, str(ROOT / "tools" / "orbit_uplink.py")]
+TOOL = [sys.executable, str(ROOT / "tools" / "adcs_harness" / "uplink" / "orbit_uplink.py")]
 pytestmark = pytest.mark.skipif(not ou.ORBIT_DUMP.exists() or not ORBIT_ERROR.exists(),
                                 reason="orbit_dump / orbit_error not built")
 

@@ -1,11 +1,11 @@
-"""tools/per_orbit_error.py: the worst att_err_deg per orbit, orbits by the unwrapped u_rad."""
+"""tools/adcs_harness/run/per_orbit_error.py: the worst att_err_deg per orbit, orbits by the unwrapped u_rad."""
 import math
 import subprocess
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-TOOL = [sys.executable, str(ROOT / "tools" / "per_orbit_error.py")]
+TOOL = [sys.executable, str(ROOT / "tools" / "adcs_harness" / "run" / "per_orbit_error.py")]
 
 
 def test_worst_per_orbit_follows_u_across_the_wrap(tmp_path):

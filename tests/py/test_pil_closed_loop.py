@@ -20,7 +20,7 @@ pytestmark = pytest.mark.skipif(not ELF.exists() or not PIL1.exists(),
 
 
 def sil_run(out, *extra, env=None, duration=120):
-    cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), "default", "--build", str(BUILD), "--pil",
+    cmd = [sys.executable, str(ROOT / "tools" / "adcs_harness" / "run" / "sil_run.py"), "default", "--build", str(BUILD), "--pil",
            "--can", "--duration-s", str(duration), "--no-plots", "--quiet", "--timeout-s", "60",
            "--out", str(out), *extra]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=1800,
@@ -34,7 +34,7 @@ def transitions(out):
 
 def test_short_closed_loop_agrees_with_the_sil(tmp_path):
     out = tmp_path / "loop"
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "pil_loop.py"), "default", "--build", str(BUILD),
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "adcs_harness" / "pil" / "pil_loop.py"), "default", "--build", str(BUILD),
                         "--duration-s", "300", "--out", str(out)], capture_output=True, text=True, timeout=1800)
     assert r.returncode == 0, r.stdout + r.stderr
     c = json.loads((out / "compare.json").read_text())
@@ -76,7 +76,7 @@ def test_watchdog_reset_is_recovered_and_reported(tmp_path):
 
 def test_silent_board_is_reported_with_its_cycle(tmp_path):
     out = tmp_path / "stop"
-    cmd = [sys.executable, str(ROOT / "tools" / "sil_run.py"), "default", "--build", str(BUILD), "--pil",
+    cmd = [sys.executable, str(ROOT / "tools" / "adcs_harness" / "run" / "sil_run.py"), "default", "--build", str(BUILD), "--pil",
            "--can", "--duration-s", "60", "--no-plots", "--quiet", "--timeout-s", "5", "--out", str(out)]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=600,
                        env=dict(os.environ, ADCS_PIL_STOP_AT_S="20"))

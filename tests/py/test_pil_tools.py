@@ -5,9 +5,9 @@ from pathlib import Path
 import pytest
 from conftest import BUILD
 
-import adcs_io
-import pil
-import stack_usage
+from adcs_harness.run import adcs_io
+from adcs_harness.pil import pil
+from adcs_harness.dev import stack_usage
 
 ROOT = Path(__file__).resolve().parents[2]
 IO = adcs_io.load(BUILD)

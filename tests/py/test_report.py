@@ -1,5 +1,5 @@
-"""tools/report_calc.py (the report's own computations) against independent numerics, and one
-cheap end-to-end run of tools/report.py (paper 001 section, ~3 s) for results.json's shape.
+"""tools/adcs_harness/report/report_calc.py (the report's own computations) against independent numerics, and one
+cheap end-to-end run of tools/adcs_harness/report/report.py (paper 001 section, ~3 s) for results.json's shape.
 The gain design is tests/py/test_report_gains.py; the SIL runner options the report's runs
 use, tests/py/test_sil_ground.py.
 
@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
-import report_calc as rc
+from adcs_harness.report import report_calc as rc
 
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("ADCS_BUILD", ROOT / "build"))
@@ -148,11 +148,11 @@ def test_derive_scenario_replaces_and_appends():
 # ---- end to end: one cheap section ------------------------------------------------------
 
 def run_report(out, *args, timeout):
-    """tools/report.py --build BUILD --out out ARGS, which must succeed (skip: not built)."""
+    """tools/adcs_harness/report/report.py --build BUILD --out out ARGS, which must succeed (skip: not built)."""
     sil = BUILD / "host" / "sil" / "adcs_sil1"
     if not sil.exists():
         pytest.skip(f"not built: {sil}")
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build", str(BUILD),
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "adcs_harness" / "report" / "report.py"), "--build", str(BUILD),
                         "--out", str(out), *args], capture_output=True, text=True, timeout=timeout)
     assert r.returncode == 0, r.stderr
 
@@ -176,10 +176,10 @@ def test_report_paper001_section_results_json(tmp_path):
 
 
 def test_report_cli_help_and_bad_build(tmp_path):
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--help"],
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "adcs_harness" / "report" / "report.py"), "--help"],
                        capture_output=True, text=True)
     assert r.returncode == 0 and "results.json" in r.stdout
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--build",
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "adcs_harness" / "report" / "report.py"), "--build",
                         str(tmp_path / "nope"), "--out", str(tmp_path / "o"), "--only", "paper001"],
                        capture_output=True, text=True)
     assert r.returncode != 0 and "not built" in r.stderr
@@ -199,7 +199,7 @@ def test_quat_angle_between_small_and_large_angles_vs_scipy():
 # ---- report_analysis on synthetic runs with known answers -------------------------------
 
 def test_orbit_stats_capture_time_and_criterion():
-    import report_analysis as ra
+    from adcs_harness.report import report_analysis as ra
     t = np.arange(0.0, 1000.0, 1.0)
     err = np.where(t < 300, 30.0, 1.0)
     err[500] = 6.0                       # one excursion above 5 deg: captured after it
@@ -212,7 +212,7 @@ def test_orbit_stats_capture_time_and_criterion():
 
 
 def test_slew_metrics_on_a_synthetic_slew():
-    import report_analysis as ra
+    from adcs_harness.report import report_analysis as ra
     t = np.arange(0.0, 30.0, 0.5)
     mode = np.where(t < 2, 2, np.where(t < 20, 3, 4))
     e = np.array([0.0, 0.0, 1.0])
@@ -235,13 +235,13 @@ def test_slew_metrics_on_a_synthetic_slew():
 
 
 def test_report_cli_bad_option_is_one_usage_error(tmp_path):
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--only", "paper9"],
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "adcs_harness" / "report" / "report.py"), "--only", "paper9"],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "invalid choice" in r.stderr and "Traceback" not in r.stderr
     # an output directory that cannot be made: one line, exit 1
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "report.py"), "--out",
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "adcs_harness" / "report" / "report.py"), "--out",
                         str(blocker / "out"), "--only", "paper001"], capture_output=True, text=True)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "error" in r.stderr

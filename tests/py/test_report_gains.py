@@ -1,4 +1,4 @@
-"""tools/report_gains.py (the report's gain design of law (7)) against truth it did not
+"""tools/adcs_harness/report/report_gains.py (the report's gain design of law (7)) against truth it did not
 produce:
 - pole placement: the roots of the averaged axis' characteristic polynomial (numpy.roots)
   have the designed damping ratio and natural frequency;
@@ -15,8 +15,8 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-import report_calc as rc
-import report_gains as rg
+from adcs_harness.report import report_calc as rc
+from adcs_harness.report import report_gains as rg
 
 W0 = math.sqrt(rc.EARTH_MU / (rc.EARTH_R + 550e3) ** 3)
 J = 20.0

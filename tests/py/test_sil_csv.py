@@ -1,4 +1,4 @@
-"""tools/sil_csv.py: the runner's one-pass, bounded-memory reading of sil.csv gives the same
+"""tools/adcs_harness/run/sil_csv.py: the runner's one-pass, bounded-memory reading of sil.csv gives the same
 figures as computing them on whole columns (a plain reference written here), keeps every
 peak in the plots' envelope, and does not grow with the run."""
 import math
@@ -8,9 +8,7 @@ import tracemalloc
 import numpy as np
 import pytest
 from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "tools"))
-import sil_csv  # noqa: E402
+from adcs_harness.run import sil_csv  # noqa: E402
 
 
 def reference(cols, thr, dwell, q_target):

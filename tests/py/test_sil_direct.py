@@ -54,7 +54,7 @@ def test_direct_refuses_can_and_unknown_transports(tmp_path):
 
 
 def test_runner_direct_equals_memq_and_refuses_what_it_cannot_do(tmp_path):
-    """tools/sil_run.py --direct (tools/longrun.py's transport): the memq run's outputs, the
+    """tools/adcs_harness/run/sil_run.py --direct (tools/adcs_harness/run/longrun.py's transport): the memq run's outputs, the
     transport named in summary.json; with --can or two processes a one-line refusal."""
     outs = {}
     for name, extra in (("memq", []), ("direct", ["--direct"])):

@@ -16,7 +16,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "e2e"))
 import silutil as su  # noqa: E402
-import sil_run  # noqa: E402  (tools/, on the path from conftest)
+from adcs_harness.run import sil_run  # noqa: E402  (tools/, on the path from conftest)
 
 REAL = su.real_bin("adcs_sil1").exists() and su.real_bin("adcs_plant").exists()
 needs_real = pytest.mark.skipif(not REAL, reason="SIL binaries not built (make _sil-bins)")

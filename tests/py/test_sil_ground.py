@@ -1,5 +1,5 @@
 """The SIL runner's options for the report's controller-only runs (adcs_sil1 and
-tools/sil_run.py): --command-mode, --through-end, --slew-plan/--plan, --fw-stats, and their
+tools/adcs_harness/run/sil_run.py): --command-mode, --through-end, --slew-plan/--plan, --fw-stats, and their
 bad-input errors.  Truth: the scenario text and the run's arithmetic (cycle k at k * cycle),
 the plant's own record of the mode changes (run_stats.json, written by the plant side, not by
 the ground segment), an equilibrium that law (7) must leave alone, and the geometry of the
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "e2e"))
-import report_calc as rc  # noqa: E402
+from adcs_harness.report import report_calc as rc  # noqa: E402
 import silutil as su  # noqa: E402
 
 SIL1 = su.real_bin("adcs_sil1")
@@ -89,7 +89,7 @@ def test_sil1_unwritable_outputs_fail_with_exit_4(tmp_path):
 
 
 def test_sil_run_ground_options_errors(tmp_path):
-    run = [sys.executable, str(su.ROOT / "tools" / "sil_run.py"), "paper000_fig2", "--out",
+    run = [sys.executable, str(su.ROOT / "tools" / "adcs_harness" / "run" / "sil_run.py"), "paper000_fig2", "--out",
            str(tmp_path / "o"), "--no-plots", "--quiet"]
     r = subprocess.run(run + ["--command-mode", "1:2"], capture_output=True, text=True)
     assert r.returncode == 2 and "need --single-process" in r.stderr
@@ -157,7 +157,7 @@ def test_slew_plan_is_the_commanded_slew(tmp_path):
     angle = float(re.search(r"^fw\.slew\.angle_deg\s*=\s*(\S+)", src, re.M).group(1))
     scn = variant(tmp_path, "paper001_slew", {"fw.mode.tt_t_s": "0 s", "fw.mode.auto": "0 -"})
     out = tmp_path / "o"
-    r = subprocess.run([sys.executable, str(su.ROOT / "tools" / "sil_run.py"), str(scn),
+    r = subprocess.run([sys.executable, str(su.ROOT / "tools" / "adcs_harness" / "run" / "sil_run.py"), str(scn),
                         "--single-process", "--out", str(out), "--no-plots", "--quiet",
                         "--truth-attitude", "--duration-s", "2", "--slew-plan", "--fw-stats"],
                        capture_output=True, text=True, timeout=120)

@@ -150,7 +150,7 @@ def test_default_full_run_detumbles_within_1_5_orbits(default_full):
 
 def test_default_full_run_ends_below_7_5_deg(default_full):
     # With the Cowell truth the law holds 2-9 deg per orbit over 50 orbits (worst 8.7 deg,
-    # tools/per_orbit_error.py); the 4-orbit run ends at 6.5 deg (3.8 with the old two-body
+    # tools/adcs_harness/run/per_orbit_error.py); the 4-orbit run ends at 6.5 deg (3.8 with the old two-body
     # truth, where the firmware's J2 model and the truth disagreed and the error then grew
     # to 40 deg by orbit 49).  The on-board orbit's share is small: its frame is within
     # 0.05 deg of the truth's O over the run (tools/orbit_error).

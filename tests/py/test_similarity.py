@@ -1,4 +1,4 @@
-"""tools/similarity.py against the paper's Tables 1-3 (paper 000) and against physics.
+"""tools/adcs_harness/report/similarity.py against the paper's Tables 1-3 (paper 000) and against physics.
 
 Where the paper's printed numbers disagree with its own parameters or formulas, the test
 asserts what physics gives and records the paper's value beside it:
@@ -19,9 +19,9 @@ from pathlib import Path
 
 import pytest
 
-import similarity as sim
+from adcs_harness.report import similarity as sim
 
-TOOL = Path(__file__).resolve().parents[2] / "tools" / "similarity.py"
+TOOL = Path(__file__).resolve().parents[2] / "tools" / "adcs_harness" / "report" / "similarity.py"
 
 
 def rounds_to(value, printed, digits):

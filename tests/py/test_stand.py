@@ -3,7 +3,7 @@ the stand from its first cycle (sim/scenarios/stand.scn with the paper's model g
 stand_designed.scn with gains designed for the stand), and the outputs mean something there.
 
 Truths the code under test did not produce:
-- the paper's Table 1 model column and Table 3 rows, through tools/similarity.py's factors
+- the paper's Table 1 model column and Table 3 rows, through tools/adcs_harness/report/similarity.py's factors
   (themselves checked against the paper in test_similarity.py), read against the scenario
   text parsed here;
 - an independent oracle: the one-axis stand under the continuous law (7), integrated by
@@ -23,7 +23,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "e2e"))
 import silutil as su  # noqa: E402
-import similarity  # noqa: E402
+from adcs_harness.report import similarity  # noqa: E402
 
 SCN = su.ROOT / "sim" / "scenarios"
 HAVE = su.real_bin("adcs_sil1").exists()

@@ -1,4 +1,4 @@
-"""tools/tle_uplink.py: a TLE into the firmware's orbit.* parameters, and the same elements as
+"""tools/adcs_harness/uplink/tle_uplink.py: a TLE into the firmware's orbit.* parameters, and the same elements as
 a run-time ground command the firmware accepts or refuses (adcs_sil1 --command-params, the
 host ground segment calling adcs_app_set_params).  Truth: the python sgp4 package (the
 Brouwer mean motion it recovers, its GMST, its positions over a day), the IERS ERA formula
@@ -18,7 +18,7 @@ from sgp4.propagation import gstime
 
 from conftest import BUILD, ROOT
 
-TOOL = ROOT / "tools" / "tle_uplink.py"
+TOOL = ROOT / "tools" / "adcs_harness" / "uplink" / "tle_uplink.py"
 SIL1 = BUILD / "host" / "sil" / "adcs_sil1"
 MU = 3.986004418e14
 TLES = {

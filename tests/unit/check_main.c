@@ -1,5 +1,5 @@
 /* Common main for every Check suite: runs the suite the test file defines and writes
- * "<run> <failed>" to $ADCS_TEST_COUNTS so tools/run_tests.py can total every suite. */
+ * "<run> <failed>" to $ADCS_TEST_COUNTS so tools/adcs_harness/dev/run_tests.py can total every suite. */
 #include <check.h>
 #include <stdio.h>
 #include <stdlib.h>

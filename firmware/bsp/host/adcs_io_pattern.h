@@ -1,7 +1,7 @@
 /** @file adcs_io_pattern.h  @brief The known test pattern of the cycle's I/O records
  *  (hal/adcs_io.h), one definition for every host program that fills a record with it:
- *  tools/adcs_io_dump.c (--pattern: PIL records for the Python reader's test),
- *  tests/unit/sim/test_io_contract.c (LCM and PIL round trips) and tools/adcs_io_can.c (the
+ *  tools/c/adcs_io_dump.c (--pattern: PIL records for the Python reader's test),
+ *  tests/unit/sim/test_io_contract.c (LCM and PIL round trips) and tools/c/adcs_io_can.c (the
  *  fields the CAN transport does not carry).  Filled by the tables, so a new field is in.
  *
  *  Element k of field i (table order, 0-based): a float i + 1 + (k + 1)/8, or an unsigned

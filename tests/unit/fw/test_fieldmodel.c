@@ -1,5 +1,5 @@
 /* Check suite for firmware/core/estimation/est_field: float IGRF n <= 4 and tilted dipole
- * against ppigrf (tools/golden/gen_est_field.py), the truncation error of n = 1, 4, 8 against
+ * against ppigrf (tools/adcs_harness/golden/gen_est_field.py), the truncation error of n = 1, 4, 8 against
  * the full degree-13 IGRF at 550 km, Earth-fixed output, and bad input. */
 #include <check.h>
 #include <math.h>

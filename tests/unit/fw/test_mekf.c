@@ -1,6 +1,6 @@
 /* Check suite for firmware/core/estimation/estimator (TRIAD init + MEKF) against a truth
  * made outside the code under test: the orbit, the full degree-13 IGRF (ppigrf) and the
- * sun come from tools/golden/gen_est_mekf.py; the attitude truth, gyro and sensor noise
+ * sun come from tools/adcs_harness/golden/gen_est_mekf.py; the attitude truth, gyro and sensor noise
  * are generated here in double.
  *
  * Sensor figures (1 sigma): magnetometer 100 nT per axis; sun sensor 0.5 deg per axis;

@@ -1,5 +1,5 @@
 /* Check suite for firmware/core/estimation/est_orbit: float on-board propagation against a
- * numpy double oracle (tools/golden/gen_est_orbit.py) after 0 .. 7 days, frame properties,
+ * numpy double oracle (tools/adcs_harness/golden/gen_est_orbit.py) after 0 .. 7 days, frame properties,
  * the paper's orbital rate, and bad input. */
 #include <check.h>
 #include <math.h>

@@ -1,5 +1,5 @@
 /* Check suite for firmware/core/estimation/est_sun: float low-precision ephemeris against
- * the double oracle (tools/golden/gen_est_orbit.py) over 2000-2035 in its equinox of date
+ * the double oracle (tools/adcs_harness/golden/gen_est_orbit.py) over 2000-2035 in its equinox of date
  * axes and in N, the rotation between them (GMST - ERA) against the oracle, the plant's
  * double sun_gmst_minus_era / sun_direction_N and a hand value, known solstice and equinox
  * directions, and the cylindrical shadow by geometry. */

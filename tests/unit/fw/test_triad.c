@@ -1,5 +1,5 @@
 /* Check suite for firmware/core/estimation/est_triad against scipy align_vectors with an
- * infinite primary weight (tools/golden/gen_est_triad.py), the exact noise-free case, and
+ * infinite primary weight (tools/adcs_harness/golden/gen_est_triad.py), the exact noise-free case, and
  * the near-parallel and bad-input statuses. */
 #include <check.h>
 #include <math.h>

@@ -9,7 +9,7 @@
 #include "plant/physics.h"
 #include "test_util.h"
 
-/* The case of tools/golden/gen_physics.py. */
+/* The case of tools/adcs_harness/golden/gen_physics.py. */
 static void golden_case(PhysicsParams *p, PhysicsState *s, PhysicsInputs *in)
 {
     physics_params_default(p);

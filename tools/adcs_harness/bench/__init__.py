@@ -1,0 +1,1 @@
+"""make bench: SIL transport, PIL and Monte Carlo throughput, printed as ratios from one run."""

@@ -1,0 +1,2 @@
+"""Monte Carlo campaigns: the .mc format and its dispersions, the Dask runner, its workers and
+report."""

@@ -1,0 +1,2 @@
+"""make report: both papers reproduced, its runs, computations, figures and Markdown; the
+similarity calculator of paper 000."""
