@@ -5,6 +5,7 @@ frame.  Truth: the frames written to the pty by hand."""
 import json
 import os
 import pty
+import select
 import subprocess
 import sys
 import time
@@ -44,7 +45,13 @@ def test_monitor_goes_on_after_a_malformed_line():
         p = subprocess.Popen([sys.executable, str(ROOT / "hil" / "monitor.py"), "-i", "slcan", "-c",
                               os.ttyname(slave), "--json", "--count", "2", "--duration", "60"],
                              cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(0.5)  # not a timing assertion: the monitor opens the pty before it reads
+        # Write only once the monitor has opened the channel (SLCAN's "O\r" reaches the
+        # device side): a fixed sleep lost the lines to a slow start on a loaded machine.
+        seen, deadline = b"", time.monotonic() + 90
+        while b"O\r" not in seen:
+            assert time.monotonic() < deadline and p.poll() is None, "monitor never opened the channel"
+            if select.select([master], [], [], 0.5)[0]:
+                seen += os.read(master, 256)
         os.write(master, BAD[0] + GOOD1 + BAD[1] + GOOD2)
         out, err = p.communicate(timeout=120)
         assert p.returncode == 0, err
