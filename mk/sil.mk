@@ -30,7 +30,7 @@ SIL_GEN       := $(BUILD)/gen/lcm
 SIL_GEN_STAMP := $(SIL_GEN)/.stamp
 SIL_LCM_INC   := -isystem $(LCM_SITE)/include -I$(SIL_GEN)/c
 SIL_CFLAGS     = $(CSTD) -D_POSIX_C_SOURCE=200809L -Ifirmware -Isim $(SIL_LCM_INC)
-SIL_BSP_CFLAGS = $(CSTD) $(FW_WARN) -D_POSIX_C_SOURCE=200809L -Ifirmware -Isim $(SIL_LCM_INC)
+SIL_BSP_CFLAGS = $(CSTD) $(FW_WARN) -D_POSIX_C_SOURCE=200809L -Ifirmware -Isim -Ihil $(SIL_LCM_INC)
 
 $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 	@rm -rf $(SIL_GEN).tmp && mkdir -p $(SIL_GEN).tmp/c $(SIL_GEN).tmp/py
@@ -41,23 +41,19 @@ $(SIL_GEN_STAMP): $(SIL_LCM_SRC)
 SIL_SIM_COMMON := sil_lockstep sil_record sil_fmt sil_helper sil_cycle sil_plant_run sil_args
 SIL_FW_COMMON  := host_link host_can
 
+# The firmware's host port and the harness programs around it, compiled alike.
+SIL_BSP_DIRS := firmware/bsp/host sim/ground sim/pil_host hil
+define SIL_BSP_RULE
+$(BUILD)/$(1)/obj/$(2)/%.o: $(2)/%.c $(SIL_GEN_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(SIL_BSP_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
+endef
+
 define SIL_RULES
 # $(1) = variant
 $(BUILD)/$(1)/obj/sim/sil/%.o: sim/sil/%.c $(SIL_GEN_STAMP)
 	@mkdir -p $$(@D)
 	$$(CC) $$(SIL_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
-$(BUILD)/$(1)/obj/firmware/bsp/host/%.o: firmware/bsp/host/%.c $(SIL_GEN_STAMP)
-	@mkdir -p $$(@D)
-	$$(CC) $$(SIL_BSP_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
-$(BUILD)/$(1)/obj/sim/ground/%.o: sim/ground/%.c $(SIL_GEN_STAMP)
-	@mkdir -p $$(@D)
-	$$(CC) $$(SIL_BSP_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
-$(BUILD)/$(1)/obj/sim/pil_host/%.o: sim/pil_host/%.c $(SIL_GEN_STAMP)
-	@mkdir -p $$(@D)
-	$$(CC) $$(SIL_BSP_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
-$(BUILD)/$(1)/obj/hil/%.o: hil/%.c $(SIL_GEN_STAMP)
-	@mkdir -p $$(@D)
-	$$(CC) $$(SIL_BSP_CFLAGS) -Ihil $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
 $(BUILD)/$(1)/obj/tests/e2e/%.o: tests/e2e/%.c $(SIL_GEN_STAMP)
 	@mkdir -p $$(@D)
 	$$(CC) $$(SIL_CFLAGS) $$(VFLAGS_$(1)) -MMD -MP -c $$< -o $$@
@@ -117,6 +113,7 @@ $(BUILD)/$(1)/sil/adcs_sil1: $(BUILD)/$(1)/obj/sim/sil/sil_single_main.o \
 	$$(CC) $$(VLDFLAGS_$(1)) -o $$@ $$^ $$(LCM_LIBS) -lm
 endef
 $(foreach v,$(VARIANTS),$(eval $(call SIL_RULES,$(v))))
+$(foreach v,$(VARIANTS),$(foreach d,$(SIL_BSP_DIRS),$(eval $(call SIL_BSP_RULE,$(v),$(d)))))
 
 SIL_STANDIN_BINS := $(addprefix $(BUILD)/host/sil-standin/,adcs_plant adcs_fw adcs_sil1)
 SIL_REAL_BINS    := $(addprefix $(BUILD)/host/sil/,adcs_plant adcs_fw adcs_sil1)
